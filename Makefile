@@ -1,0 +1,82 @@
+# rfbi — build, test, benchmark.
+#   make            build build/rfbi
+#   make test       install missing Debian packages, run every test, then the
+#                   same tests built with AddressSanitizer and UBSan
+#   make bench      the speed benchmarks (figures go in BENCHMARKS.md)
+#   make deps       install missing Debian packages (apt-get as root; else
+#                   print the command and stop)
+#   make clean
+
+PACKAGES := gcc make pkg-config liblapacke-dev liblapack-dev libblas-dev \
+            libcmocka-dev libinih-dev
+PKGS     := lapacke lapack blas inih
+
+CC       ?= cc
+OPT      ?= -O2
+WARN     := -std=c11 -Wall -Wextra -Wpedantic -Werror
+# pkg-config runs when a recipe needs it, after `deps` has installed the .pc files.
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS))
+CFLAGS_ALL = $(WARN) $(OPT) -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS) $(CFLAGS)
+LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(LDLIBS)
+
+SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
+
+LIB_SRC  := $(filter-out src/main.c,$(wildcard src/*.c))
+HDRS     := $(wildcard src/*.h)
+TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
+
+.PHONY: all test test-plain test-sanitize bench deps clean
+all: deps
+	@$(MAKE) --no-print-directory build/rfbi
+
+deps:
+	@sh .ci/deps.sh $(PACKAGES)
+
+# ---- plain build ----
+build/obj/%.o: src/%.c $(HDRS) | build/obj
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
+	rm -f $@ && ar rcs $@ $^
+build/rfbi: build/obj/main.o build/librfbi.a
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
+build/tests/%: tests/%.c tests/testutil.h build/librfbi.a build/rfbi | build/tests
+	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< build/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
+
+# ---- sanitized build (same sources, separate objects) ----
+build/asan/obj/%.o: src/%.c $(HDRS) | build/asan/obj
+	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS) -c $< -o $@
+build/asan/librfbi.a: $(patsubst src/%.c,build/asan/obj/%.o,$(LIB_SRC))
+	rm -f $@ && ar rcs $@ $^
+build/asan/rfbi: build/asan/obj/main.o build/asan/librfbi.a
+	$(CC) $(WARN) $(SAN) -o $@ $^ $(LDLIBS_ALL)
+build/asan/tests/%: tests/%.c tests/testutil.h build/asan/librfbi.a build/asan/rfbi | build/asan/tests
+	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc -Itests $(PKG_CFLAGS) -o $@ $< build/asan/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
+
+build/obj build/tests build/asan/obj build/asan/tests build/bench:
+	mkdir -p $@
+
+test: deps
+	@$(MAKE) --no-print-directory test-plain test-sanitize
+
+# Each test binary runs with RFBI_BIN naming the rfbi program of its build.
+test-plain: $(addprefix build/tests/,$(TESTS))
+	@fail=0; for t in $(TESTS); do \
+	  RFBI_BIN=build/rfbi ./build/tests/$$t || fail=1; done; \
+	  test $$fail -eq 0 && echo "plain build: all test binaries passed"
+
+test-sanitize: $(addprefix build/asan/tests/,$(TESTS))
+	@fail=0; for t in $(TESTS); do \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	  RFBI_BIN=build/asan/rfbi ./build/asan/tests/$$t || fail=1; done; \
+	  test $$fail -eq 0 && echo "ASan+UBSan build: all test binaries passed"
+
+bench: deps
+	@$(MAKE) --no-print-directory build/bench/bench build/rfbi
+	./build/bench/bench
+
+build/bench/bench: bench/bench.c build/librfbi.a | build/bench
+	$(CC) $(CFLAGS_ALL) -o $@ $< build/librfbi.a $(LDLIBS_ALL)
+
+clean:
+	rm -rf build

@@ -1,0 +1,417 @@
+/*
+ * config.c — configuration keys; see config.h.
+ */
+#include "config.h"
+#include "rfbi.h"
+
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum {
+    K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
+    K_INPUT, K_G0, K_S0, K_FC, K_XI_C, K_FG, K_XI_G, K_FM, K_XI_M, K_METHOD, K_FMIN,
+    K_FMAX, K_POINTS, K_COUNT
+};
+
+static const struct {
+    const char *name;
+    int numeric; /* a sweep may range over it (N, fmin, fmax, points may not) */
+    const char *help;
+} keys[K_COUNT] = {
+    [K_N] = {"N", 0, "number of stories (1..500; default 5)"},
+    [K_TS] = {"Ts", 1, "fixed-base fundamental period, s (default 0.5)"},
+    [K_TB] = {"Tb", 1, "isolator period 2 pi / w_b, s (default 2.0)"},
+    [K_XI] = {"xi", 0, "superstructure damping: A, B (Table 2) or a comma list of N ratios, "
+                       "or one ratio for all (default A)"},
+    [K_XI_B] = {"xi_b", 1, "rubber damping ratio (default 0.10)"},
+    [K_XI_E] = {"xi_e", 1, "equivalent friction damping ratio (default 0.10; exclusive with mu)"},
+    [K_MU] = {"mu", 1, "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
+    [K_ALPHA] = {"alpha", 1, "m_1 / m_b (default 1)"},
+    [K_DAMPING] = {"damping", 0, "modal | story (default modal)"},
+    [K_MREF] = {"mref", 0, "isolator reference mass: total | base (default total)"},
+    [K_BASE] = {"base", 0, "isolated | fixed (default isolated)"},
+    [K_INPUT] = {"input", 0, "M7.3 | M6.7 | M6.0 | white | cp (default M7.3)"},
+    [K_G0] = {"G0", 1, "white noise PSD, two-sided per rad/s, m^2/s^3 (input=white)"},
+    [K_S0] = {"S0", 1, "custom Clough-Penzien S0, cm^2/s^3 (input=cp; default M7.3's)"},
+    [K_FC] = {"fc", 1, "custom CP high-pass corner, Hz"},
+    [K_XI_C] = {"xi_c", 1, "custom CP high-pass ratio"},
+    [K_FG] = {"fg", 1, "custom CP Kanai-Tajimi frequency, Hz"},
+    [K_XI_G] = {"xi_g", 1, "custom CP Kanai-Tajimi ratio"},
+    [K_FM] = {"fm", 1, "custom CP low-pass corner, Hz"},
+    [K_XI_M] = {"xi_m", 1, "custom CP low-pass ratio"},
+    [K_METHOD] = {"method", 0, "lyapunov | quadrature (default lyapunov)"},
+    [K_FMIN] = {"fmin", 0, "psd: lowest frequency, Hz (default 0)"},
+    [K_FMAX] = {"fmax", 0, "psd: highest frequency, Hz (default 10)"},
+    [K_POINTS] = {"points", 0, "psd: number of frequencies (default 1001)"},
+};
+
+static int key_index(const char *key)
+{
+    for (int i = 0; i < K_COUNT; i++)
+        if (strcmp(keys[i].name, key) == 0)
+            return i;
+    return -1;
+}
+
+int config_key_known(const char *key) { return key_index(key) >= 0; }
+
+int config_key_numeric(const char *key)
+{
+    int i = key_index(key);
+    return i >= 0 && keys[i].numeric;
+}
+
+const char *config_help(void)
+{
+    static char buf[4096];
+    if (buf[0])
+        return buf;
+    size_t off = 0;
+    for (int i = 0; i < K_COUNT && off < sizeof buf; i++) {
+        int w = snprintf(buf + off, sizeof buf - off, "  %-8s %s\n", keys[i].name, keys[i].help);
+        if (w < 0)
+            break;
+        off += (size_t)w;
+    }
+    return buf;
+}
+
+void config_default(config *c)
+{
+    memset(c, 0, sizeof *c);
+    model_params_default(&c->model);
+    c->xi_set = 'A';
+    strcpy(c->input, "M7.3");
+    spectrum_params m73;
+    spectrum_table1("M7.3", &m73);
+    c->cp[0] = m73.S0 * 1e4;
+    c->cp[1] = m73.fc;
+    c->cp[2] = m73.xi_c;
+    c->cp[3] = m73.fg;
+    c->cp[4] = m73.xi_g;
+    c->cp[5] = m73.fm;
+    c->cp[6] = m73.xi_m;
+    c->method = CONFIG_LYAPUNOV;
+    c->fmin = 0.0;
+    c->fmax = 10.0;
+    c->points = 1001;
+}
+
+static int fail(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (err && errlen)
+        vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+    return RFBI_EINVAL;
+}
+
+/* Parse a finite double filling the whole string. */
+static int parse_double(const char *s, double *x)
+{
+    if (!*s)
+        return 0;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return 0;
+    *x = v;
+    return 1;
+}
+
+enum { POS, NONNEG };
+
+static int num(const char *key, const char *value, int domain, double *out, char *err,
+               size_t errlen)
+{
+    double x;
+    if (!parse_double(value, &x))
+        return fail(err, errlen, "key '%s': value '%s' is not a number", key, value);
+    if (domain == POS && !(x > 0.0))
+        return fail(err, errlen, "key '%s': value '%s' must be > 0", key, value);
+    if (domain == NONNEG && !(x >= 0.0))
+        return fail(err, errlen, "key '%s': value '%s' must be >= 0", key, value);
+    *out = x;
+    return RFBI_OK;
+}
+
+static int integer(const char *key, const char *value, long lo, long hi, size_t *out, char *err,
+                   size_t errlen)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(value, &end, 10);
+    if (!*value || *end != '\0' || errno == ERANGE)
+        return fail(err, errlen, "key '%s': value '%s' is not an integer", key, value);
+    if (v < lo || v > hi)
+        return fail(err, errlen, "key '%s': value '%s' is out of range %ld..%ld", key, value,
+                    lo, hi);
+    *out = (size_t)v;
+    return RFBI_OK;
+}
+
+static int parse_xi(config *c, const char *value, char *err, size_t errlen)
+{
+    if (strcmp(value, "A") == 0 || strcmp(value, "B") == 0) {
+        c->xi_set = value[0];
+        c->xi_count = 0;
+        return RFBI_OK;
+    }
+    size_t n = 0;
+    const char *p = value;
+    char tok[64];
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        if (len == 0 || len >= sizeof tok)
+            return fail(err, errlen, "key 'xi': value '%s' is not A, B or a comma list of ratios",
+                        value);
+        memcpy(tok, p, len);
+        tok[len] = '\0';
+        double x;
+        if (!parse_double(tok, &x))
+            return fail(err, errlen, "key 'xi': '%s' is not a number", tok);
+        if (!(x >= 0.0))
+            return fail(err, errlen, "key 'xi': damping ratio '%s' must be >= 0", tok);
+        if (n >= MODEL_N_MAX)
+            return fail(err, errlen, "key 'xi': more than %d ratios", MODEL_N_MAX);
+        c->xi_list[n++] = x;
+        if (!comma)
+            break;
+        p = comma + 1;
+    }
+    c->xi_set = 0;
+    c->xi_count = n;
+    return RFBI_OK;
+}
+
+int config_set(config *c, const char *key, const char *value, const char *where, char *err,
+               size_t errlen)
+{
+    if (!c || !key || !value)
+        return RFBI_EINVAL;
+    int k = key_index(key);
+    if (k < 0)
+        return fail(err, errlen, "unknown key '%s'", key);
+    int st = RFBI_OK;
+    switch (k) {
+    case K_N:
+        st = integer(key, value, 1, MODEL_N_MAX, &c->model.n_stories, err, errlen);
+        break;
+    case K_TS: st = num(key, value, POS, &c->model.Ts, err, errlen); break;
+    case K_TB: st = num(key, value, POS, &c->model.Tb, err, errlen); break;
+    case K_XI: st = parse_xi(c, value, err, errlen); break;
+    case K_XI_B: st = num(key, value, NONNEG, &c->model.xi_b, err, errlen); break;
+    case K_XI_E: st = num(key, value, NONNEG, &c->model.xi_e, err, errlen); break;
+    case K_MU:
+        st = num(key, value, NONNEG, &c->mu, err, errlen);
+        if (st == RFBI_OK)
+            c->have_mu = 1;
+        break;
+    case K_ALPHA: st = num(key, value, POS, &c->model.alpha, err, errlen); break;
+    case K_DAMPING:
+        if (strcmp(value, "modal") == 0)
+            c->model.damping = MODEL_DAMPING_MODAL;
+        else if (strcmp(value, "story") == 0)
+            c->model.damping = MODEL_DAMPING_STORY;
+        else
+            st = fail(err, errlen, "key 'damping': value '%s' is not modal or story", value);
+        break;
+    case K_MREF:
+        if (strcmp(value, "total") == 0)
+            c->model.mref = MODEL_MREF_TOTAL;
+        else if (strcmp(value, "base") == 0)
+            c->model.mref = MODEL_MREF_BASE;
+        else
+            st = fail(err, errlen, "key 'mref': value '%s' is not total or base", value);
+        break;
+    case K_BASE:
+        if (strcmp(value, "isolated") == 0)
+            c->model.base = MODEL_BASE_ISOLATED;
+        else if (strcmp(value, "fixed") == 0)
+            c->model.base = MODEL_BASE_FIXED;
+        else
+            st = fail(err, errlen, "key 'base': value '%s' is not isolated or fixed", value);
+        break;
+    case K_INPUT:
+        if (strcmp(value, "M7.3") && strcmp(value, "M6.7") && strcmp(value, "M6.0") &&
+            strcmp(value, "white") && strcmp(value, "cp"))
+            st = fail(err, errlen, "key 'input': value '%s' is not M7.3, M6.7, M6.0, white or cp",
+                      value);
+        else
+            snprintf(c->input, sizeof c->input, "%s", value);
+        break;
+    case K_G0: st = num(key, value, POS, &c->G0, err, errlen); break;
+    case K_S0: st = num(key, value, POS, &c->cp[0], err, errlen); break;
+    case K_FC: st = num(key, value, POS, &c->cp[1], err, errlen); break;
+    case K_XI_C: st = num(key, value, POS, &c->cp[2], err, errlen); break;
+    case K_FG: st = num(key, value, POS, &c->cp[3], err, errlen); break;
+    case K_XI_G: st = num(key, value, NONNEG, &c->cp[4], err, errlen); break;
+    case K_FM: st = num(key, value, POS, &c->cp[5], err, errlen); break;
+    case K_XI_M: st = num(key, value, POS, &c->cp[6], err, errlen); break;
+    case K_METHOD:
+        if (strcmp(value, "lyapunov") == 0)
+            c->method = CONFIG_LYAPUNOV;
+        else if (strcmp(value, "quadrature") == 0)
+            c->method = CONFIG_QUADRATURE;
+        else
+            st = fail(err, errlen, "key 'method': value '%s' is not lyapunov or quadrature",
+                      value);
+        break;
+    case K_FMIN: st = num(key, value, NONNEG, &c->fmin, err, errlen); break;
+    case K_FMAX: st = num(key, value, POS, &c->fmax, err, errlen); break;
+    case K_POINTS: st = integer(key, value, 2, 1000000, &c->points, err, errlen); break;
+    default: st = fail(err, errlen, "unknown key '%s'", key); break;
+    }
+    if (st == RFBI_OK)
+        snprintf(c->where[k], CONFIG_WHERE_MAX, "%s", where ? where : "");
+    return st;
+}
+
+/* ---- INI ---------------------------------------------------------------- */
+
+typedef struct {
+    FILE *fp;
+    int line;        /* lines read so far */
+    config *c;
+    const char *path;
+    int err_line;    /* first handler error, 0 if none */
+    int err_status;
+    char *err;
+    size_t errlen;
+} config_ini_ctx;
+
+static char *config_ini_read_line(char *str, int num, void *stream)
+{
+    config_ini_ctx *x = stream;
+    char *r = fgets(str, num, x->fp);
+    if (r)
+        x->line++;
+    return r;
+}
+
+static int config_ini_entry(void *user, const char *section, const char *name, const char *value)
+{
+    config_ini_ctx *x = user;
+    if (x->err_line)
+        return 0;
+    if (section && section[0]) {
+        x->err_line = x->line;
+        x->err_status = RFBI_EFORMAT;
+        snprintf(x->err, x->errlen, "section [%s]: a config file has no sections", section);
+        return 0;
+    }
+    char where[CONFIG_WHERE_MAX];
+    snprintf(where, sizeof where, "%s:%d", x->path, x->line);
+    if (!value) {
+        x->err_line = x->line;
+        x->err_status = RFBI_EFORMAT;
+        snprintf(x->err, x->errlen, "key '%s' has no value", name);
+        return 0;
+    }
+    int st = config_set(x->c, name, value, where, x->err, x->errlen);
+    if (st != RFBI_OK) {
+        x->err_line = x->line;
+        x->err_status = st;
+        return 0;
+    }
+    return 1;
+}
+
+int config_load_ini(config *c, const char *path, int *line, char *err, size_t errlen)
+{
+    if (!c || !path || !line)
+        return RFBI_EINVAL;
+    *line = 0;
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        snprintf(err, errlen, "cannot open config file: %s", strerror(errno));
+        return RFBI_EIO;
+    }
+    config_ini_ctx x = {fp, 0, c, path, 0, RFBI_OK, err, errlen};
+    int r = ini_parse_stream(config_ini_read_line, &x, config_ini_entry, &x);
+    int rd_err = ferror(fp);
+    fclose(fp);
+    if (rd_err) {
+        snprintf(err, errlen, "cannot read config file");
+        return RFBI_EIO;
+    }
+    if (r == 0)
+        return RFBI_OK;
+    if (r > 0 && (x.err_line == 0 || r < x.err_line)) {
+        *line = r;
+        snprintf(err, errlen, "malformed line (expected KEY = VALUE)");
+        return RFBI_EFORMAT;
+    }
+    if (x.err_line) {
+        *line = x.err_line;
+        return x.err_status;
+    }
+    snprintf(err, errlen, "cannot parse config file");
+    return RFBI_EFORMAT;
+}
+
+/* ---- whole-configuration checks ----------------------------------------- */
+
+static const char *loc(const config *c, int k)
+{
+    return c->where[k][0] ? c->where[k] : "default";
+}
+
+int config_finish(config *c, char *err, size_t errlen)
+{
+    if (!c)
+        return RFBI_EINVAL;
+    const size_t N = c->model.n_stories;
+    if (c->have_mu && c->where[K_XI_E][0])
+        return fail(err, errlen, "%s: key 'mu' (set at %s) and key 'xi_e' (set at %s) are exclusive",
+                    loc(c, K_MU), loc(c, K_MU), loc(c, K_XI_E));
+    if (c->xi_set) {
+        model_damping_set(c->xi_set, N, c->model.xi);
+    } else if (c->xi_count == 1) {
+        for (size_t j = 0; j < N; j++)
+            c->model.xi[j] = c->xi_list[0];
+    } else if (c->xi_count == N) {
+        memcpy(c->model.xi, c->xi_list, N * sizeof(double));
+    } else {
+        return fail(err, errlen, "%s: key 'xi': %zu ratios given but N = %zu (set at %s)",
+                    loc(c, K_XI), c->xi_count, N, loc(c, K_N));
+    }
+    const int is_cp = strcmp(c->input, "cp") == 0, is_white = strcmp(c->input, "white") == 0;
+    for (int k = K_S0; k <= K_XI_M; k++)
+        if (c->where[k][0] && !is_cp)
+            return fail(err, errlen, "%s: key '%s' needs input=cp (input is %s)", loc(c, k),
+                        keys[k].name, c->input);
+    if (c->where[K_G0][0] && !is_white)
+        return fail(err, errlen, "%s: key 'G0' needs input=white (input is %s)", loc(c, K_G0),
+                    c->input);
+    memset(&c->spectrum, 0, sizeof c->spectrum);
+    if (is_white) {
+        if (!c->where[K_G0][0])
+            return fail(err, errlen, "%s: key 'input': input=white needs G0", loc(c, K_INPUT));
+        c->spectrum.kind = SPECTRUM_WHITE;
+        c->spectrum.G0 = c->G0;
+    } else if (is_cp) {
+        c->spectrum.kind = SPECTRUM_CP;
+        c->spectrum.S0 = c->cp[0] * 1e-4;
+        c->spectrum.fc = c->cp[1];
+        c->spectrum.xi_c = c->cp[2];
+        c->spectrum.fg = c->cp[3];
+        c->spectrum.xi_g = c->cp[4];
+        c->spectrum.fm = c->cp[5];
+        c->spectrum.xi_m = c->cp[6];
+    } else {
+        spectrum_table1(c->input, &c->spectrum);
+    }
+    if (!(c->fmax > c->fmin))
+        return fail(err, errlen, "%s: key 'fmax': %g must exceed fmin = %g", loc(c, K_FMAX),
+                    c->fmax, c->fmin);
+    return RFBI_OK;
+}

@@ -1,0 +1,80 @@
+/*
+ * config.h — the keys of an rfbi configuration (MODEL.md's options), set
+ * one at a time from KEY=VALUE arguments or an INI file (libinih), then
+ * checked as a whole.  The same keys serve the config file and the command
+ * line; the command line is applied last, so it wins.
+ *
+ * Errors carry a one-line message in the caller's buffer: the key, the
+ * offending value and why.  The caller adds the location (file:line or
+ * "command line") and prints it; this module never prints.
+ */
+#ifndef CONFIG_H
+#define CONFIG_H
+
+#include "model.h"
+#include "spectrum.h"
+
+#include <stddef.h>
+
+#define CONFIG_ERR_MAX 512
+#define CONFIG_WHERE_MAX 160
+
+typedef enum { CONFIG_LYAPUNOV = 0, CONFIG_QUADRATURE } config_method;
+
+typedef struct {
+    model_params model;        /* structure; model.xi filled by config_finish */
+    char xi_set;               /* 'A', 'B', or 0: xi_list holds the values */
+    size_t xi_count;           /* values in xi_list (1 = one ratio for all) */
+    double xi_list[MODEL_N_MAX];
+    char input[8];             /* "M7.3", "M6.7", "M6.0", "white", "cp" */
+    spectrum_params spectrum;  /* filled by config_finish */
+    double cp[7];              /* S0 (Table 1 units, cm^2/s^3), fc, xi_c, fg, xi_g, fm, xi_m */
+    double G0;                 /* white noise, two-sided per rad/s, m^2/s^3 */
+    int have_mu;
+    double mu;                 /* friction coefficient mu' */
+    config_method method;
+    double fmin, fmax;         /* psd grid, Hz */
+    size_t points;
+    /* where each key was last set ("" = default), for cross-key messages */
+    char where[32][CONFIG_WHERE_MAX];
+} config;
+
+/* The figure defaults of MODEL.md (see model_params_default), input M7.3,
+   Lyapunov, psd grid 0-10 Hz with 1001 points. */
+void config_default(config *c);
+
+/*
+ * Apply key = value.  where names the source for later cross-key messages
+ * ("cfg.ini:3", "command line").  Errors: RFBI_EINVAL with err filled
+ * ("key 'Ts': value 'abc' is not a number", "unknown key 'foo'").
+ */
+int config_set(config *c, const char *key, const char *value, const char *where, char *err,
+               size_t errlen);
+
+/*
+ * Read an INI file of KEY = VALUE lines (';' or '#' comments; no sections).
+ * Errors: RFBI_EIO (missing or unreadable: err says so), RFBI_EFORMAT
+ * (a line that is not KEY = VALUE, or a section), RFBI_EINVAL (a bad key or
+ * value); *line receives the offending line number (0 for RFBI_EIO).
+ */
+int config_load_ini(config *c, const char *path, int *line, char *err, size_t errlen);
+
+/*
+ * Check the keys together and derive model.xi and spectrum: a damping list
+ * of the wrong length, mu with xi_e, white without G0, custom Clough-Penzien
+ * keys without input=cp, ...  On error, err starts with the location of the
+ * key at fault.  Errors: RFBI_EINVAL.
+ */
+int config_finish(config *c, char *err, size_t errlen);
+
+/* 1 if a sweep may range over key: the real-valued model and input keys
+   (not N, whose change changes the outputs, nor the psd grid keys). */
+int config_key_numeric(const char *key);
+
+/* 1 if key is a known key. */
+int config_key_known(const char *key);
+
+/* A help text listing every key with its meaning and default (static). */
+const char *config_help(void);
+
+#endif

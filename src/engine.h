@@ -1,0 +1,53 @@
+/*
+ * engine.h — one configuration, end to end: the models, the cached input
+ * filter, the equivalent linearization when mu is given, the locked-isolator
+ * outcome, and the sigma (or PSD) of every output by the chosen route.
+ * An engine owns workspaces sized for one N and reallocates them only when
+ * N changes, so a sweep over any other key allocates nothing per point.
+ * One engine per thread.
+ */
+#ifndef ENGINE_H
+#define ENGINE_H
+
+#include "config.h"
+#include "model.h"
+
+#include <stddef.h>
+
+typedef struct engine engine;
+
+typedef struct {
+    size_t nq;                 /* outputs (model.h order; fixed base: no yb/vb/ab) */
+    double sigma[4 * MODEL_N_MAX + 3]; /* standard deviations, SI */
+    int have_mu;               /* xi_e was solved from mu */
+    double xi_e;               /* the xi_e used (INFINITY when locked) */
+    unsigned iterations;       /* sigma evaluations of the xi_e solve */
+    int locked;                /* the linearized isolator locks (mu >= mu_lock) */
+    double mu_lock;            /* locking threshold (INFINITY: never) */
+    double sigma_g;            /* RMS ground acceleration, m/s^2 (INFINITY: white) */
+} engine_result;
+
+/* Errors: RFBI_ENOMEM. */
+int engine_alloc(engine **out);
+/* NULL-safe. */
+void engine_free(engine *e);
+
+/*
+ * The sigma of every output of configuration c (after config_finish).
+ * Errors: those of model_build, covariance_*, linearize_solve.
+ */
+int engine_sigma(engine *e, const config *c, engine_result *out);
+
+/*
+ * Prepare c for PSD rows (solving xi_e when mu is given; res as for
+ * engine_sigma but sigma unset), then engine_psd_row gives, at f Hz,
+ * row[0] = Phi_g(f) and row[1 + k] = |H_k(2 pi f)|^2 Phi_g(f), k < res->nq
+ * (one-sided per Hz; units of output k squared per Hz).
+ */
+int engine_psd_prepare(engine *e, const config *c, engine_result *res);
+int engine_psd_row(engine *e, double f, double *row);
+
+/* Name and unit of output k of the last prepared configuration. */
+int engine_output_name(const engine *e, size_t k, char *name, size_t size, const char **unit);
+
+#endif

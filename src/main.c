@@ -1,0 +1,661 @@
+/*
+ * main.c — the rfbi command-line program.
+ *
+ *   rfbi sigma [-c FILE.ini] [KEY=VALUE ...] [--format table|csv|json]
+ *   rfbi psd   [-c FILE.ini] [KEY=VALUE ...] [--format table|csv]
+ *
+ * Only this file prints and exits.  Exit status: 0 success; 1 numerical
+ * failure (its cause said); 2 bad input or usage (one line naming the
+ * argument or file:line and the key).  All output is assembled in a string
+ * builder and written only when complete, so no failure leaves a partial
+ * result on stdout.
+ */
+#include "config.h"
+#include "engine.h"
+#include "rfbi.h"
+#include "sbuf.h"
+
+#include <float.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define EXIT_NUMERIC 1
+#define EXIT_INPUT 2
+#define SWEEP_MAX_KEYS 2
+#define SWEEP_MAX_POINTS 1000000
+#define THREADS_MAX 8
+
+typedef enum { FMT_TABLE, FMT_CSV, FMT_JSON } out_format;
+
+typedef struct {
+    char key[64];
+    double start, stop, step;
+    size_t count;
+} sweep;
+
+static void die_input(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2), noreturn))
+#endif
+    ;
+
+#include <stdarg.h>
+static void die_input(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("rfbi: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    exit(EXIT_INPUT);
+}
+
+static void usage_main(FILE *fp)
+{
+    fprintf(fp,
+            "rfbi: stochastic response of N-story shear buildings, fixed-base or on a\n"
+            "resilient-friction base isolator (R-FBI), by equivalent linearization.\n\n"
+            "usage: rfbi <command> [-c FILE.ini] [KEY=VALUE ...] [--format FMT]\n\n"
+            "commands:\n"
+            "  sigma   standard deviation of every response (table, csv or json)\n"
+            "  psd     input PSD and every response PSD over frequency\n\n"
+            "'rfbi <command> --help' shows a command's options.  Keys (config file and\n"
+            "command line alike; the command line wins):\n%s",
+            config_help());
+}
+
+static void usage_sigma(FILE *fp)
+{
+    fprintf(fp,
+            "usage: rfbi sigma [-c FILE.ini] [KEY=VALUE ...] [--format table|csv|json]\n\n"
+            "Prints the standard deviation (SI units) of y1..yN, yb (m), v1..vN, vb (m/s),\n"
+            "a1..aN, ab (absolute, m/s^2) and the drifts d1..dN (m); fixed base has no\n"
+            "yb, vb, ab.  With mu given, also xi_e and the iterations of its solve, or\n"
+            "the locked outcome.  A real-valued key given as KEY=start:stop:step (one or\n"
+            "two such keys: a grid) prints one row per point.\n\nKeys:\n%s",
+            config_help());
+}
+
+static void usage_psd(FILE *fp)
+{
+    fprintf(fp,
+            "usage: rfbi psd [-c FILE.ini] [KEY=VALUE ...] [--format table|csv]\n\n"
+            "Prints, over fmin..fmax (Hz, 'points' values), the one-sided input PSD\n"
+            "Phi_g (m^2/s^3) and every response PSD S_<name> (units^2 per Hz).\n\nKeys:\n%s",
+            config_help());
+}
+
+static int parse_num(const char *s, double *x)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || !isfinite(v))
+        return 0;
+    *x = v;
+    return 1;
+}
+
+/* KEY=a:b:c -> sweep; returns 1 if the value has the sweep form. */
+static int parse_sweep(const char *arg, const char *key, const char *value, sweep *sw)
+{
+    const char *c1 = strchr(value, ':');
+    if (!c1)
+        return 0;
+    const char *c2 = strchr(c1 + 1, ':');
+    char a[64], b[64], c[64];
+    size_t la = (size_t)(c1 - value);
+    size_t lb = c2 ? (size_t)(c2 - c1 - 1) : 0;
+    if (!c2 || strchr(c2 + 1, ':') || la >= sizeof a || lb >= sizeof b ||
+        strlen(c2 + 1) >= sizeof c)
+        die_input("command line: argument '%s': key '%s': a sweep is start:stop:step", arg, key);
+    memcpy(a, value, la);
+    a[la] = '\0';
+    memcpy(b, c1 + 1, lb);
+    b[lb] = '\0';
+    strcpy(c, c2 + 1);
+    if (!parse_num(a, &sw->start) || !parse_num(b, &sw->stop) || !parse_num(c, &sw->step))
+        die_input("command line: argument '%s': key '%s': sweep bounds are not numbers", arg,
+                  key);
+    if (!(sw->step > 0.0) || sw->stop < sw->start)
+        die_input("command line: argument '%s': key '%s': a sweep needs step > 0 and stop >= "
+                  "start",
+                  arg, key);
+    double n = floor((sw->stop - sw->start) / sw->step * (1.0 + 64.0 * DBL_EPSILON)) + 1.0;
+    if (n > SWEEP_MAX_POINTS)
+        die_input("command line: argument '%s': key '%s': more than %d sweep points", arg, key,
+                  SWEEP_MAX_POINTS);
+    sw->count = (size_t)n;
+    snprintf(sw->key, sizeof sw->key, "%s", key);
+    return 1;
+}
+
+/* The value string of point i of a sweep: printed with 15 significant
+   digits and parsed back, so the value used is the value shown. */
+static void sweep_value(const sweep *sw, size_t i, char *buf, size_t size)
+{
+    snprintf(buf, size, "%.15g", sw->start + (double)i * sw->step);
+}
+
+/* ---- sweep worker ------------------------------------------------------- */
+
+typedef struct {
+    const config *base;
+    const sweep *sw;
+    size_t nsw, npoints, nq, stride;
+    size_t tid, nthreads;
+    double *values;           /* [npoints x stride]: swept values, then results */
+    engine_result *res;       /* [npoints] (sigma copied out) */
+    /* first failure of this thread */
+    size_t err_point;
+    int err_status, err_input;
+    char err[2 * CONFIG_ERR_MAX];
+} worker;
+
+static void point_config(const worker *w, size_t p, config *c, int *st, char *err,
+                         size_t errlen, double *vals)
+{
+    *c = *w->base;
+    size_t rem = p;
+    for (size_t s = w->nsw; s-- > 0;) {
+        size_t i = rem % w->sw[s].count;
+        rem /= w->sw[s].count;
+        char v[64];
+        sweep_value(&w->sw[s], i, v, sizeof v);
+        vals[s] = strtod(v, NULL);
+        char e[CONFIG_ERR_MAX];
+        if (config_set(c, w->sw[s].key, v, "command line", e, sizeof e) != RFBI_OK) {
+            snprintf(err, errlen, "command line: sweep point %s=%s: %s", w->sw[s].key, v, e);
+            *st = RFBI_EINVAL;
+            return;
+        }
+    }
+    char e[CONFIG_ERR_MAX];
+    if (config_finish(c, e, sizeof e) != RFBI_OK) {
+        snprintf(err, errlen, "%s", e);
+        *st = RFBI_EINVAL;
+        return;
+    }
+    *st = RFBI_OK;
+}
+
+static void *worker_run(void *arg)
+{
+    worker *w = arg;
+    engine *e = NULL;
+    w->err_point = (size_t)-1;
+    if (engine_alloc(&e) != RFBI_OK) {
+        w->err_point = 0;
+        w->err_status = RFBI_ENOMEM;
+        snprintf(w->err, sizeof w->err, "%s", rfbi_strerror(RFBI_ENOMEM));
+        return NULL;
+    }
+    config c;
+    for (size_t p = w->tid; p < w->npoints; p += w->nthreads) {
+        int st;
+        double *row = w->values + p * w->stride;
+        point_config(w, p, &c, &st, w->err, sizeof w->err, row);
+        if (st != RFBI_OK) {
+            w->err_point = p;
+            w->err_status = st;
+            w->err_input = 1;
+            break;
+        }
+        engine_result *r = &w->res[p];
+        st = engine_sigma(e, &c, r);
+        if (st != RFBI_OK) {
+            w->err_point = p;
+            w->err_status = st;
+            w->err_input = 0;
+            snprintf(w->err, sizeof w->err, "%s", rfbi_strerror(st));
+            break;
+        }
+        memcpy(row + w->nsw, r->sigma, r->nq * sizeof(double));
+    }
+    engine_free(e);
+    return NULL;
+}
+
+/* ---- output ------------------------------------------------------------- */
+
+static void fmt_num(sbuf *sb, double x)
+{
+    if (isinf(x))
+        sbuf_puts(sb, x > 0 ? "inf" : "-inf");
+    else
+        sbuf_printf(sb, "%.10e", x);
+}
+
+static void json_num(sbuf *sb, double x)
+{
+    if (!isfinite(x))
+        sbuf_puts(sb, "null");
+    else
+        sbuf_printf(sb, "%.17g", x);
+}
+
+/* The extra per-point columns when mu is given. */
+static void extras_csv_header(sbuf *sb, int have_mu)
+{
+    if (have_mu)
+        sbuf_puts(sb, ",xi_e,iterations,locked,mu_lock");
+}
+
+static int emit(sbuf *sb, FILE *fp)
+{
+    if (sbuf_status(sb) != RFBI_OK) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(sbuf_status(sb)));
+        return EXIT_NUMERIC;
+    }
+    const char *t = sbuf_text(sb);
+    size_t n = strlen(t);
+    if (fwrite(t, 1, n, fp) != n || fflush(fp) != 0) {
+        fprintf(stderr, "rfbi: cannot write the output\n");
+        return EXIT_NUMERIC;
+    }
+    return 0;
+}
+
+static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format fmt)
+{
+    engine *e = NULL;
+    if (engine_alloc(&e) != RFBI_OK) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    sbuf sb;
+    sbuf_init(&sb);
+    int rc = 0;
+    if (nsw == 0) {
+        engine_result *r = malloc(sizeof *r);
+        int st = r ? engine_sigma(e, base, r) : RFBI_ENOMEM;
+        if (st != RFBI_OK) {
+            fprintf(stderr, "rfbi: sigma: %s\n", rfbi_strerror(st));
+            free(r);
+            engine_free(e);
+            return EXIT_NUMERIC;
+        }
+        char name[32];
+        const char *unit;
+        if (fmt == FMT_CSV)
+            sbuf_puts(&sb, "quantity,sigma\n");
+        else if (fmt == FMT_JSON)
+            sbuf_puts(&sb, "{\n  \"sigma\": {");
+        else
+            sbuf_printf(&sb, "%-10s %17s  %s\n", "quantity", "sigma", "unit");
+        for (size_t k = 0; k < r->nq; k++) {
+            engine_output_name(e, k, name, sizeof name, &unit);
+            if (fmt == FMT_CSV) {
+                sbuf_printf(&sb, "%s,", name);
+                fmt_num(&sb, r->sigma[k]);
+                sbuf_puts(&sb, "\n");
+            } else if (fmt == FMT_JSON) {
+                sbuf_printf(&sb, "%s\n    \"%s\": ", k ? "," : "", name);
+                json_num(&sb, r->sigma[k]);
+            } else {
+                sbuf_printf(&sb, "%-10s %17.10e  %s\n", name, r->sigma[k], unit);
+            }
+        }
+        if (fmt == FMT_JSON) {
+            sbuf_puts(&sb, "\n  },\n  \"units\": {");
+            for (size_t k = 0; k < r->nq; k++) {
+                engine_output_name(e, k, name, sizeof name, &unit);
+                sbuf_printf(&sb, "%s\"%s\": \"%s\"", k ? ", " : "", name, unit);
+            }
+            sbuf_puts(&sb, "}");
+            if (r->have_mu) {
+                sbuf_puts(&sb, ",\n  \"xi_e\": ");
+                json_num(&sb, r->xi_e);
+                sbuf_printf(&sb, ",\n  \"iterations\": %u,\n  \"locked\": %s,\n  \"mu_lock\": ",
+                            r->iterations, r->locked ? "true" : "false");
+                json_num(&sb, r->mu_lock);
+            }
+            sbuf_puts(&sb, "\n}\n");
+        } else if (r->have_mu) {
+            if (fmt == FMT_CSV) {
+                sbuf_puts(&sb, "xi_e,");
+                fmt_num(&sb, r->xi_e);
+                sbuf_printf(&sb, "\niterations,%u\nlocked,%d\nmu_lock,", r->iterations,
+                            r->locked);
+                fmt_num(&sb, r->mu_lock);
+                sbuf_puts(&sb, "\n");
+            } else {
+                sbuf_printf(&sb, "%-10s %17.10e\n%-10s %17u\n%-10s %17s\n%-10s %17.10e\n",
+                            "xi_e", r->xi_e, "iterations", r->iterations, "locked",
+                            r->locked ? "yes" : "no", "mu_lock", r->mu_lock);
+            }
+        }
+        if (r->locked)
+            fprintf(stderr,
+                    "rfbi: note: mu = %g >= mu_lock = %.6g: the linearized isolator locks; "
+                    "the building responds as fixed-base\n",
+                    base->mu, r->mu_lock);
+        free(r);
+        engine_free(e);
+        rc = emit(&sb, stdout);
+        sbuf_free(&sb);
+        return rc;
+    }
+
+    /* Sweep: validate and size from the first point, then all points. */
+    size_t npoints = 1;
+    for (size_t s = 0; s < nsw; s++)
+        npoints *= sw[s].count;
+    if (npoints > SWEEP_MAX_POINTS)
+        die_input("command line: a sweep grid of more than %d points", SWEEP_MAX_POINTS);
+    size_t nq = base->model.base == MODEL_BASE_FIXED ? 4 * base->model.n_stories
+                                                      : 4 * base->model.n_stories + 3;
+    size_t stride = nsw + nq;
+    double *values = malloc(npoints * stride * sizeof(double));
+    engine_result *res = malloc(npoints * sizeof *res);
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    size_t nthreads = ncpu < 1 ? 1 : (size_t)ncpu;
+    if (nthreads > THREADS_MAX)
+        nthreads = THREADS_MAX;
+    if (npoints < 32)
+        nthreads = 1;
+    worker *wk = calloc(nthreads, sizeof *wk);
+    pthread_t *th = calloc(nthreads, sizeof *th);
+    if (!values || !res || !wk || !th) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    for (size_t t = 0; t < nthreads; t++) {
+        wk[t] = (worker){base, sw, nsw, npoints, nq, stride, t, nthreads, values, res,
+                         0, 0, 0, {0}};
+        if (nthreads == 1 || pthread_create(&th[t], NULL, worker_run, &wk[t]) != 0) {
+            worker_run(&wk[t]);
+            th[t] = 0;
+            wk[t].tid = (size_t)-1; /* joined already */
+        }
+    }
+    for (size_t t = 0; t < nthreads; t++)
+        if (wk[t].tid != (size_t)-1)
+            pthread_join(th[t], NULL);
+    /* the first failing point, whichever thread met it */
+    const worker *bad = NULL;
+    for (size_t t = 0; t < nthreads; t++)
+        if (wk[t].err_point != (size_t)-1 && (!bad || wk[t].err_point < bad->err_point))
+            bad = &wk[t];
+    if (bad) {
+        if (bad->err_input) {
+            fprintf(stderr, "rfbi: %s\n", bad->err);
+            rc = EXIT_INPUT;
+        } else {
+            fprintf(stderr, "rfbi: sigma: at sweep point %zu (", bad->err_point + 1);
+            const double *row = values + bad->err_point * stride;
+            for (size_t s = 0; s < nsw; s++)
+                fprintf(stderr, "%s%s=%.15g", s ? ", " : "", sw[s].key, row[s]);
+            fprintf(stderr, "): %s\n", bad->err);
+            rc = EXIT_NUMERIC;
+        }
+        goto out;
+    }
+    const int have_mu = res[0].have_mu;
+    char name[32];
+    const char *unit;
+    /* names from a configuration of the same shape */
+    {
+        engine_result tmp;
+        engine_psd_prepare(e, base, &tmp);
+    }
+    if (fmt == FMT_JSON) {
+        sbuf_puts(&sb, "{\n  \"keys\": [");
+        for (size_t s = 0; s < nsw; s++)
+            sbuf_printf(&sb, "%s\"%s\"", s ? ", " : "", sw[s].key);
+        sbuf_puts(&sb, "],\n  \"rows\": [");
+        for (size_t p = 0; p < npoints; p++) {
+            const double *row = values + p * stride;
+            sbuf_printf(&sb, "%s\n    {", p ? "," : "");
+            for (size_t s = 0; s < nsw; s++) {
+                sbuf_printf(&sb, "\"%s\": ", sw[s].key);
+                json_num(&sb, row[s]);
+                sbuf_puts(&sb, ", ");
+            }
+            if (have_mu) {
+                sbuf_puts(&sb, "\"xi_e\": ");
+                json_num(&sb, res[p].xi_e);
+                sbuf_printf(&sb, ", \"iterations\": %u, \"locked\": %s, \"mu_lock\": ",
+                            res[p].iterations, res[p].locked ? "true" : "false");
+                json_num(&sb, res[p].mu_lock);
+                sbuf_puts(&sb, ", ");
+            }
+            sbuf_puts(&sb, "\"sigma\": {");
+            for (size_t k = 0; k < nq; k++) {
+                engine_output_name(e, k, name, sizeof name, &unit);
+                sbuf_printf(&sb, "%s\"%s\": ", k ? ", " : "", name);
+                json_num(&sb, row[nsw + k]);
+            }
+            sbuf_puts(&sb, "}}");
+        }
+        sbuf_puts(&sb, "\n  ]\n}\n");
+    } else {
+        const char *sep = fmt == FMT_CSV ? "," : " ";
+        if (fmt == FMT_TABLE)
+            sbuf_puts(&sb, "# ");
+        for (size_t s = 0; s < nsw; s++)
+            sbuf_printf(&sb, "%s%s", s ? sep : "", sw[s].key);
+        if (have_mu) {
+            if (fmt == FMT_CSV)
+                extras_csv_header(&sb, 1);
+            else
+                sbuf_puts(&sb, " xi_e iterations locked mu_lock");
+        }
+        for (size_t k = 0; k < nq; k++) {
+            engine_output_name(e, k, name, sizeof name, &unit);
+            sbuf_printf(&sb, "%s%s", sep, name);
+        }
+        sbuf_puts(&sb, "\n");
+        for (size_t p = 0; p < npoints; p++) {
+            const double *row = values + p * stride;
+            for (size_t s = 0; s < nsw; s++)
+                sbuf_printf(&sb, "%s%.15g", s ? sep : "", row[s]);
+            if (have_mu) {
+                sbuf_puts(&sb, sep);
+                fmt_num(&sb, res[p].xi_e);
+                sbuf_printf(&sb, "%s%u%s%d%s", sep, res[p].iterations, sep, res[p].locked, sep);
+                fmt_num(&sb, res[p].mu_lock);
+            }
+            for (size_t k = 0; k < nq; k++) {
+                sbuf_puts(&sb, sep);
+                fmt_num(&sb, row[nsw + k]);
+            }
+            sbuf_puts(&sb, "\n");
+        }
+    }
+    rc = emit(&sb, stdout);
+out:
+    sbuf_free(&sb);
+    free(values);
+    free(res);
+    free(wk);
+    free(th);
+    engine_free(e);
+    return rc;
+}
+
+static int cmd_psd(const config *c, out_format fmt)
+{
+    if (fmt == FMT_JSON)
+        die_input("command line: --format json: rfbi psd writes table or csv");
+    engine *e = NULL;
+    engine_result *r = malloc(sizeof *r);
+    double *row = malloc((4 * MODEL_N_MAX + 4) * sizeof(double));
+    if (!r || !row || engine_alloc(&e) != RFBI_OK) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    int st = engine_psd_prepare(e, c, r);
+    sbuf sb;
+    sbuf_init(&sb);
+    const char *sep = fmt == FMT_CSV ? "," : " ";
+    if (st == RFBI_OK) {
+        sbuf_printf(&sb, "%sf_Hz%sPhi_g", fmt == FMT_CSV ? "" : "# ", sep);
+        char name[32];
+        for (size_t k = 0; k < r->nq; k++) {
+            engine_output_name(e, k, name, sizeof name, NULL);
+            sbuf_printf(&sb, "%sS_%s", sep, name);
+        }
+        sbuf_puts(&sb, "\n");
+        for (size_t i = 0; i < c->points && st == RFBI_OK; i++) {
+            const double f = c->fmin + (c->fmax - c->fmin) * (double)i / (double)(c->points - 1);
+            st = engine_psd_row(e, f, row);
+            if (st != RFBI_OK)
+                break;
+            sbuf_printf(&sb, "%.10e", f);
+            for (size_t k = 0; k <= r->nq; k++) {
+                sbuf_puts(&sb, sep);
+                fmt_num(&sb, row[k]);
+            }
+            sbuf_puts(&sb, "\n");
+        }
+    }
+    int rc = 0;
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: psd: %s\n", rfbi_strerror(st));
+        rc = EXIT_NUMERIC;
+    } else {
+        rc = emit(&sb, stdout);
+    }
+    sbuf_free(&sb);
+    engine_free(e);
+    free(r);
+    free(row);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage_main(stderr);
+        return EXIT_INPUT;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        usage_main(stdout);
+        return 0;
+    }
+    int is_sigma = strcmp(cmd, "sigma") == 0, is_psd = strcmp(cmd, "psd") == 0;
+    if (!is_sigma && !is_psd)
+        die_input("unknown command '%s' (try 'rfbi --help')", cmd);
+
+    out_format fmt = FMT_TABLE;
+    const char *ini = NULL;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            if (is_sigma)
+                usage_sigma(stdout);
+            else
+                usage_psd(stdout);
+            return 0;
+        }
+        if (strcmp(a, "-c") == 0) {
+            if (i + 1 >= argc)
+                die_input("command line: option -c needs a file name");
+            ini = argv[++i];
+        } else if (strcmp(a, "--format") == 0 || strncmp(a, "--format=", 9) == 0) {
+            const char *f = a[8] == '=' ? a + 9 : (i + 1 < argc ? argv[++i] : NULL);
+            if (!f)
+                die_input("command line: option --format needs table, csv or json");
+            if (strcmp(f, "table") == 0)
+                fmt = FMT_TABLE;
+            else if (strcmp(f, "csv") == 0)
+                fmt = FMT_CSV;
+            else if (strcmp(f, "json") == 0)
+                fmt = FMT_JSON;
+            else
+                die_input("command line: option --format: '%s' is not table, csv or json", f);
+        } else if (a[0] == '-' && !strchr(a, '=')) {
+            die_input("command line: unknown option '%s'", a);
+        } else if (!strchr(a, '=')) {
+            die_input("command line: argument '%s' is not KEY=VALUE", a);
+        }
+    }
+
+    config *c = malloc(sizeof *c);
+    if (!c) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    config_default(c);
+    char err[CONFIG_ERR_MAX];
+    if (ini) {
+        int line = 0;
+        int st = config_load_ini(c, ini, &line, err, sizeof err);
+        if (st != RFBI_OK) {
+            if (line > 0)
+                die_input("%s:%d: %s", ini, line, err);
+            die_input("%s: %s", ini, err);
+        }
+    }
+    sweep sw[SWEEP_MAX_KEYS];
+    size_t nsw = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-c") == 0 || strcmp(a, "--format") == 0) {
+            i++;
+            continue;
+        }
+        if (a[0] == '-' && strncmp(a, "--format=", 9) == 0)
+            continue;
+        const char *eq = strchr(a, '=');
+        char key[64];
+        size_t kl = (size_t)(eq - a);
+        if (kl == 0 || kl >= sizeof key)
+            die_input("command line: argument '%s' has no key", a);
+        memcpy(key, a, kl);
+        key[kl] = '\0';
+        const char *value = eq + 1;
+        if (!config_key_known(key))
+            die_input("command line: argument '%s': unknown key '%s'", a, key);
+        if (config_key_numeric(key) && strchr(value, ':')) {
+            if (!is_sigma)
+                die_input("command line: argument '%s': key '%s': sweeps are for rfbi sigma", a,
+                          key);
+            if (nsw == SWEEP_MAX_KEYS)
+                die_input("command line: argument '%s': at most %d swept keys", a,
+                          SWEEP_MAX_KEYS);
+            for (size_t s = 0; s < nsw; s++)
+                if (strcmp(sw[s].key, key) == 0)
+                    die_input("command line: argument '%s': key '%s' is swept twice", a, key);
+            parse_sweep(a, key, value, &sw[nsw]);
+            /* the start value stands in until each point sets its own */
+            char v[64];
+            sweep_value(&sw[nsw], 0, v, sizeof v);
+            if (config_set(c, key, v, "command line", err, sizeof err) != RFBI_OK)
+                die_input("command line: argument '%s': %s", a, err);
+            nsw++;
+            continue;
+        }
+        if (strchr(value, ':') && !config_key_known(key))
+            die_input("command line: argument '%s': unknown key '%s'", a, key);
+        if (strchr(value, ':') && (strcmp(key, "N") == 0))
+            die_input("command line: argument '%s': key 'N' cannot be swept (the outputs "
+                      "change with N); run one N at a time",
+                      a);
+        if (config_set(c, key, value, "command line", err, sizeof err) != RFBI_OK)
+            die_input("command line: argument '%s': %s", a, err);
+    }
+    if (config_finish(c, err, sizeof err) != RFBI_OK)
+        die_input("%s", err);
+    if (nsw) {
+        /* the last point must be valid too (the first was checked above) */
+        config last = *c;
+        for (size_t s = 0; s < nsw; s++) {
+            char v[64];
+            sweep_value(&sw[s], sw[s].count - 1, v, sizeof v);
+            if (config_set(&last, sw[s].key, v, "command line", err, sizeof err) != RFBI_OK)
+                die_input("command line: sweep of '%s' ends at %s: %s", sw[s].key, v, err);
+        }
+        if (config_finish(&last, err, sizeof err) != RFBI_OK)
+            die_input("%s", err);
+    }
+    int rc = is_sigma ? cmd_sigma(c, sw, nsw, fmt) : cmd_psd(c, fmt);
+    free(c);
+    return rc;
+}
