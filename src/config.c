@@ -381,8 +381,9 @@ int config_finish(config *c, char *err, size_t errlen)
     } else if (c->xi_count == N) {
         memcpy(c->model.xi, c->xi_list, N * sizeof(double));
     } else {
-        return fail(err, errlen, "%s: key 'xi': %zu ratios given but N = %zu (set at %s)",
-                    loc(c, K_XI), c->xi_count, N, loc(c, K_N));
+        return fail(err, errlen, "%s: key 'xi': %zu ratios given but N = %zu (%s%s)",
+                    loc(c, K_XI), c->xi_count, N, c->where[K_N][0] ? "set at " : "",
+                    loc(c, K_N));
     }
     const int is_cp = strcmp(c->input, "cp") == 0, is_white = strcmp(c->input, "white") == 0;
     for (int k = K_S0; k <= K_XI_M; k++)

@@ -1,0 +1,247 @@
+/*
+ * test_covariance.c — response variances by the two routes of MODEL.md:
+ *  - the SDOF closed forms under white noise (two-sided G0 per rad/s):
+ *      var y = pi G0 / (2 xi w^3), var v = pi G0 / (2 xi w),
+ *      var a = pi G0 w (1 + 4 xi^2) / (2 xi)
+ *    (Crandall & Mark, Random Vibration, 1963; the last from
+ *    int |w_n^2 + 2i xi w_n w|^2 / |D|^2 dw), through the N-story code (N = 1);
+ *  - Lyapunov and quadrature agreeing to 1e-6 relative in sigma for every
+ *    output of every configuration of Figs. 3-6 and for N = 1, 2, 10, 30;
+ *  - an undamped structure is reported as unstable, not as a number.
+ */
+#include "covariance.h"
+#include "model.h"
+#include "rfbi.h"
+#include "spectrum.h"
+#include "testutil.h"
+
+#include <float.h>
+
+typedef struct {
+    covariance_workspace *w;
+    double *v1, *v2;
+    size_t configs;
+    double worst;
+} ctx;
+
+static ctx C;
+
+static int setup(void **state)
+{
+    (void)state;
+    if (covariance_workspace_alloc(31, 4 * 30 + 3, 0, &C.w) != RFBI_OK)
+        return -1;
+    C.v1 = malloc(200 * sizeof(double));
+    C.v2 = malloc(200 * sizeof(double));
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    covariance_workspace_free(C.w);
+    free(C.v1);
+    free(C.v2);
+    return 0;
+}
+
+static void test_a_single_story_under_white_noise_has_the_closed_form_variances(void **state)
+{
+    (void)state;
+    model_params p;
+    model_params_default(&p);
+    p.n_stories = 1;
+    p.base = MODEL_BASE_FIXED;
+    p.Ts = 0.6;
+    p.xi[0] = 0.04;
+    spectrum_params sp = {0};
+    sp.kind = SPECTRUM_WHITE;
+    sp.G0 = 0.01;
+    spectrum_filter f;
+    model *m;
+    assert_int_equal(spectrum_filter_init(&sp, &f), RFBI_OK);
+    assert_int_equal(model_alloc(1, MODEL_BASE_FIXED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    const double w = 2.0 * M_PI / 0.6, xi = 0.04, G0 = 0.01;
+    const double want[3] = {M_PI * G0 / (2 * xi * w * w * w), M_PI * G0 / (2 * xi * w),
+                            M_PI * G0 * w * (1 + 4 * xi * xi) / (2 * xi)};
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_OK);
+    covariance_quad_info qi;
+    assert_int_equal(covariance_quadrature(C.w, m, &sp, NULL, C.v2, &qi), RFBI_OK);
+    const char *what[3] = {"var y", "var v", "var a"};
+    for (size_t k = 0; k < 3; k++) {
+        /* Bartels-Stewart on a 2x2 system: rounding only */
+        assert_rel(C.v1[k], want[k], 1e-12, what[k]);
+        /* quadrature: its error estimate is bounded by rtol = 1e-10 */
+        assert_rel(C.v2[k], want[k], 1e-9, what[k]);
+    }
+    /* the drift of the only story is the displacement */
+    assert_rel(C.v1[3], want[0], 1e-12, "var d1");
+    model_free(m);
+}
+
+/* Compare the routes on one configuration; returns the worst sigma error. */
+static double compare(const model_params *p, const char *input)
+{
+    spectrum_params sp;
+    spectrum_filter f;
+    assert_int_equal(spectrum_table1(input, &sp), RFBI_OK);
+    assert_int_equal(spectrum_filter_init(&sp, &f), RFBI_OK);
+    model *m;
+    assert_int_equal(model_alloc(p->n_stories, p->base, &m), RFBI_OK);
+    assert_int_equal(model_build(m, p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_OK);
+    assert_int_equal(covariance_quadrature(C.w, m, &sp, NULL, C.v2, NULL), RFBI_OK);
+    double worst = 0.0;
+    for (size_t k = 0; k < m->nq; k++) {
+        const double e = fabs(sqrt(C.v1[k]) - sqrt(C.v2[k])) / sqrt(C.v2[k]);
+        if (!(e <= 1e-6)) {
+            char name[16];
+            model_output_name(m, k, name, sizeof name, NULL);
+            fail_msg("N=%zu %s Ts=%g xi_b=%g xi_e=%g: sigma %s Lyapunov %.12e quadrature %.12e "
+                     "(rel %.2e > 1e-6)",
+                     p->n_stories, p->base == MODEL_BASE_FIXED ? "fixed" : "isolated", p->Ts,
+                     p->xi_b, p->xi_e, name, sqrt(C.v1[k]), sqrt(C.v2[k]), e);
+        }
+        worst = fmax(worst, e);
+    }
+    model_free(m);
+    C.configs++;
+    C.worst = fmax(C.worst, worst);
+    return worst;
+}
+
+static model_params fig_defaults(char set)
+{
+    model_params p;
+    model_params_default(&p);
+    model_damping_set(set, 5, p.xi);
+    return p;
+}
+
+static void test_lyapunov_and_quadrature_agree_on_every_configuration_of_figs_3_to_6(void **state)
+{
+    (void)state;
+    C.configs = 0;
+    C.worst = 0.0;
+    /* Fig. 3: Ts = 0.5; fixed A, B; isolated xi_b = xi_e = 0.10, 0.20 for A, B */
+    const char sets[2] = {'A', 'B'};
+    for (size_t s = 0; s < 2; s++) {
+        model_params p = fig_defaults(sets[s]);
+        p.base = MODEL_BASE_FIXED;
+        compare(&p, "M7.3");
+        const double xs[2] = {0.10, 0.20};
+        for (size_t x = 0; x < 2; x++) {
+            p = fig_defaults(sets[s]);
+            p.xi_b = p.xi_e = xs[x];
+            compare(&p, "M7.3");
+        }
+    }
+    /* Fig. 4: isolated, A, xi_b = xi_e = 0.20, Ts = 0.1 .. 2.0 */
+    const double ts4[5] = {0.1, 0.5, 1.0, 1.5, 2.0};
+    for (size_t i = 0; i < 5; i++) {
+        model_params p = fig_defaults('A');
+        p.xi_b = p.xi_e = 0.20;
+        p.Ts = ts4[i];
+        compare(&p, "M7.3");
+    }
+    /* Fig. 5: A; Ts = 0.1 .. 2.0 step 0.05; xi_b = xi_e = 0.05 .. 0.25; fixed */
+    for (size_t i = 0; i <= 38; i++) {
+        const double Ts = 0.1 + 0.05 * (double)i;
+        model_params p = fig_defaults('A');
+        p.Ts = Ts;
+        p.base = MODEL_BASE_FIXED;
+        compare(&p, "M7.3");
+        for (size_t x = 1; x <= 5; x++) {
+            p = fig_defaults('A');
+            p.Ts = Ts;
+            p.xi_b = p.xi_e = 0.05 * (double)x;
+            compare(&p, "M7.3");
+        }
+    }
+    /* Fig. 6: A; xi_e = 0.05; xi_b = 0.02 .. 0.40 step 0.02; Ts = 0.1 .. 2.0 */
+    for (size_t i = 0; i < 5; i++)
+        for (size_t j = 1; j <= 20; j++) {
+            model_params p = fig_defaults('A');
+            p.Ts = ts4[i];
+            p.xi_e = 0.05;
+            p.xi_b = 0.02 * (double)j;
+            compare(&p, "M7.3");
+        }
+    print_message("Figs. 3-6: %zu configurations, worst sigma difference %.2e\n", C.configs,
+                  C.worst);
+    assert_true(C.configs == 6 + 5 + 39 * 6 + 100);
+}
+
+static void test_lyapunov_and_quadrature_agree_for_1_2_10_and_30_stories(void **state)
+{
+    (void)state;
+    const size_t Ns[4] = {1, 2, 10, 30};
+    const char *inputs[3] = {"M7.3", "M6.7", "M6.0"};
+    for (size_t t = 0; t < 4; t++)
+        for (size_t b = 0; b < 2; b++)
+            for (size_t in = 0; in < 3; in++) {
+                model_params p = fig_defaults('A');
+                p.n_stories = Ns[t];
+                model_damping_set('A', Ns[t], p.xi);
+                p.base = b ? MODEL_BASE_FIXED : MODEL_BASE_ISOLATED;
+                p.Ts = 0.1 * (double)Ns[t]; /* the common Ts ~ 0.1 N rule */
+                compare(&p, inputs[in]);
+            }
+}
+
+static void test_story_damping_and_base_mass_agree_by_both_routes(void **state)
+{
+    (void)state;
+    model_params p = fig_defaults('B');
+    p.damping = MODEL_DAMPING_STORY;
+    p.mref = MODEL_MREF_BASE;
+    p.alpha = 0.7;
+    compare(&p, "M6.0");
+}
+
+static void test_an_undamped_structure_is_unstable_not_a_number(void **state)
+{
+    (void)state;
+    model_params p = fig_defaults('A');
+    p.base = MODEL_BASE_FIXED;
+    for (size_t j = 0; j < 5; j++)
+        p.xi[j] = 0.0;
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model *m;
+    assert_int_equal(model_alloc(5, MODEL_BASE_FIXED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_EUNSTABLE);
+    assert_int_equal(covariance_quadrature(C.w, m, &sp, NULL, C.v2, NULL), RFBI_EUNSTABLE);
+    model_free(m);
+}
+
+static void test_the_quadrature_reports_no_convergence_when_capacity_runs_out(void **state)
+{
+    (void)state;
+    model_params p = fig_defaults('A');
+    spectrum_params sp;
+    spectrum_table1("M7.3", &sp);
+    model *m;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    covariance_quad_opts o = {1e-14, 12}; /* fewer intervals than breakpoints */
+    assert_int_equal(covariance_quadrature(C.w, m, &sp, &o, C.v2, NULL), RFBI_ENOCONV);
+    model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_a_single_story_under_white_noise_has_the_closed_form_variances),
+        cmocka_unit_test(test_lyapunov_and_quadrature_agree_on_every_configuration_of_figs_3_to_6),
+        cmocka_unit_test(test_lyapunov_and_quadrature_agree_for_1_2_10_and_30_stories),
+        cmocka_unit_test(test_story_damping_and_base_mass_agree_by_both_routes),
+        cmocka_unit_test(test_an_undamped_structure_is_unstable_not_a_number),
+        cmocka_unit_test(test_the_quadrature_reports_no_convergence_when_capacity_runs_out),
+    };
+    return cmocka_run_group_tests_name("covariance", tests, setup, teardown);
+}

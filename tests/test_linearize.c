@@ -1,0 +1,202 @@
+/*
+ * test_linearize.c — equivalent linearization (Eqs. 4-8):
+ *  - Eq. (8) reproduced by the general solver with the superstructure made
+ *    rigid (Ts = 1e-6 s), white noise, mu given, to 1e-6 relative, for both
+ *    reference masses as MODEL.md reads them.  The flexibility correction is
+ *    second order in Ts: measured (mu = 0.1, xi_b = 0.05, G0 = 2e-3) at
+ *    1.8e-6, 1.8e-8, 1.8e-10 for Ts = 1e-4, 1e-5, 1e-6 s, so Ts = 1e-6 s
+ *    leaves the tolerance to the solver;
+ *  - the root satisfies Eq. (7) itself;
+ *  - MODEL.md's locking case (M 7.3, N = 3, Ts = 1.9 s, Tb = 2.5 s,
+ *    xi_b = 0.04): a root for mu = 0.05, none for mu = 0.08, with the
+ *    threshold in between; mu = 0 gives xi_e = 0.
+ */
+#include "covariance.h"
+#include "linearize.h"
+#include "model.h"
+#include "rfbi.h"
+#include "spectrum.h"
+#include "testutil.h"
+
+typedef struct {
+    model *iso, *fixed;
+    covariance_workspace *w;
+    double var[64];
+} fixture;
+
+static fixture *fx_new(size_t N)
+{
+    fixture *x = calloc(1, sizeof *x);
+    assert_int_equal(model_alloc(N, MODEL_BASE_ISOLATED, &x->iso), RFBI_OK);
+    assert_int_equal(model_alloc(N, MODEL_BASE_FIXED, &x->fixed), RFBI_OK);
+    assert_int_equal(covariance_workspace_alloc(N + 1, 4 * N + 3, 0, &x->w), RFBI_OK);
+    return x;
+}
+
+static void fx_free(fixture *x)
+{
+    model_free(x->iso);
+    model_free(x->fixed);
+    covariance_workspace_free(x->w);
+    free(x);
+}
+
+/* Eq. (8) with beta = (1 + N alpha) where MODEL.md keeps it:
+   sigma = (sqrt((2/pi) b^2 mu^2 g^2 + 8 xi_b w_b pi b' G0) - sqrt(2/pi) b mu g) / (4 xi_b w_b)
+   with b = b' = 1 for m_ref = M_t, and b = b' = 1 + N alpha for m_ref = m_b. */
+static double eq8(double beta, double mu, double xi_b, double wb, double G0)
+{
+    const double g = RFBI_G;
+    return (sqrt(2.0 / M_PI * beta * beta * mu * mu * g * g + 8.0 * xi_b * wb * M_PI * beta * G0) -
+            sqrt(2.0 / M_PI) * beta * mu * g) /
+           (4.0 * xi_b * wb);
+}
+
+static void test_a_rigid_superstructure_reproduces_eq_8_for_both_reference_masses(void **state)
+{
+    (void)state;
+    const size_t N = 5;
+    fixture *x = fx_new(N);
+    spectrum_params sp = {0};
+    sp.kind = SPECTRUM_WHITE;
+    sp.G0 = 2e-3;
+    spectrum_filter f;
+    assert_int_equal(spectrum_filter_init(&sp, &f), RFBI_OK);
+    const double mus[3] = {0.02, 0.05, 0.10};
+    const double alphas[2] = {1.0, 0.5};
+    for (int mref = 0; mref < 2; mref++)
+        for (size_t a = 0; a < 2; a++)
+            for (size_t k = 0; k < 3; k++) {
+                model_params p;
+                model_params_default(&p);
+                p.Ts = 1e-6;
+                p.Tb = 2.0;
+                p.xi_b = 0.05;
+                p.alpha = alphas[a];
+                p.mref = mref ? MODEL_MREF_BASE : MODEL_MREF_TOTAL;
+                linearize_result r;
+                assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mus[k],
+                                                 NULL, x->var, &r),
+                                 RFBI_OK);
+                assert_false(r.locked); /* white noise never locks */
+                const double beta = mref ? 1.0 + (double)N * p.alpha : 1.0;
+                const double want = eq8(beta, mus[k], p.xi_b, 2.0 * M_PI / p.Tb, sp.G0);
+                assert_rel(r.sigma_vb, want, 1e-6, mref ? "Eq. (8), m_ref = m_b" : "Eq. (8), m_ref = M_t");
+                assert_rel(sqrt(x->var[model_output_first(x->iso, 'v') + N]), r.sigma_vb, 1e-12,
+                           "var[vb] left at the root");
+            }
+    fx_free(x);
+}
+
+static void test_the_root_satisfies_eq_7(void **state)
+{
+    (void)state;
+    const size_t N = 5;
+    fixture *x = fx_new(N);
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model_params p;
+    model_params_default(&p);
+    linearize_result r;
+    const double mu = 0.01;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mu, NULL, x->var, &r),
+                     RFBI_OK);
+    assert_false(r.locked);
+    assert_true(r.iterations > 1 && r.iterations < 60);
+    /* rebuild at the root independently and evaluate the right side of (7) */
+    p.xi_e = r.xi_e;
+    assert_int_equal(model_build(x->iso, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(x->w, x->iso, &f, x->var), RFBI_OK);
+    const double svb = sqrt(x->var[model_output_first(x->iso, 'v') + N]);
+    const double rhs = (x->iso->M_t / x->iso->m_ref) * mu * RFBI_G /
+                       (sqrt(2.0 * M_PI) * x->iso->omega_b * svb);
+    /* |d xi_e| <= 1e-10 at convergence; (7)'s right side moves less than xi_e */
+    assert_true(fabs(r.xi_e - rhs) <= 2e-10);
+    fx_free(x);
+}
+
+static void test_zero_friction_gives_zero_equivalent_damping(void **state)
+{
+    (void)state;
+    fixture *x = fx_new(5);
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model_params p;
+    model_params_default(&p);
+    linearize_result r;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.0, NULL, x->var, &r),
+                     RFBI_OK);
+    assert_true(r.xi_e == 0.0 && !r.locked);
+    fx_free(x);
+}
+
+static void test_the_model_md_case_has_a_root_at_0_05_and_locks_at_0_08(void **state)
+{
+    (void)state;
+    fixture *x = fx_new(3);
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model_params p;
+    model_params_default(&p);
+    p.n_stories = 3;
+    model_damping_set('A', 3, p.xi);
+    p.Ts = 1.9;
+    p.Tb = 2.5;
+    p.xi_b = 0.04;
+    linearize_result r;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var, &r),
+                     RFBI_OK);
+    assert_false(r.locked);
+    assert_true(isfinite(r.xi_e) && r.xi_e > 0.0);
+    const double mu_lock = r.mu_lock;
+    assert_true(mu_lock > 0.05 && mu_lock < 0.08);
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.08, NULL, x->var, &r),
+                     RFBI_OK);
+    assert_true(r.locked);
+    assert_true(isinf(r.xi_e));
+    assert_rel(r.mu_lock, mu_lock, 1e-15, "the threshold does not depend on mu");
+    /* just below the threshold a root still exists, with a large xi_e */
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.98 * mu_lock, NULL,
+                                     x->var, &r),
+                     RFBI_OK);
+    assert_false(r.locked);
+    assert_true(r.xi_e > 1.0);
+    fx_free(x);
+}
+
+static void test_bad_arguments_are_refused(void **state)
+{
+    (void)state;
+    fixture *x = fx_new(2);
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model_params p;
+    model_params_default(&p); /* N = 5: does not match the models */
+    linearize_result r;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var, &r),
+                     RFBI_EINVAL);
+    p.n_stories = 2;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, -0.05, NULL, x->var, &r),
+                     RFBI_EINVAL);
+    fx_free(x);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_a_rigid_superstructure_reproduces_eq_8_for_both_reference_masses),
+        cmocka_unit_test(test_the_root_satisfies_eq_7),
+        cmocka_unit_test(test_zero_friction_gives_zero_equivalent_damping),
+        cmocka_unit_test(test_the_model_md_case_has_a_root_at_0_05_and_locks_at_0_08),
+        cmocka_unit_test(test_bad_arguments_are_refused),
+    };
+    return cmocka_run_group_tests_name("linearize", tests, NULL, NULL);
+}

@@ -1,0 +1,110 @@
+/*
+ * testutil.h — helpers shared by the cmocka tests: relative comparison with
+ * a readable failure message, and running the rfbi program (RFBI_BIN, set by
+ * the Makefile) with its stdout, stderr and exit status captured.
+ * Header-only (static functions) so each test stays one file.
+ */
+#ifndef TESTUTIL_H
+#define TESTUTIL_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+/* |got - want| <= rtol |want|, with a message naming what was compared. */
+#define assert_rel(got, want, rtol, what)                                                 \
+    do {                                                                                  \
+        double g_ = (got), w_ = (want);                                                   \
+        double e_ = fabs(g_ - w_) / fabs(w_);                                             \
+        if (!(e_ <= (rtol)))                                                              \
+            fail_msg("%s: got %.17g, want %.17g, relative error %.3e > %.1e", (what), g_, \
+                     w_, e_, (double)(rtol));                                             \
+    } while (0)
+
+typedef struct {
+    int status;       /* exit status, or -1 if it did not exit normally */
+    char *out, *err;  /* captured stdout and stderr (NUL-terminated) */
+} run_result;
+
+static inline char *slurp_fd(int fd)
+{
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    lseek(fd, 0, SEEK_SET);
+    for (;;) {
+        if (len + 4096 > cap) {
+            cap *= 2;
+            buf = realloc(buf, cap);
+        }
+        ssize_t n = read(fd, buf + len, cap - len - 1);
+        if (n <= 0)
+            break;
+        len += (size_t)n;
+    }
+    buf[len] = '\0';
+    return buf;
+}
+
+/* Run the rfbi program with argv (NULL-terminated, without argv[0]). */
+static inline run_result run_rfbi(const char *const *args)
+{
+    const char *bin = getenv("RFBI_BIN");
+    if (!bin)
+        bin = "build/rfbi";
+    char outp[] = "/tmp/rfbi-test-outXXXXXX", errp[] = "/tmp/rfbi-test-errXXXXXX";
+    int fo = mkstemp(outp), fe = mkstemp(errp);
+    unlink(outp);
+    unlink(errp);
+    size_t n = 0;
+    while (args[n])
+        n++;
+    char **argv = calloc(n + 2, sizeof *argv);
+    argv[0] = (char *)bin;
+    for (size_t i = 0; i < n; i++)
+        argv[i + 1] = (char *)args[i];
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid == 0) {
+        dup2(fo, 1);
+        dup2(fe, 2);
+        execv(bin, argv);
+        _exit(127);
+    }
+    int ws = 0;
+    waitpid(pid, &ws, 0);
+    run_result r;
+    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
+    r.out = slurp_fd(fo);
+    r.err = slurp_fd(fe);
+    close(fo);
+    close(fe);
+    free(argv);
+    return r;
+}
+
+static inline void run_free(run_result *r)
+{
+    free(r->out);
+    free(r->err);
+}
+
+/* Number of '\n' in s. */
+static inline size_t count_lines(const char *s)
+{
+    size_t n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+#endif
