@@ -4,9 +4,9 @@
  */
 #include "covariance.h"
 #include "frf.h"
+#include "linalg.h"
 #include "rfbi.h"
 
-#include <cblas.h>
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
@@ -227,10 +227,8 @@ int covariance_lyapunov(covariance_workspace *w, const model *mdl, const spectru
         return st;
     const size_t ns = mdl->ns, nq = mdl->nq;
     /* W = L U; Y = W P; var_k = sum_j Y_kj W_kj */
-    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nq, (int)ns, (int)ns, 1.0,
-                mdl->Lz, (int)nq, w->U, (int)ns, 0.0, w->W, (int)nq);
-    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nq, (int)ns, (int)ns, 1.0,
-                w->W, (int)nq, w->P, (int)ns, 0.0, w->Y, (int)nq);
+    linalg_matmul(nq, ns, ns, mdl->Lz, w->U, w->W);
+    linalg_matmul(nq, ns, ns, w->W, w->P, w->Y);
     for (size_t k = 0; k < nq; k++)
         var[k] = 0.0;
     for (size_t j = 0; j < ns; j++)

@@ -143,13 +143,20 @@ static void sweep_value(const sweep *sw, size_t i, char *buf, size_t size)
 
 /* ---- sweep worker ------------------------------------------------------- */
 
+/* What a sweep keeps of each point besides its sigmas. */
+typedef struct {
+    int have_mu, locked;
+    unsigned iterations;
+    double xi_e, mu_lock;
+} point_info;
+
 typedef struct {
     const config *base;
     const sweep *sw;
     size_t nsw, npoints, nq, stride;
     size_t tid, nthreads;
-    double *values;           /* [npoints x stride]: swept values, then results */
-    engine_result *res;       /* [npoints] (sigma copied out) */
+    double *values;           /* [npoints x stride]: swept values, then sigmas */
+    point_info *res;          /* [npoints] the per-point linearization facts */
     /* first failure of this thread */
     size_t err_point;
     int err_status, err_input;
@@ -195,6 +202,14 @@ static void *worker_run(void *arg)
         return NULL;
     }
     config c;
+    engine_result *r = malloc(sizeof *r);
+    if (!r) {
+        engine_free(e);
+        w->err_point = 0;
+        w->err_status = RFBI_ENOMEM;
+        snprintf(w->err, sizeof w->err, "%s", rfbi_strerror(RFBI_ENOMEM));
+        return NULL;
+    }
     for (size_t p = w->tid; p < w->npoints; p += w->nthreads) {
         int st;
         double *row = w->values + p * w->stride;
@@ -205,7 +220,6 @@ static void *worker_run(void *arg)
             w->err_input = 1;
             break;
         }
-        engine_result *r = &w->res[p];
         st = engine_sigma(e, &c, r);
         if (st != RFBI_OK) {
             w->err_point = p;
@@ -215,7 +229,9 @@ static void *worker_run(void *arg)
             break;
         }
         memcpy(row + w->nsw, r->sigma, r->nq * sizeof(double));
+        w->res[p] = (point_info){r->have_mu, r->locked, r->iterations, r->xi_e, r->mu_lock};
     }
+    free(r);
     engine_free(e);
     return NULL;
 }
@@ -351,7 +367,7 @@ static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format
                                                       : 4 * base->model.n_stories + 3;
     size_t stride = nsw + nq;
     double *values = malloc(npoints * stride * sizeof(double));
-    engine_result *res = malloc(npoints * sizeof *res);
+    point_info *res = malloc(npoints * sizeof *res);
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     size_t nthreads = ncpu < 1 ? 1 : (size_t)ncpu;
     if (nthreads > THREADS_MAX)
@@ -400,8 +416,14 @@ static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format
     const char *unit;
     /* names from a configuration of the same shape */
     {
-        engine_result tmp;
-        engine_psd_prepare(e, base, &tmp);
+        engine_result *tmp = malloc(sizeof *tmp);
+        int st = tmp ? engine_psd_prepare(e, base, tmp) : RFBI_ENOMEM;
+        free(tmp);
+        if (st != RFBI_OK) {
+            fprintf(stderr, "rfbi: sigma: %s\n", rfbi_strerror(st));
+            rc = EXIT_NUMERIC;
+            goto out;
+        }
     }
     if (fmt == FMT_JSON) {
         sbuf_puts(&sb, "{\n  \"keys\": [");

@@ -7,9 +7,9 @@
  * (classical damping from modal ratios).
  */
 #include "model.h"
+#include "linalg.h"
 #include "rfbi.h"
 
-#include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -213,8 +213,7 @@ static int model_balance(model *mdl)
     }
     /* A = [[0, Om], [-Om, -Psi' Cs Psi]], b = (0, -Psi' r) */
     memset(mdl->A, 0, ns * ns * sizeof(double));
-    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)n, (int)n, 1.0,
-                mdl->Cs, (int)n, mdl->Psi, (int)n, 0.0, S, (int)n);
+    linalg_matmul(n, n, n, mdl->Cs, mdl->Psi, S);
     for (size_t j = 0; j < n; j++) {
         mdl->A[j + (n + j) * ns] = mdl->Om[j];
         mdl->A[(n + j) + j * ns] = -mdl->Om[j];
@@ -239,8 +238,7 @@ static int model_balance(model *mdl)
             S[i + j * ns] = mdl->Psi[i + j * n] / mdl->Om[j];
             S[(n + i) + (n + j) * ns] = mdl->Psi[i + j * n];
         }
-    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nq, (int)ns, (int)ns, 1.0,
-                mdl->L, (int)nq, S, (int)ns, 0.0, mdl->Lz, (int)nq);
+    linalg_matmul(nq, ns, ns, mdl->L, S, mdl->Lz);
     /* Acceleration rows exactly: -T Ms^-1 (Ks q + Cs q') = -T Psi (Om z1 + Ct z2),
        using Ms^-1 Ks Psi = Psi Om^2 and Ms^-1 = Psi Psi'; Ct = Psi' Cs Psi is
        minus the lower-right block of A.  Forming L Z instead would cancel

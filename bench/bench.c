@@ -1,0 +1,218 @@
+/*
+ * bench.c — the speed benchmarks of BENCHMARKS.md (`make bench`).
+ *
+ * Each figure is the median of repeated runs on one core (the sweep through
+ * the rfbi program uses every core, as the program does).  Prints a
+ * Markdown report on stdout: machine, date, and per target the measured
+ * time against the target.
+ */
+#include "config.h"
+#include "covariance.h"
+#include "engine.h"
+#include "model.h"
+#include "rfbi.h"
+#include "spectrum.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static engine *E;
+
+static void cfg_for(config *c, size_t N, int fixed, double Ts, double xi_b, double xi_e,
+                    const char *method)
+{
+    char buf[64], err[CONFIG_ERR_MAX];
+    config_default(c);
+    snprintf(buf, sizeof buf, "%zu", N);
+    config_set(c, "N", buf, "bench", err, sizeof err);
+    snprintf(buf, sizeof buf, "%.17g", Ts);
+    config_set(c, "Ts", buf, "bench", err, sizeof err);
+    snprintf(buf, sizeof buf, "%.17g", xi_b);
+    config_set(c, "xi_b", buf, "bench", err, sizeof err);
+    snprintf(buf, sizeof buf, "%.17g", xi_e);
+    config_set(c, "xi_e", buf, "bench", err, sizeof err);
+    config_set(c, "base", fixed ? "fixed" : "isolated", "bench", err, sizeof err);
+    config_set(c, "method", method, "bench", err, sizeof err);
+    if (config_finish(c, err, sizeof err) != RFBI_OK) {
+        fprintf(stderr, "bench: %s\n", err);
+        exit(1);
+    }
+}
+
+/* Median seconds per engine_sigma of c over reps runs (after a warm-up). */
+static double time_config(const config *c, size_t reps, engine_result *r)
+{
+    double *t = malloc(reps * sizeof *t);
+    if (engine_sigma(E, c, r) != RFBI_OK) {
+        fprintf(stderr, "bench: engine_sigma failed\n");
+        exit(1);
+    }
+    for (size_t i = 0; i < reps; i++) {
+        double t0 = now();
+        engine_sigma(E, c, r);
+        t[i] = now() - t0;
+    }
+    double m = median(t, reps);
+    free(t);
+    return m;
+}
+
+/* Every point of every curve of Figs. 5 and 6 (MODEL.md): Fig. 5, Ts = 0.1..2.0
+   step 0.05, five isolated curves and the fixed base; Fig. 6, xi_b =
+   0.02..0.40 step 0.01, five Ts curves. */
+static size_t figs56(config *c)
+{
+    engine_result r;
+    size_t n = 0;
+    for (size_t i = 0; i <= 38; i++) {
+        const double Ts = 0.1 + 0.05 * (double)i;
+        cfg_for(c, 5, 1, Ts, 0.1, 0.1, "lyapunov");
+        engine_sigma(E, c, &r);
+        n++;
+        for (size_t x = 1; x <= 5; x++) {
+            cfg_for(c, 5, 0, Ts, 0.05 * (double)x, 0.05 * (double)x, "lyapunov");
+            engine_sigma(E, c, &r);
+            n++;
+        }
+    }
+    const double ts[5] = {0.1, 0.5, 1.0, 1.5, 2.0};
+    for (size_t i = 0; i < 5; i++)
+        for (size_t j = 0; j <= 38; j++) {
+            cfg_for(c, 5, 0, ts[i], 0.02 + 0.01 * (double)j, 0.05, "lyapunov");
+            engine_sigma(E, c, &r);
+            n++;
+        }
+    return n;
+}
+
+static double run_cli(char *const argv[])
+{
+    fflush(stdout);
+    double t0 = now();
+    pid_t pid = fork();
+    if (pid == 0) {
+        freopen("/dev/null", "w", stdout);
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int ws;
+    waitpid(pid, &ws, 0);
+    double t = now() - t0;
+    if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) {
+        fprintf(stderr, "bench: %s failed\n", argv[0]);
+        exit(1);
+    }
+    return t;
+}
+
+int main(void)
+{
+    if (engine_alloc(&E) != RFBI_OK)
+        return 1;
+    config *c = malloc(sizeof *c);
+    engine_result *r = malloc(sizeof *r), *rq = malloc(sizeof *rq);
+    char cpu[256] = "unknown";
+    FILE *fp = fopen("/proc/cpuinfo", "r");
+    if (fp) {
+        char line[512];
+        while (fgets(line, sizeof line, fp))
+            if (strncmp(line, "model name", 10) == 0) {
+                char *p = strchr(line, ':');
+                if (p) {
+                    snprintf(cpu, sizeof cpu, "%s", p + 2);
+                    cpu[strcspn(cpu, "\n")] = '\0';
+                }
+                break;
+            }
+        fclose(fp);
+    }
+    time_t tt = time(NULL);
+    char date[32];
+    strftime(date, sizeof date, "%Y-%m-%d", gmtime(&tt));
+    printf("Machine: %s, %ld cores; date %s.\n\n", cpu, sysconf(_SC_NPROCESSORS_ONLN), date);
+
+    printf("| measure | target | measured |\n|---|---|---|\n");
+    cfg_for(c, 5, 0, 0.5, 0.1, 0.1, "lyapunov");
+    double t5 = time_config(c, 20001, r);
+    printf("| N = 5, one configuration, every sigma, Lyapunov (one core) | <= 50 us | %.1f us |\n",
+           t5 * 1e6);
+    double ts[5];
+    size_t npts = 0;
+    for (int k = 0; k < 5; k++) {
+        double t0 = now();
+        npts = figs56(c);
+        ts[k] = now() - t0;
+    }
+    printf("| Figs. 5 and 6, every point of every curve (%zu configurations, one core) | <= 50 ms | "
+           "%.1f ms |\n",
+           npts, median(ts, 5) * 1e3);
+    char *argv[] = {"build/rfbi", "sigma", "Ts=0.001:2.0:0.001", "--format", "csv", NULL};
+    double tc[7];
+    for (int k = 0; k < 7; k++)
+        tc[k] = run_cli(argv);
+    printf("| `rfbi sigma Ts=0.001:2.0:0.001 --format csv` (2000 points, whole process, all "
+           "cores) | <= 0.1 s | %.3f s |\n",
+           median(tc, 7));
+    cfg_for(c, 100, 0, 0.5, 0.1, 0.1, "lyapunov");
+    double t100 = time_config(c, 21, r);
+    printf("| N = 100, one configuration, Lyapunov (one core) | <= 20 ms | %.1f ms |\n\n",
+           t100 * 1e3);
+
+    printf("Quadrature against Lyapunov (isolated, set A, Ts = 0.1 N s, xi_b = xi_e = 0.10, "
+           "M 7.3):\n\n| N | Lyapunov | quadrature | ratio | largest sigma difference |\n"
+           "|---|---|---|---|---|\n");
+    const size_t Nq[] = {1, 5, 10, 30, 100};
+    for (size_t i = 0; i < sizeof Nq / sizeof Nq[0]; i++) {
+        const size_t N = Nq[i];
+        cfg_for(c, N, 0, 0.1 * (double)N, 0.1, 0.1, "lyapunov");
+        double tl = time_config(c, N >= 30 ? 21 : 2001, r);
+        cfg_for(c, N, 0, 0.1 * (double)N, 0.1, 0.1, "quadrature");
+        double tq = time_config(c, N >= 30 ? 5 : 101, rq);
+        double worst = 0.0;
+        for (size_t k = 0; k < r->nq; k++)
+            worst = fmax(worst, fabs(r->sigma[k] - rq->sigma[k]) / rq->sigma[k]);
+        printf("| %zu | %.3g ms | %.3g ms | %.0f | %.1e |\n", N, tl * 1e3, tq * 1e3, tq / tl,
+               worst);
+    }
+
+    printf("\nGrowth of the Lyapunov cost with N (one configuration, one core):\n\n"
+           "| N | time | states |\n|---|---|---|\n");
+    const size_t Ng[] = {5, 10, 20, 50, 100, 200};
+    double tg[6];
+    for (size_t i = 0; i < 6; i++) {
+        cfg_for(c, Ng[i], 0, 0.5, 0.1, 0.1, "lyapunov");
+        tg[i] = time_config(c, Ng[i] >= 100 ? 11 : 201, r);
+        printf("| %zu | %.3g ms | %zu |\n", Ng[i], tg[i] * 1e3, 2 * (Ng[i] + 1));
+    }
+    printf("\nFitted exponent p in time ~ N^p: %.2f (N = 5..20), %.2f (N = 50..200).\n",
+           log(tg[2] / tg[0]) / log(20.0 / 5.0), log(tg[5] / tg[3]) / log(200.0 / 50.0));
+    engine_free(E);
+    free(c);
+    free(r);
+    free(rq);
+    return 0;
+}
