@@ -162,23 +162,6 @@ static int schur_structure(covariance_workspace *w, const model *mdl, char jobvs
     return RFBI_OK;
 }
 
-/* Solve op: T X + isgn... here always T X + X B' = C, with scale handling. */
-static int sylvester(size_t m, size_t n, const double *T, const double *B, double *C)
-{
-    double scale = 1.0;
-    lapack_int info = LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, 'N', 'T', 1, (lapack_int)m,
-                                          (lapack_int)n, T, (lapack_int)m, B, (lapack_int)n, C,
-                                          (lapack_int)m, &scale);
-    if (info < 0)
-        return RFBI_ELAPACK;
-    if (info > 0)
-        return RFBI_ESING;
-    if (scale != 1.0)
-        for (size_t i = 0; i < m * n; i++)
-            C[i] /= scale;
-    return RFBI_OK;
-}
-
 /* The transformed covariances w->P (structure) and w->X (cross, nf > 0). */
 static int lyapunov_solve(covariance_workspace *w, const model *mdl, const spectrum_filter *f)
 {
@@ -201,7 +184,7 @@ static int lyapunov_solve(covariance_workspace *w, const model *mdl, const spect
         for (size_t j = 0; j < nf; j++)
             for (size_t i = 0; i < ns; i++)
                 w->X[i + j * ns] = -w->bt[i] * f->pt[j];
-        st = sylvester(ns, nf, w->T, f->T, w->X);
+        st = linalg_sylvester_schur(ns, nf, w->T, f->T, w->X);
         if (st != RFBI_OK)
             return st;
         for (size_t i = 0; i < ns; i++) {
@@ -214,7 +197,7 @@ static int lyapunov_solve(covariance_workspace *w, const model *mdl, const spect
             for (size_t i = 0; i < ns; i++)
                 w->P[i + j * ns] = -(w->bt[i] * w->ut[j] + w->ut[i] * w->bt[j]);
     }
-    return sylvester(ns, ns, w->T, w->T, w->P);
+    return linalg_sylvester_schur(ns, ns, w->T, w->T, w->P);
 }
 
 int covariance_lyapunov(covariance_workspace *w, const model *mdl, const spectrum_filter *f,

@@ -1,32 +1,29 @@
 /*
- * linalg.h — the one dense product rfbi needs outside LAPACK: C = A B for
- * column-major matrices.  Reference BLAS dgemm spends most of its time on
- * argument checks at the sizes used here (n <= 2 N + 2); this loop, in the
- * column-major j-l-i order, is as fast as reference dgemm at every size.
+ * linalg.h — the dense kernels rfbi needs beside single LAPACK calls:
+ * C = A B for column-major matrices, and the quasi-triangular Sylvester
+ * solve of Bartels-Stewart with LAPACK's overflow scale undone.
+ *
+ * Reference BLAS dgemm spends most of its time on argument checks at the
+ * sizes used here (n <= 2 N + 2); the plain j-l-i loop of linalg_matmul is as
+ * fast as reference dgemm at every size we use.
  */
 #ifndef LINALG_H
 #define LINALG_H
 
 #include <stddef.h>
 
-/* C (m x n) = A (m x k) B (k x n); lda = m, ldb = k, ldc = m.  C must not
-   alias A or B. */
-static inline void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *B,
-                                 double *C)
-{
-    for (size_t j = 0; j < n; j++) {
-        double *c = C + j * m;
-        for (size_t i = 0; i < m; i++)
-            c[i] = 0.0;
-        for (size_t l = 0; l < k; l++) {
-            const double b = B[l + j * k];
-            if (b == 0.0)
-                continue;
-            const double *a = A + l * m;
-            for (size_t i = 0; i < m; i++)
-                c[i] += a[i] * b;
-        }
-    }
-}
+/* C (m x n) = A (m x k) B (k x n); leading dimensions m, k, m.  C must not
+   alias A or B.  Never fails. */
+void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *B, double *C);
+
+/*
+ * Solve T X + X B' = C in place (C is m x n, leading dimension m) for
+ * quasi-triangular real Schur forms T (m x m) and B (n x n), by
+ * LAPACKE_dtrsyl; the scale LAPACK applies against overflow is divided out.
+ * Golub & Van Loan, Matrix Computations, 4th ed., Alg. 7.6.2.
+ * Errors: RFBI_ESING (T and -B have close eigenvalues: the equation is
+ * singular or nearly so), RFBI_ELAPACK.
+ */
+int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B, double *C);
 
 #endif

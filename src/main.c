@@ -363,8 +363,8 @@ static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format
         npoints *= sw[s].count;
     if (npoints > SWEEP_MAX_POINTS)
         die_input("command line: a sweep grid of more than %d points", SWEEP_MAX_POINTS);
-    size_t nq = base->model.base == MODEL_BASE_FIXED ? 4 * base->model.n_stories
-                                                      : 4 * base->model.n_stories + 3;
+    const size_t N = base->model.n_stories;
+    const size_t nq = base->model.base == MODEL_BASE_FIXED ? 4 * N : 4 * N + 3;
     size_t stride = nsw + nq;
     double *values = malloc(npoints * stride * sizeof(double));
     point_info *res = malloc(npoints * sizeof *res);
@@ -414,17 +414,6 @@ static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format
     const int have_mu = res[0].have_mu;
     char name[32];
     const char *unit;
-    /* names from a configuration of the same shape */
-    {
-        engine_result *tmp = malloc(sizeof *tmp);
-        int st = tmp ? engine_psd_prepare(e, base, tmp) : RFBI_ENOMEM;
-        free(tmp);
-        if (st != RFBI_OK) {
-            fprintf(stderr, "rfbi: sigma: %s\n", rfbi_strerror(st));
-            rc = EXIT_NUMERIC;
-            goto out;
-        }
-    }
     if (fmt == FMT_JSON) {
         sbuf_puts(&sb, "{\n  \"keys\": [");
         for (size_t s = 0; s < nsw; s++)
@@ -448,7 +437,7 @@ static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format
             }
             sbuf_puts(&sb, "\"sigma\": {");
             for (size_t k = 0; k < nq; k++) {
-                engine_output_name(e, k, name, sizeof name, &unit);
+                model_output_label(N, base->model.base, k, name, sizeof name, &unit);
                 sbuf_printf(&sb, "%s\"%s\": ", k ? ", " : "", name);
                 json_num(&sb, row[nsw + k]);
             }
@@ -468,7 +457,7 @@ static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format
                 sbuf_puts(&sb, " xi_e iterations locked mu_lock");
         }
         for (size_t k = 0; k < nq; k++) {
-            engine_output_name(e, k, name, sizeof name, &unit);
+            model_output_label(N, base->model.base, k, name, sizeof name, &unit);
             sbuf_printf(&sb, "%s%s", sep, name);
         }
         sbuf_puts(&sb, "\n");

@@ -183,6 +183,21 @@ static int params_check(const model *mdl, const model_params *p)
     return RFBI_OK;
 }
 
+/* Add a spring (or dashpot) of value c in story s + 1, which joins floor s
+   to floor s - 1 (or to the base when s = 0), to the n x n matrix X whose
+   floor 1 is row o: the shear-building assembly of Eq. (1). */
+static void chain_add(double *X, size_t n, size_t o, size_t s, double c)
+{
+    const size_t i = o + s;
+    X[i + i * n] += c;
+    if (s > 0) {
+        const size_t h = i - 1;
+        X[h + h * n] += c;
+        X[h + i * n] -= c;
+        X[i + h * n] -= c;
+    }
+}
+
 /* The balanced state-space form of model.h from Ms, Cs, Ks, r, L. */
 static int model_balance(model *mdl)
 {
@@ -304,29 +319,11 @@ int model_build(model *mdl, const model_params *p)
     memset(mdl->Cs, 0, n * n * sizeof(double));
     memset(mdl->Ks, 0, n * n * sizeof(double));
     /* Superstructure K (Eq. 1) and C into the floor block of Ks, Cs. */
-    for (size_t s = 0; s < N; s++) { /* story s+1 joins floor s-1 (or base) and s */
-        const double ks = mdl->k;
-        size_t i = o + s;
-        mdl->Ks[i + i * n] += ks;
-        if (s > 0) {
-            size_t h = i - 1;
-            mdl->Ks[h + h * n] += ks;
-            mdl->Ks[h + i * n] -= ks;
-            mdl->Ks[i + h * n] -= ks;
-        }
-    }
+    for (size_t s = 0; s < N; s++)
+        chain_add(mdl->Ks, n, o, s, mdl->k);
     if (p->damping == MODEL_DAMPING_STORY) {
-        for (size_t s = 0; s < N; s++) {
-            const double cs = 2.0 * p->xi[s] * sqrt(mdl->k * mdl->m);
-            size_t i = o + s;
-            mdl->Cs[i + i * n] += cs;
-            if (s > 0) {
-                size_t h = i - 1;
-                mdl->Cs[h + h * n] += cs;
-                mdl->Cs[h + i * n] -= cs;
-                mdl->Cs[i + h * n] -= cs;
-            }
-        }
+        for (size_t s = 0; s < N; s++)
+            chain_add(mdl->Cs, n, o, s, 2.0 * p->xi[s] * sqrt(mdl->k * mdl->m));
     } else {
         /* C = M Phi diag(2 xi_j w_j) Phi' M with M = m I, Phi = V / sqrt(m). */
         for (size_t j = 0; j < N; j++) {
@@ -422,23 +419,17 @@ size_t model_output_first(const model *mdl, char kind)
     }
 }
 
-int model_output_name(const model *mdl, size_t k, char *name, size_t size,
-                      const char **unit)
+int model_output_label(size_t N, model_base base, size_t k, char *name, size_t size,
+                       const char **unit)
 {
-    if (!mdl || !name || size == 0 || k >= mdl->nq)
+    const size_t blk = base == MODEL_BASE_ISOLATED ? N + 1 : N;
+    if (!name || size == 0 || N < 1 || k >= 3 * blk + N)
         return RFBI_EINVAL;
     static const char kinds[4] = {'y', 'v', 'a', 'd'};
     static const char *const units[4] = {"m", "m/s", "m/s^2", "m"};
-    const size_t blk = mdl->base == MODEL_BASE_ISOLATED ? mdl->N + 1 : mdl->N;
-    size_t g = k / blk, i = k % blk;
-    if (g > 3) { /* drifts: only N of them */
-        g = 3;
-        i = k - 3 * blk;
-    }
-    if (g == 3)
-        i = k - 3 * blk;
+    const size_t g = k / blk, i = k % blk; /* g <= 3 since k < 4 blk */
     int w;
-    if (g < 3 && i == mdl->N)
+    if (g < 3 && i == N)
         w = snprintf(name, size, "%cb", kinds[g]);
     else
         w = snprintf(name, size, "%c%zu", kinds[g], i + 1);
@@ -447,4 +438,12 @@ int model_output_name(const model *mdl, size_t k, char *name, size_t size,
     if (unit)
         *unit = units[g];
     return RFBI_OK;
+}
+
+int model_output_name(const model *mdl, size_t k, char *name, size_t size,
+                      const char **unit)
+{
+    if (!mdl)
+        return RFBI_EINVAL;
+    return model_output_label(mdl->N, mdl->base, k, name, size, unit);
 }

@@ -126,6 +126,10 @@ int model_build(model *mdl, const model_params *p);
 int model_output_name(const model *mdl, size_t k, char *name, size_t size,
                       const char **unit);
 
+/* The same for the outputs of any model of N stories on the given base. */
+int model_output_label(size_t N, model_base base, size_t k, char *name, size_t size,
+                       const char **unit);
+
 /* Index of the first output of each kind in the output order above. */
 size_t model_output_first(const model *mdl, char kind /* 'y','v','a','d' */);
 

@@ -4,6 +4,7 @@
  * specific barrier model fits).
  */
 #include "spectrum.h"
+#include "linalg.h"
 #include "rfbi.h"
 
 #include <lapacke.h>
@@ -66,23 +67,6 @@ double spectrum_phi(const spectrum_params *p, double f)
     const double hp = rc2 * rc2 / ((1.0 - rc2) * (1.0 - rc2) + 4.0 * p->xi_c * p->xi_c * rc2);
     const double lp = 1.0 / ((1.0 - rm2) * (1.0 - rm2) + 4.0 * p->xi_m * p->xi_m * rm2);
     return p->S0 * kt * hp * lp;
-}
-
-/* Solve T X + X T' = C in place (T quasi-triangular n x n). */
-static int lyap_schur(size_t n, const double *T, double *C)
-{
-    double scale = 1.0;
-    lapack_int info = LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, 'N', 'T', 1, (lapack_int)n,
-                                          (lapack_int)n, T, (lapack_int)n, T, (lapack_int)n, C,
-                                          (lapack_int)n, &scale);
-    if (info < 0)
-        return RFBI_ELAPACK;
-    if (info > 0)
-        return RFBI_ESING;
-    if (scale != 1.0)
-        for (size_t i = 0; i < n * n; i++)
-            C[i] /= scale;
-    return RFBI_OK;
 }
 
 int spectrum_filter_init(const spectrum_params *p, spectrum_filter *out)
@@ -164,7 +148,7 @@ int spectrum_filter_init(const spectrum_params *p, spectrum_filter *out)
     for (size_t j = 0; j < nf; j++)
         for (size_t i = 0; i < nf; i++)
             out->Xff[i + j * nf] = -out->q * bt[i] * bt[j];
-    int st = lyap_schur(nf, out->T, out->Xff);
+    int st = linalg_sylvester_schur(nf, nf, out->T, out->T, out->Xff);
     if (st != RFBI_OK)
         return st;
     double v = 0.0;

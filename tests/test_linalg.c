@@ -1,0 +1,66 @@
+/*
+ * test_linalg.c — the dense kernels: the product against a hand-computed
+ * case, and the Schur-form Sylvester solve against a manufactured solution
+ * (T X + X B' computed from a chosen X, then solved back), including 2x2
+ * blocks (complex eigenvalue pairs) on both sides.
+ */
+#include "linalg.h"
+#include "rfbi.h"
+#include "testutil.h"
+
+#include <float.h>
+
+static void test_the_product_of_two_small_matrices_is_exact(void **state)
+{
+    (void)state;
+    /* A = [1 2; 3 4; 5 6] (3 x 2), B = [1 0 2; -1 1 0] (2 x 3), column-major */
+    const double A[6] = {1, 3, 5, 2, 4, 6}, B[6] = {1, -1, 0, 1, 2, 0};
+    const double want[9] = {-1, -1, -1, 2, 4, 6, 2, 6, 10};
+    double C[9];
+    linalg_matmul(3, 3, 2, A, B, C);
+    for (size_t i = 0; i < 9; i++)
+        assert_true(C[i] == want[i]);
+}
+
+static void test_the_sylvester_solve_recovers_a_manufactured_solution(void **state)
+{
+    (void)state;
+    enum { m = 4, n = 3 };
+    /* T: quasi-triangular with a 2x2 block (eigenvalues -1 +- 2i) then -3, -0.5 */
+    const double T[m * m] = {-1, -2, 0, 0, 2, -1, 0, 0, 0.3, 0.1, -3, 0, -0.2, 0.4, 0.7, -0.5};
+    /* B: a 2x2 block (-2 +- 1i) then -4 */
+    const double B[n * n] = {-2, -1, 0, 1, -2, 0, 0.5, -0.3, -4};
+    double X[m * n], C[m * n], TX[m * n], Bt[n * n], XBt[m * n];
+    for (size_t i = 0; i < m * n; i++)
+        X[i] = sin(1.0 + (double)i);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+            Bt[i + j * n] = B[j + i * n];
+    linalg_matmul(m, n, m, T, X, TX);
+    linalg_matmul(m, n, n, X, Bt, XBt);
+    for (size_t i = 0; i < m * n; i++)
+        C[i] = TX[i] + XBt[i];
+    assert_int_equal(linalg_sylvester_schur(m, n, T, B, C), RFBI_OK);
+    /* the operator is well conditioned (separation ~ 1): a few hundred eps */
+    for (size_t i = 0; i < m * n; i++)
+        assert_true(fabs(C[i] - X[i]) <= 256 * DBL_EPSILON);
+}
+
+static void test_a_singular_sylvester_equation_is_reported(void **state)
+{
+    (void)state;
+    /* T = [1], B = [-1]: T + (-1) = 0 for every X */
+    const double T[1] = {1.0}, B[1] = {-1.0};
+    double C[1] = {1.0};
+    assert_int_equal(linalg_sylvester_schur(1, 1, T, B, C), RFBI_ESING);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_the_product_of_two_small_matrices_is_exact),
+        cmocka_unit_test(test_the_sylvester_solve_recovers_a_manufactured_solution),
+        cmocka_unit_test(test_a_singular_sylvester_equation_is_reported),
+    };
+    return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
+}
