@@ -3,7 +3,9 @@
  * ground-motion input, by two independent routes (MODEL.md, "Frequency
  * response and statistics"):
  *
- *  1. covariance_lyapunov: exact.  The structure x' = A x + b yg'' driven by
+ *  1. covariance_lyapunov: exact.  Two implementations: for modal damping
+ *     the modal route (covariance_lyapunov_modal, O(N^2) + one dense solve),
+ *     else the Schur route (covariance_lyapunov_schur): the structure x' = A x + b yg'' driven by
  *     the shaping filter of spectrum.h (or directly by white noise) has the
  *     stationary covariance of the block-triangular system
  *         [A_f 0; b c_f' A] P + P [A_f 0; b c_f' A]' + q e e' = 0.
@@ -58,13 +60,30 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
 void covariance_workspace_free(covariance_workspace *w);
 
 /*
- * var[k] = variance of output k, k < mdl->nq, by the Lyapunov route.
+ * var[k] = variance of output k, k < mdl->nq, by the exact (Lyapunov) route:
+ * the modal route below for modal damping, else (story damping, or an
+ * undamped block the modal route cannot invert) the Schur route.
  * f: from spectrum_filter_init.  Never allocates.
  * Errors: RFBI_EINVAL, RFBI_EUNSTABLE (an eigenvalue of A with real part
  * >= 0: an undamped mode), RFBI_ESING, RFBI_ELAPACK.
  */
 int covariance_lyapunov(covariance_workspace *w, const model *mdl, const spectrum_filter *f,
                         double *var);
+
+/* The same by Bartels-Stewart on the whole balanced state (any damping). */
+int covariance_lyapunov_schur(covariance_workspace *w, const model *mdl,
+                              const spectrum_filter *f, double *var);
+
+/*
+ * The same variances by the modal route, for modal (classical) damping only:
+ * Sherman-Morrison-Woodbury on the Lyapunov operator in fixed-base modal
+ * coordinates (see covariance.c), O(N^2) block solves and one dense solve of
+ * size 2N + 2 instead of the real Schur form of 2N + 2 states.
+ * Errors: RFBI_EINVAL (story damping), RFBI_EUNSTABLE (an undamped mode or
+ * base: the route needs every 2 x 2 block damped), RFBI_ESING, RFBI_ELAPACK.
+ */
+int covariance_lyapunov_modal(covariance_workspace *w, const model *mdl,
+                              const spectrum_filter *f, double *var);
 
 /*
  * Variance of the force that holds a locked base, F = m_b yg'' + 1'M a_abs

@@ -49,6 +49,8 @@ void model_free(model *mdl)
         return;
     free(mdl->omega);
     free(mdl->phi);
+    free(mdl->xi);
+    free(mdl->gamma);
     free(mdl->Ms);
     free(mdl->Cs);
     free(mdl->Ks);
@@ -85,6 +87,8 @@ int model_alloc(size_t N, model_base base, model **out)
     size_t n = m->n, ns = m->ns;
     m->omega = calloc(N, sizeof(double));
     m->phi = calloc(N * N, sizeof(double));
+    m->xi = calloc(N, sizeof(double));
+    m->gamma = calloc(N, sizeof(double));
     m->Ms = calloc(n * n, sizeof(double));
     m->Cs = calloc(n * n, sizeof(double));
     m->Ks = calloc(n * n, sizeof(double));
@@ -102,7 +106,7 @@ int model_alloc(size_t N, model_base base, model **out)
     m->scratch_ = calloc(ns * ns, sizeof(double));
     double *work = NULL;
     int status = RFBI_ENOMEM;
-    if (!m->omega || !m->phi || !m->Ms || !m->Cs || !m->Ks || !m->r || !m->Minv ||
+    if (!m->omega || !m->phi || !m->xi || !m->gamma || !m->Ms || !m->Cs || !m->Ks || !m->r || !m->Minv ||
         !m->A || !m->b || !m->L || !m->lock_z || !m->Om || !m->Psi || !m->Lz ||
         !m->lambda0_ || !m->v0_ || !m->scratch_)
         goto done;
@@ -246,14 +250,25 @@ static int model_balance(model *mdl)
         mdl->b[i] = 0.0;
         mdl->b[n + i] = -s;
     }
-    /* Z = blockdiag(Psi Om^-1, Psi) into S (ns x ns); Lz = L Z */
-    memset(S, 0, ns * ns * sizeof(double));
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = 0; i < n; i++) {
-            S[i + j * ns] = mdl->Psi[i + j * n] / mdl->Om[j];
-            S[(n + i) + (n + j) * ns] = mdl->Psi[i + j * n];
+    /* Lz = L blockdiag(Psi Om^-1, Psi).  The y, v and d rows of L hold one or
+       two unit entries, so each is a row (or a difference of rows) of that
+       block matrix; the acceleration rows are set exactly below. */
+    const size_t fy = model_output_first(mdl, 'y'), fv = model_output_first(mdl, 'v');
+    const size_t fd = model_output_first(mdl, 'd');
+    const size_t o = iso ? 1 : 0;
+    memset(mdl->Lz, 0, nq * ns * sizeof(double));
+    for (size_t i = 0; i < n; i++) {
+        const size_t k = iso ? (i == 0 ? mdl->N : i - 1) : i; /* output of dof i */
+        for (size_t j = 0; j < n; j++) {
+            mdl->Lz[(fy + k) + j * nq] = mdl->Psi[i + j * n] / mdl->Om[j];
+            mdl->Lz[(fv + k) + (n + j) * nq] = mdl->Psi[i + j * n];
         }
-    linalg_matmul(nq, ns, ns, mdl->L, S, mdl->Lz);
+    }
+    for (size_t s = 0; s < mdl->N; s++)
+        for (size_t j = 0; j < n; j++)
+            mdl->Lz[(fd + s) + j * nq] =
+                (mdl->Psi[(o + s) + j * n] - (s > 0 ? mdl->Psi[(o + s - 1) + j * n] : 0.0)) /
+                mdl->Om[j];
     /* Acceleration rows exactly: -T Ms^-1 (Ks q + Cs q') = -T Psi (Om z1 + Ct z2),
        using Ms^-1 Ks Psi = Psi Om^2 and Ms^-1 = Psi Psi'; Ct = Psi' Cs Psi is
        minus the lower-right block of A.  Forming L Z instead would cancel
@@ -309,10 +324,16 @@ int model_build(model *mdl, const model_params *p)
     mdl->M_t = mdl->m_b + (double)N * mdl->m;
     const double ws = 2.0 * M_PI / p->Ts;
     mdl->k = mdl->m * ws * ws / mdl->lambda0_[0];
+    mdl->damping = p->damping;
     for (size_t j = 0; j < N; j++) {
         mdl->omega[j] = sqrt(mdl->k * mdl->lambda0_[j] / mdl->m);
-        for (size_t i = 0; i < N; i++)
+        mdl->xi[j] = p->xi[j];
+        double g = 0.0;
+        for (size_t i = 0; i < N; i++) {
             mdl->phi[i + j * N] = mdl->v0_[i + j * N] / sqrt(mdl->m);
+            g += mdl->phi[i + j * N] * mdl->m;
+        }
+        mdl->gamma[j] = g;
     }
 
     memset(mdl->Ms, 0, n * n * sizeof(double));

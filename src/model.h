@@ -77,8 +77,11 @@ typedef struct {
     double k;          /* story stiffness, scaled so the fixed period is Ts */
     double omega_b;    /* 2 pi / Tb */
     double k_b, c_b, c_e;  /* rubber stiffness, rubber and friction dampers */
+    model_damping damping; /* as built */
     double *omega;     /* [N] fixed-base natural frequencies, rad/s, ascending */
     double *phi;       /* [N x N] mass-normalised fixed-base modes, columns */
+    double *xi;        /* [N] the damping ratios as given (modal or story) */
+    double *gamma;     /* [N] modal participation factors phi_j' M 1 */
     double *Ms, *Cs, *Ks;  /* [n x n] */
     double *r;         /* [n] influence vector */
     double *Minv;      /* [n x n] Ms^-1 */

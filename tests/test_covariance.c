@@ -7,7 +7,13 @@
  *    int |w_n^2 + 2i xi w_n w|^2 / |D|^2 dw), through the N-story code (N = 1);
  *  - Lyapunov and quadrature agreeing to 1e-6 relative in sigma for every
  *    output of every configuration of Figs. 3-6 and for N = 1, 2, 10, 30;
- *  - an undamped structure is reported as unstable, not as a number.
+ *  - the modal route (Sherman-Morrison-Woodbury in fixed-base modal
+ *    coordinates) and the Schur route (Bartels-Stewart on the whole state)
+ *    agreeing to 1e-9 relative (measured: 2.5e-11 at worst) from N = 1 to 100,
+ *    both bases, white and filtered input, light to heavy isolator damping;
+ *  - an undamped base, which the modal route cannot invert, falling back to
+ *    the Schur route; an undamped structure reported as unstable, not as a
+ *    number.
  */
 #include "covariance.h"
 #include "model.h"
@@ -200,6 +206,74 @@ static void test_story_damping_and_base_mass_agree_by_both_routes(void **state)
     compare(&p, "M6.0");
 }
 
+static void test_the_modal_and_schur_routes_agree_from_1_to_100_stories(void **state)
+{
+    (void)state;
+    const size_t Ns[] = {1, 2, 5, 10, 30, 100};
+    const double xie[] = {0.0, 0.03, 0.5, 20.0};
+    covariance_workspace *w;
+    assert_int_equal(covariance_workspace_alloc(101, 403, 0, &w), RFBI_OK);
+    double *v1 = malloc(403 * sizeof(double)), *v2 = malloc(403 * sizeof(double));
+    for (int in = 0; in < 2; in++) {
+        spectrum_params sp = {0};
+        if (in == 0) {
+            spectrum_table1("M6.7", &sp);
+        } else {
+            sp.kind = SPECTRUM_WHITE;
+            sp.G0 = 1e-3;
+        }
+        spectrum_filter f;
+        assert_int_equal(spectrum_filter_init(&sp, &f), RFBI_OK);
+        for (size_t t = 0; t < sizeof Ns / sizeof Ns[0]; t++)
+            for (size_t b = 0; b < 2; b++)
+                for (size_t x = 0; x < (b ? 1u : 4u); x++) {
+                    model_params p = fig_defaults('B');
+                    p.n_stories = Ns[t];
+                    model_damping_set('B', Ns[t], p.xi);
+                    p.base = b ? MODEL_BASE_FIXED : MODEL_BASE_ISOLATED;
+                    p.Ts = 0.08 * (double)Ns[t] + 0.05;
+                    p.xi_b = 0.02;
+                    p.xi_e = xie[x];
+                    p.alpha = 0.8;
+                    model *m;
+                    assert_int_equal(model_alloc(Ns[t], p.base, &m), RFBI_OK);
+                    assert_int_equal(model_build(m, &p), RFBI_OK);
+                    assert_int_equal(covariance_lyapunov_modal(w, m, &f, v1), RFBI_OK);
+                    assert_int_equal(covariance_lyapunov_schur(w, m, &f, v2), RFBI_OK);
+                    for (size_t k = 0; k < m->nq; k++) {
+                        char what[96];
+                        snprintf(what, sizeof what, "N=%zu base=%zu xi_e=%g input=%d output %zu",
+                                 Ns[t], b, p.xi_e, in, k);
+                        assert_rel(sqrt(v1[k]), sqrt(v2[k]), 1e-9, what);
+                    }
+                    model_free(m);
+                }
+    }
+    free(v1);
+    free(v2);
+    covariance_workspace_free(w);
+}
+
+static void test_an_undamped_base_falls_back_to_the_schur_route(void **state)
+{
+    (void)state;
+    model_params p = fig_defaults('A');
+    p.xi_b = p.xi_e = 0.0; /* the base is damped only through the superstructure */
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model *m;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov_modal(C.w, m, &f, C.v1), RFBI_EUNSTABLE);
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_OK);
+    assert_int_equal(covariance_quadrature(C.w, m, &sp, NULL, C.v2, NULL), RFBI_OK);
+    for (size_t k = 0; k < m->nq; k++)
+        assert_rel(sqrt(C.v1[k]), sqrt(C.v2[k]), 1e-6, "undamped base, Schur vs quadrature");
+    model_free(m);
+}
+
 static void test_an_undamped_structure_is_unstable_not_a_number(void **state)
 {
     (void)state;
@@ -240,6 +314,8 @@ int main(void)
         cmocka_unit_test(test_lyapunov_and_quadrature_agree_on_every_configuration_of_figs_3_to_6),
         cmocka_unit_test(test_lyapunov_and_quadrature_agree_for_1_2_10_and_30_stories),
         cmocka_unit_test(test_story_damping_and_base_mass_agree_by_both_routes),
+        cmocka_unit_test(test_the_modal_and_schur_routes_agree_from_1_to_100_stories),
+        cmocka_unit_test(test_an_undamped_base_falls_back_to_the_schur_route),
         cmocka_unit_test(test_an_undamped_structure_is_unstable_not_a_number),
         cmocka_unit_test(test_the_quadrature_reports_no_convergence_when_capacity_runs_out),
     };

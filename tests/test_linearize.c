@@ -170,6 +170,35 @@ static void test_the_model_md_case_has_a_root_at_0_05_and_locks_at_0_08(void **s
     fx_free(x);
 }
 
+static void test_the_locking_limit_is_the_large_xi_e_limit_of_xi_e_sigma_vb(void **state)
+{
+    (void)state;
+    /* h(x) = x sigma_vb(x) -> sigma_F / (2 w_b m_ref) as x -> inf, with
+       sigma_F from the fixed-base building (covariance_lock_force); the
+       approach is O(1/x): measured 3.6e-2, 3.8e-3, 3.8e-4, 3.8e-5 at
+       x = 1e2 .. 1e5 for this configuration, hence 1e-4 at x = 1e5. */
+    fixture *x = fx_new(5);
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model_params p;
+    model_params_default(&p);
+    p.Ts = 0.9;
+    p.alpha = 0.7;
+    model_params pf = p;
+    pf.base = MODEL_BASE_FIXED;
+    assert_int_equal(model_build(x->fixed, &pf), RFBI_OK);
+    p.xi_e = 1e5;
+    assert_int_equal(model_build(x->iso, &p), RFBI_OK);
+    double vF;
+    assert_int_equal(covariance_lock_force(x->w, x->fixed, x->iso->m_b, &f, &vF), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(x->w, x->iso, &f, x->var), RFBI_OK);
+    const double h = p.xi_e * sqrt(x->var[model_output_first(x->iso, 'v') + 5]);
+    assert_rel(h, sqrt(vF) / (2.0 * x->iso->omega_b * x->iso->m_ref), 1e-4, "locking limit");
+    fx_free(x);
+}
+
 static void test_bad_arguments_are_refused(void **state)
 {
     (void)state;
@@ -196,6 +225,7 @@ int main(void)
         cmocka_unit_test(test_the_root_satisfies_eq_7),
         cmocka_unit_test(test_zero_friction_gives_zero_equivalent_damping),
         cmocka_unit_test(test_the_model_md_case_has_a_root_at_0_05_and_locks_at_0_08),
+        cmocka_unit_test(test_the_locking_limit_is_the_large_xi_e_limit_of_xi_e_sigma_vb),
         cmocka_unit_test(test_bad_arguments_are_refused),
     };
     return cmocka_run_group_tests_name("linearize", tests, NULL, NULL);
