@@ -199,6 +199,54 @@ int main(void)
                worst);
     }
 
+    printf("\nThe two exact routes, covariance alone (isolated, set A, M 7.3, Ts = 0.1 N s,\n"
+           "xi_b = 0.05, xi_e = 0.03):\n\n| N | Schur route | modal route | largest sigma "
+           "difference |\n|---|---|---|---|\n");
+    {
+        spectrum_params sp;
+        spectrum_filter f;
+        spectrum_table1("M7.3", &sp);
+        spectrum_filter_init(&sp, &f);
+        const size_t Nr[] = {5, 30, 100};
+        for (size_t i = 0; i < 3; i++) {
+            const size_t N = Nr[i];
+            model_params p;
+            model_params_default(&p);
+            p.n_stories = N;
+            model_damping_set('A', N, p.xi);
+            p.Ts = 0.1 * (double)N;
+            p.xi_b = 0.05;
+            p.xi_e = 0.03;
+            model *m;
+            covariance_workspace *w;
+            if (model_alloc(N, MODEL_BASE_ISOLATED, &m) != RFBI_OK || model_build(m, &p) != RFBI_OK ||
+                covariance_workspace_alloc(m->n, m->nq, 0, &w) != RFBI_OK)
+                return 1;
+            double *v1 = malloc(m->nq * sizeof(double)), *v2 = malloc(m->nq * sizeof(double));
+            const size_t reps = N >= 100 ? 11 : 201;
+            double *t1 = malloc(reps * sizeof(double)), *t2 = malloc(reps * sizeof(double));
+            for (size_t k = 0; k < reps; k++) {
+                double t0 = now();
+                covariance_lyapunov_schur(w, m, &f, v1);
+                t1[k] = now() - t0;
+                t0 = now();
+                covariance_lyapunov_modal(w, m, &f, v2);
+                t2[k] = now() - t0;
+            }
+            double worst = 0.0;
+            for (size_t k = 0; k < m->nq; k++)
+                worst = fmax(worst, fabs(sqrt(v1[k]) - sqrt(v2[k])) / sqrt(v1[k]));
+            printf("| %zu | %.3g ms | %.3g ms | %.1e |\n", N, median(t1, reps) * 1e3,
+                   median(t2, reps) * 1e3, worst);
+            free(v1);
+            free(v2);
+            free(t1);
+            free(t2);
+            covariance_workspace_free(w);
+            model_free(m);
+        }
+    }
+
     printf("\nGrowth of the Lyapunov cost with N (one configuration, one core):\n\n"
            "| N | time | states |\n|---|---|---|\n");
     const size_t Ng[] = {5, 10, 20, 50, 100, 200};
