@@ -114,7 +114,10 @@ static int engine_setup(engine *e, const config *c, engine_result *r, double *va
 {
     if (!e || !c || !r)
         return RFBI_EINVAL;
-    memset(r, 0, sizeof *r);
+    /* the header fields only: sigma[] is written by the caller's route */
+    r->nq = 0;
+    r->have_mu = r->locked = 0;
+    r->iterations = 0;
     const model_params *p = &c->model;
     int st = engine_size(e, p->n_stories);
     if (st == RFBI_OK)

@@ -18,6 +18,7 @@
 #include <float.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,7 +44,6 @@ static void die_input(const char *fmt, ...)
 #endif
     ;
 
-#include <stdarg.h>
 static void die_input(const char *fmt, ...)
 {
     va_list ap;
