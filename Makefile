@@ -2,14 +2,17 @@
 #   make            build build/rfbi
 #   make test       install missing Debian packages, run every test, then the
 #                   same tests built with AddressSanitizer and UBSan
+#   make figures    the paper's figures: report/figures/<panel>.{dat,gp,png,pdf}
+#                   from figures/*.ini, and Fig. 1 (fig1.png, fig1.pdf)
 #   make bench      the speed benchmarks (figures go in BENCHMARKS.md)
 #   make deps       install missing Debian packages (apt-get as root; else
 #                   print the command and stop)
 #   make clean
 
 PACKAGES := gcc make pkg-config liblapacke-dev liblapack-dev libblas-dev \
-            libcmocka-dev libinih-dev
-PKGS     := lapacke lapack blas inih
+            libcmocka-dev libinih-dev libcairo2-dev gnuplot-nox fonts-dejavu-core \
+            poppler-utils
+PKGS     := lapacke lapack blas inih cairo
 
 CC       ?= cc
 OPT      ?= -O2
@@ -26,7 +29,7 @@ LIB_SRC  := $(filter-out src/main.c,$(wildcard src/*.c))
 HDRS     := $(wildcard src/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
-.PHONY: all test test-plain test-sanitize bench deps clean
+.PHONY: all test test-plain test-sanitize bench deps clean figures figures-build
 all: deps
 	@$(MAKE) --no-print-directory build/rfbi
 
@@ -68,8 +71,25 @@ test-plain: $(addprefix build/tests/,$(TESTS))
 test-sanitize: $(addprefix build/asan/tests/,$(TESTS))
 	@fail=0; for t in $(TESTS); do \
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	  RFBI_BIN=build/asan/rfbi ./build/asan/tests/$$t || fail=1; done; \
 	  test $$fail -eq 0 && echo "ASan+UBSan build: all test binaries passed"
+
+# ---- figures: one stamp per definition, so an unchanged definition (and an
+# unchanged program) is not recomputed ----
+FIGDEFS   := $(wildcard figures/*.ini)
+FIGSTAMPS := $(patsubst figures/%.ini,build/figstamps/%.stamp,$(FIGDEFS))
+figures: deps
+	@$(MAKE) --no-print-directory figures-build
+figures-build: $(FIGSTAMPS) report/figures/fig1.png
+build/figstamps/%.stamp: figures/%.ini build/rfbi | build/figstamps
+	@./build/rfbi figures --out report/figures $<
+	@touch $@
+report/figures/fig1.png: build/rfbi
+	@mkdir -p report/figures
+	@./build/rfbi fig1 --out report/figures
+build/figstamps:
+	mkdir -p $@
 
 bench: deps
 	@$(MAKE) --no-print-directory build/bench/bench build/rfbi

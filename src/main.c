@@ -3,6 +3,8 @@
  *
  *   rfbi sigma [-c FILE.ini] [KEY=VALUE ...] [--format table|csv|json]
  *   rfbi psd   [-c FILE.ini] [KEY=VALUE ...] [--format table|csv]
+ *   rfbi figures [--out DIR] FIGURE.ini ...
+ *   rfbi fig1    [--out DIR] [N=5]
  *
  * Only this file prints and exits.  Exit status: 0 success; 1 numerical
  * failure (its cause said); 2 bad input or usage (one line naming the
@@ -12,8 +14,11 @@
  */
 #include "config.h"
 #include "engine.h"
+#include "figdef.h"
+#include "plot.h"
 #include "rfbi.h"
 #include "sbuf.h"
+#include "schematic.h"
 
 #include <float.h>
 #include <math.h>
@@ -22,6 +27,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #define EXIT_NUMERIC 1
@@ -63,7 +70,10 @@ static void usage_main(FILE *fp)
             "usage: rfbi <command> [-c FILE.ini] [KEY=VALUE ...] [--format FMT]\n\n"
             "commands:\n"
             "  sigma   standard deviation of every response (table, csv or json)\n"
-            "  psd     input PSD and every response PSD over frequency\n\n"
+            "  psd     input PSD and every response PSD over frequency\n"
+            "  figures [--out DIR] FIGURE.ini ...: every panel of each figure definition:\n"
+            "          data file, gnuplot script, PNG and PDF (default DIR report/figures)\n"
+            "  fig1    [--out DIR] [N=5]: the schematic of Fig. 1 (cairo), PNG and PDF\n\n"
             "'rfbi <command> --help' shows a command's options.  Keys (config file and\n"
             "command line alike; the command line wins):\n%s",
             config_help());
@@ -539,6 +549,162 @@ static int cmd_psd(const config *c, out_format fmt)
     return rc;
 }
 
+static double seconds_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void ensure_dir(const char *dir)
+{
+    struct stat sb;
+    if (stat(dir, &sb) == 0) {
+        if (!S_ISDIR(sb.st_mode))
+            die_input("command line: --out %s is not a folder", dir);
+        return;
+    }
+    if (mkdir(dir, 0777) != 0)
+        die_input("command line: cannot create the folder %s", dir);
+}
+
+/* rfbi figures [--out DIR] FIGURE.ini ... */
+static int cmd_figures(int argc, char **argv)
+{
+    const char *out = "report/figures";
+    size_t nfiles = 0;
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "--out") == 0) {
+            if (i + 1 >= argc)
+                die_input("command line: option --out needs a folder");
+            out = argv[++i];
+        } else if (argv[i][0] == '-') {
+            die_input("command line: unknown option '%s'", argv[i]);
+        } else {
+            nfiles++;
+        }
+    }
+    if (nfiles == 0)
+        die_input("command line: rfbi figures needs figure definition files (figures/*.ini)");
+    /* read and check every definition before computing anything */
+    figdef_file *defs = calloc(nfiles, sizeof *defs);
+    if (!defs) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    size_t k = 0;
+    char err[2 * CONFIG_ERR_MAX];
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "--out") == 0) {
+            i++;
+            continue;
+        }
+        int line = 0;
+        int st = figdef_load(argv[i], &defs[k], &line, err, sizeof err);
+        if (st != RFBI_OK) {
+            if (line > 0)
+                die_input("%s:%d: %s", argv[i], line, err);
+            die_input("%s: %s", argv[i], err);
+        }
+        k++;
+    }
+    ensure_dir(out);
+    engine *e = NULL;
+    if (engine_alloc(&e) != RFBI_OK) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    int rc = 0;
+    for (size_t fi = 0; fi < nfiles && rc == 0; fi++) {
+        const figdef_file *f = &defs[fi];
+        const double t0 = seconds_now();
+        for (size_t pi = 0; pi < f->npanels && rc == 0; pi++) {
+            const figdef_panel *p = &f->panels[pi];
+            sbuf dat, gp;
+            sbuf_init(&dat);
+            sbuf_init(&gp);
+            char path[4096], tmpbase[128];
+            int st = plot_panel_data(e, f, p, &dat, err, sizeof err);
+            if (st != RFBI_OK) {
+                fprintf(stderr, "rfbi: %s: panel [%s]: %s%s%s\n", f->path, p->id, rfbi_strerror(st),
+                        err[0] ? ": " : "", err);
+                rc = st == RFBI_EINVAL ? EXIT_INPUT : EXIT_NUMERIC;
+            }
+            if (rc == 0 && plot_panel_script(f, p, &gp) != RFBI_OK)
+                rc = EXIT_NUMERIC;
+            if (rc == 0) {
+                snprintf(path, sizeof path, "%s/%s.dat", out, p->id);
+                if (plot_write_atomic(path, sbuf_text(&dat), dat.len) != RFBI_OK)
+                    rc = EXIT_NUMERIC;
+                snprintf(path, sizeof path, "%s/%s.gp", out, p->id);
+                if (rc == 0 && plot_write_atomic(path, sbuf_text(&gp), gp.len) != RFBI_OK)
+                    rc = EXIT_NUMERIC;
+                if (rc != 0)
+                    fprintf(stderr, "rfbi: cannot write %s\n", path);
+            }
+            if (rc == 0) {
+                snprintf(tmpbase, sizeof tmpbase, ".%s.tmp", p->id);
+                snprintf(path, sizeof path, "%s.gp", p->id);
+                if (plot_gnuplot_run(out, path, tmpbase, err, sizeof err) != RFBI_OK) {
+                    fprintf(stderr, "rfbi: %s\n", err);
+                    rc = EXIT_NUMERIC;
+                }
+            }
+            for (int x = 0; x < 2 && rc == 0; x++) {
+                const char *ext = x ? "pdf" : "png";
+                char from[4096];
+                snprintf(from, sizeof from, "%s/.%s.tmp.%s", out, p->id, ext);
+                snprintf(path, sizeof path, "%s/%s.%s", out, p->id, ext);
+                if (rename(from, path) != 0) {
+                    fprintf(stderr, "rfbi: cannot write %s\n", path);
+                    rc = EXIT_NUMERIC;
+                }
+            }
+            sbuf_free(&dat);
+            sbuf_free(&gp);
+        }
+        if (rc == 0)
+            fprintf(stderr, "rfbi: %s: %zu panel%s (%s .. %s) in %.2f s\n", f->id, f->npanels,
+                    f->npanels == 1 ? "" : "s", f->panels[0].id, f->panels[f->npanels - 1].id,
+                    seconds_now() - t0);
+    }
+    engine_free(e);
+    free(defs);
+    return rc;
+}
+
+/* rfbi fig1 [--out DIR] [N=5] */
+static int cmd_fig1(int argc, char **argv)
+{
+    const char *out = "report/figures";
+    long N = 5;
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            out = argv[++i];
+        } else if (strncmp(argv[i], "N=", 2) == 0) {
+            char *end;
+            N = strtol(argv[i] + 2, &end, 10);
+            if (!argv[i][2] || *end || N < 1 || N > 12)
+                die_input("command line: argument '%s': key 'N': the schematic draws 1..12 stories",
+                          argv[i]);
+        } else {
+            die_input("command line: argument '%s': rfbi fig1 takes --out DIR and N=", argv[i]);
+        }
+    }
+    ensure_dir(out);
+    char png[4096], pdf[4096];
+    snprintf(png, sizeof png, "%s/fig1.png", out);
+    snprintf(pdf, sizeof pdf, "%s/fig1.pdf", out);
+    const double t0 = seconds_now();
+    int st = schematic_draw((size_t)N, png, pdf);
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: fig1: %s\n", rfbi_strerror(st));
+        return EXIT_NUMERIC;
+    }
+    fprintf(stderr, "rfbi: fig1: schematic in %.2f s\n", seconds_now() - t0);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -550,6 +716,10 @@ int main(int argc, char **argv)
         usage_main(stdout);
         return 0;
     }
+    if (strcmp(cmd, "figures") == 0)
+        return cmd_figures(argc, argv);
+    if (strcmp(cmd, "fig1") == 0)
+        return cmd_fig1(argc, argv);
     int is_sigma = strcmp(cmd, "sigma") == 0, is_psd = strcmp(cmd, "psd") == 0;
     if (!is_sigma && !is_psd)
         die_input("unknown command '%s' (try 'rfbi --help')", cmd);

@@ -1,0 +1,26 @@
+# gnuplot script for panel fig5b of fig5, written by rfbi figures from figures/fig5.ini.
+# σ of the absolute acceleration of the 5th floor
+# Plots fig5b.dat; writes out.png and out.pdf (out = "fig5b" unless set).
+if (!exists("out")) out = "fig5b"
+set encoding utf8
+set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
+set output out.".png"
+set title "σ of the absolute acceleration of the 5th floor" font ",15"
+set xlabel "T_s (s)"
+set ylabel "σ_{a5} (m/s^2)"
+set xrange [0.10000000000000001:2]
+set grid lw 0.5 lc rgb "#c0c0c0"
+set key outside right top Left reverse samplen 3 spacing 1.2 font ",14"
+set border lw 1
+set tics out nomirror
+plot \
+  "fig5b.dat" using 1:2 with linespoints lw 1.5 dt 1 lc rgb "#0072B2" pt 7 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.05", \
+  "fig5b.dat" using 1:3 with linespoints lw 1.5 dt 2 lc rgb "#D55E00" pt 5 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.10", \
+  "fig5b.dat" using 1:4 with linespoints lw 1.5 dt 3 lc rgb "#009E73" pt 9 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.15", \
+  "fig5b.dat" using 1:5 with linespoints lw 1.5 dt 4 lc rgb "#CC79A7" pt 13 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.20", \
+  "fig5b.dat" using 1:6 with linespoints lw 1.5 dt 5 lc rgb "#E69F00" pt 6 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.25", \
+  "fig5b.dat" using 1:7 with linespoints lw 1.5 dt (18,6,3,6) lc rgb "#56B4E9" pt 4 ps 1.1 pi 19 title "fixed base"
+set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
+set output out.".pdf"
+replot
+unset output

@@ -1,0 +1,304 @@
+/*
+ * plot.c — panel data, gnuplot scripts and their running; see plot.h.
+ */
+#include "plot.h"
+#include "config.h"
+#include "model.h"
+#include "rfbi.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+/* Output index of name in a configuration of N stories on base b; -1 if none. */
+static long output_index(size_t N, model_base b, const char *name)
+{
+    const size_t nq = b == MODEL_BASE_FIXED ? 4 * N : 4 * N + 3;
+    char buf[32];
+    for (size_t k = 0; k < nq; k++)
+        if (model_output_label(N, b, k, buf, sizeof buf, NULL) == RFBI_OK && strcmp(buf, name) == 0)
+            return (long)k;
+    return -1;
+}
+
+static int curve_config(const figdef_file *f, const figdef_curve *cv, const char *extra,
+                        config *c, char *err, size_t errlen)
+{
+    char where[FIGDEF_TEXT + 16];
+    snprintf(where, sizeof where, "%s:%d", f->path, cv->line);
+    config_default(c);
+    if (figdef_apply(c, f->defaults, where, err, errlen) != RFBI_OK ||
+        figdef_apply(c, cv->keys, where, err, errlen) != RFBI_OK ||
+        (extra && figdef_apply(c, extra, where, err, errlen) != RFBI_OK))
+        return RFBI_EINVAL;
+    return RFBI_OK;
+}
+
+int plot_panel_data(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat, char *err,
+                    size_t errlen)
+{
+    if (!e || !f || !p || !dat)
+        return RFBI_EINVAL;
+    const size_t nc = p->ncurves * p->nq + 1, np = p->npoints;
+    double *v = malloc(np * nc * sizeof(double));
+    config *c = malloc(sizeof *c), *cr = malloc(sizeof *cr);
+    engine_result *r = malloc(sizeof *r), *rr = malloc(sizeof *rr);
+    double *row = malloc((4 * MODEL_N_MAX + 4) * sizeof(double));
+    int st = (!v || !c || !cr || !r || !rr || !row) ? RFBI_ENOMEM : RFBI_OK;
+    for (size_t i = 0; i < np && st == RFBI_OK; i++)
+        v[i * nc] = p->start + (double)i * p->step;
+    for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
+        const figdef_curve *cv = &p->curves[ci];
+        if ((st = curve_config(f, cv, NULL, c, err, errlen)) != RFBI_OK)
+            break;
+        if (p->kind == FIGDEF_PSD) {
+            if ((st = config_finish(c, err, errlen)) != RFBI_OK)
+                break;
+            long idx[FIGDEF_MAX_Q];
+            for (size_t q = 0; q < p->nq; q++) {
+                idx[q] = strcmp(p->q[q], "input") == 0
+                             ? -1
+                             : output_index(c->model.n_stories, c->model.base, p->q[q]);
+                if (idx[q] < 0 && strcmp(p->q[q], "input") != 0) {
+                    snprintf(err, errlen, "%s:%d: panel [%s]: quantity '%s' is not an output",
+                             f->path, cv->line, p->id, p->q[q]);
+                    st = RFBI_EINVAL;
+                }
+            }
+            if (st != RFBI_OK || (st = engine_psd_prepare(e, c, r)) != RFBI_OK)
+                break;
+            for (size_t i = 0; i < np && st == RFBI_OK; i++) {
+                if ((st = engine_psd_row(e, v[i * nc], row)) != RFBI_OK)
+                    break;
+                for (size_t q = 0; q < p->nq; q++)
+                    v[i * nc + 1 + ci * p->nq + q] = p->scale * row[idx[q] < 0 ? 0 : 1 + idx[q]];
+            }
+            continue;
+        }
+        for (size_t i = 0; i < np && st == RFBI_OK; i++) {
+            char val[64];
+            snprintf(val, sizeof val, "%.15g", v[i * nc]);
+            v[i * nc] = strtod(val, NULL); /* the value used is the value written */
+            config pc = *c;
+            if ((st = config_set(&pc, p->x, val, f->path, err, errlen)) != RFBI_OK ||
+                (st = config_finish(&pc, err, errlen)) != RFBI_OK)
+                break;
+            if (i == 0)
+                for (size_t q = 0; q < p->nq && st == RFBI_OK; q++)
+                    if (output_index(pc.model.n_stories, pc.model.base, p->q[q]) < 0) {
+                        snprintf(err, errlen, "%s:%d: panel [%s]: quantity '%s' is not an output",
+                                 f->path, cv->line, p->id, p->q[q]);
+                        st = RFBI_EINVAL;
+                    }
+            if (st != RFBI_OK || (st = engine_sigma(e, &pc, r)) != RFBI_OK)
+                break;
+            if (p->ratio[0]) {
+                *cr = pc;
+                if ((st = figdef_apply(cr, p->ratio, f->path, err, errlen)) != RFBI_OK ||
+                    (st = config_finish(cr, err, errlen)) != RFBI_OK ||
+                    (st = engine_sigma(e, cr, rr)) != RFBI_OK)
+                    break;
+            }
+            for (size_t q = 0; q < p->nq; q++) {
+                const long k = output_index(pc.model.n_stories, pc.model.base, p->q[q]);
+                double y = r->sigma[k];
+                if (p->ratio[0]) {
+                    const long kr = output_index(cr->model.n_stories, cr->model.base, p->q[q]);
+                    if (kr < 0) {
+                        snprintf(err, errlen, "panel [%s]: the ratio configuration has no '%s'",
+                                 p->id, p->q[q]);
+                        st = RFBI_EINVAL;
+                        break;
+                    }
+                    y /= rr->sigma[kr];
+                }
+                v[i * nc + 1 + ci * p->nq + q] = p->scale * y;
+            }
+        }
+    }
+    if (st == RFBI_OK) {
+        sbuf_printf(dat, "# rfbi figure data: panel %s of %s (%s)\n", p->id, f->id, f->path);
+        sbuf_printf(dat, "# %s\n", p->title);
+        sbuf_printf(dat, "# x: %s; y: %s of %s", p->kind == FIGDEF_PSD ? "f (Hz)" : p->x,
+                    p->kind == FIGDEF_PSD ? "one-sided PSD" : "standard deviation",
+                    p->q[0]);
+        for (size_t q = 1; q < p->nq; q++)
+            sbuf_printf(dat, ", %s", p->q[q]);
+        sbuf_puts(dat, " (SI units)\n");
+        if (p->scale != 1.0)
+            sbuf_printf(dat, "# every value is multiplied by %.17g\n", p->scale);
+        if (p->ratio[0])
+            sbuf_printf(dat, "# every value is divided by that of the same curve with %s\n", p->ratio);
+        sbuf_puts(dat, "# every curve: rfbi defaults (rfbi sigma --help), then the figure defaults, then its keys\n");
+        for (size_t ci = 0; ci < p->ncurves; ci++)
+            sbuf_printf(dat, "# curve %zu \"%s\": %s %s\n", ci + 1, p->curves[ci].legend,
+                        f->defaults, p->curves[ci].keys);
+        sbuf_printf(dat, "# columns: %s", p->kind == FIGDEF_PSD ? "f" : p->x);
+        for (size_t ci = 0; ci < p->ncurves; ci++)
+            for (size_t q = 0; q < p->nq; q++)
+                sbuf_printf(dat, " c%zu_%s", ci + 1, p->q[q]);
+        sbuf_puts(dat, "\n");
+        for (size_t i = 0; i < np; i++) {
+            for (size_t k = 0; k < nc; k++) {
+                if (k)
+                    sbuf_puts(dat, " ");
+                sbuf_double(dat, v[i * nc + k]);
+            }
+            sbuf_puts(dat, "\n");
+        }
+        st = sbuf_status(dat);
+    }
+    free(v);
+    free(c);
+    free(cr);
+    free(r);
+    free(rr);
+    free(row);
+    return st;
+}
+
+/* Append s with gnuplot double-quote escapes. */
+static void gp_string(sbuf *gp, const char *s)
+{
+    sbuf_puts(gp, "\"");
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\')
+            sbuf_puts(gp, "\\");
+        sbuf_append(gp, s, 1);
+    }
+    sbuf_puts(gp, "\"");
+}
+
+int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
+{
+    if (!f || !p || !gp)
+        return RFBI_EINVAL;
+    /* Okabe-Ito colours, distinguishable by most colour-blind readers, and a
+       dash pattern per curve so that curves stay apart in grey print. */
+    static const char *const colour[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                         "#E69F00", "#56B4E9", "#000000", "#8C564B"};
+    sbuf_printf(gp, "# gnuplot script for panel %s of %s, written by rfbi figures from %s.\n",
+                p->id, f->id, f->path);
+    sbuf_printf(gp, "# %s\n# Plots %s.dat; writes out.png and out.pdf (out = \"%s\" unless set).\n",
+                p->title, p->id, p->id);
+    sbuf_printf(gp, "if (!exists(\"out\")) out = \"%s\"\n", p->id);
+    sbuf_puts(gp, "set encoding utf8\n");
+    sbuf_puts(gp, "set terminal pngcairo size 1200,800 enhanced font \"DejaVu Sans,17\" linewidth 2\n");
+    sbuf_puts(gp, "set output out.\".png\"\n");
+    sbuf_puts(gp, "set title ");
+    gp_string(gp, p->title);
+    sbuf_puts(gp, " font \",15\"\nset xlabel ");
+    gp_string(gp, p->xlabel[0] ? p->xlabel : p->x);
+    sbuf_puts(gp, "\nset ylabel ");
+    gp_string(gp, p->ylabel);
+    sbuf_puts(gp, "\n");
+    sbuf_printf(gp, "set xrange [%.17g:%.17g]\n", p->start, p->stop);
+    if (p->ylog)
+        sbuf_puts(gp, "set logscale y\nset format y \"10^{%L}\"\n");
+    sbuf_puts(gp, "set grid lw 0.5 lc rgb \"#c0c0c0\"\n");
+    sbuf_puts(gp, "set key outside right top Left reverse samplen 3 spacing 1.2 font \",14\"\n");
+    sbuf_puts(gp, "set border lw 1\nset tics out nomirror\n");
+    /* ... and a marker per curve every tenth of the range, so that even
+       same-dash curves (several quantities per curve) differ in grey */
+    static const char *const dash[] = {"1", "2", "3", "4", "5", "(18,6,3,6)", "(3,3)",
+                                       "(24,4,4,4,4,4)"};
+    static const int marker[] = {7, 5, 9, 13, 6, 4, 8, 12};
+    const size_t every = p->npoints / 10 > 1 ? p->npoints / 10 : 1;
+    sbuf_printf(gp, "plot \\\n");
+    size_t col = 2;
+    for (size_t ci = 0; ci < p->ncurves; ci++)
+        for (size_t q = 0; q < p->nq; q++, col++) {
+            const char *dt = p->nq > 1 ? dash[q % 8] : dash[ci % 8];
+            sbuf_printf(gp,
+                        "  \"%s.dat\" using 1:%zu with linespoints lw 1.5 dt %s lc rgb \"%s\" "
+                        "pt %d ps 1.1 pi %zu title ",
+                        p->id, col, dt, colour[ci % 8], marker[ci % 8], every);
+            char title[2 * FIGDEF_TEXT];
+            if (p->nq > 1)
+                snprintf(title, sizeof title, "%s, %s", p->curves[ci].legend, p->q[q]);
+            else
+                snprintf(title, sizeof title, "%s", p->curves[ci].legend);
+            gp_string(gp, title);
+            sbuf_puts(gp, (ci + 1 == p->ncurves && q + 1 == p->nq) ? "\n" : ", \\\n");
+        }
+    sbuf_puts(gp, "set terminal pdfcairo size 7.5in,5in enhanced font \"DejaVu Sans,11\" linewidth 2\n");
+    sbuf_puts(gp, "set output out.\".pdf\"\nreplot\nunset output\n");
+    return sbuf_status(gp);
+}
+
+int plot_write_atomic(const char *path, const char *text, size_t len)
+{
+    char tmp[4096];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+        return RFBI_EIO;
+    FILE *fp = fopen(tmp, "wb");
+    if (!fp)
+        return RFBI_EIO;
+    int ok = fwrite(text, 1, len, fp) == len;
+    ok = (fclose(fp) == 0) && ok;
+    if (!ok || rename(tmp, path) != 0) {
+        remove(tmp);
+        return RFBI_EIO;
+    }
+    return RFBI_OK;
+}
+
+int plot_gnuplot_run(const char *dir, const char *script, const char *outbase, char *err,
+                     size_t errlen)
+{
+    int pfd[2];
+    if (pipe(pfd) != 0) {
+        snprintf(err, errlen, "cannot run gnuplot: %s", strerror(errno));
+        return RFBI_EIO;
+    }
+    char expr[512];
+    snprintf(expr, sizeof expr, "out='%s'", outbase);
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(pfd[0]);
+        close(pfd[1]);
+        snprintf(err, errlen, "cannot run gnuplot: %s", strerror(errno));
+        return RFBI_EIO;
+    }
+    if (pid == 0) {
+        close(pfd[0]);
+        dup2(pfd[1], 2);
+        int devnull = open("/dev/null", O_WRONLY);
+        if (devnull >= 0)
+            dup2(devnull, 1);
+        if (chdir(dir) != 0)
+            _exit(126);
+        execlp("gnuplot", "gnuplot", "-e", expr, script, (char *)NULL);
+        _exit(127);
+    }
+    close(pfd[1]);
+    char msg[1024];
+    size_t len = 0;
+    ssize_t n;
+    while ((n = read(pfd[0], msg + len, sizeof msg - 1 - len)) > 0 && len < sizeof msg - 1)
+        len += (size_t)n;
+    char sink[256];
+    while (read(pfd[0], sink, sizeof sink) > 0)
+        ;
+    msg[len] = '\0';
+    close(pfd[0]);
+    int ws = 0;
+    waitpid(pid, &ws, 0);
+    if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0 || len > 0) {
+        char *nl = strchr(msg, '\n');
+        if (nl)
+            *nl = '\0';
+        if (WIFEXITED(ws) && WEXITSTATUS(ws) == 127)
+            snprintf(err, errlen, "gnuplot is not installed (run make deps)");
+        else
+            snprintf(err, errlen, "gnuplot failed on %s/%s: %s", dir, script,
+                     len ? msg : "no message");
+        return RFBI_EIO;
+    }
+    return RFBI_OK;
+}

@@ -1,0 +1,100 @@
+/*
+ * test_figdef.c — figure definitions: the committed ones describe exactly
+ * MODEL.md's panels (Fig. 2; 3a-b; 4a-d; 5a-f; 6a-b); bad definitions are
+ * refused with the line and the key.
+ */
+#include "figdef.h"
+#include "rfbi.h"
+#include "testutil.h"
+
+static char err[1024];
+
+static const char *tmp_def(const char *text)
+{
+    static char path[64];
+    strcpy(path, "/tmp/rfbi-fig-XXXXXX");
+    int fd = mkstemp(path);
+    assert_true(write(fd, text, strlen(text)) == (ssize_t)strlen(text));
+    close(fd);
+    return path;
+}
+
+static void test_the_committed_definitions_hold_every_panel_of_model_md(void **state)
+{
+    (void)state;
+    const char *files[] = {"figures/fig2.ini", "figures/fig3.ini", "figures/fig4.ini",
+                           "figures/fig5.ini", "figures/fig6.ini"};
+    const char *want[] = {"fig2", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c", "fig4d", "fig5a",
+                          "fig5b", "fig5c", "fig5d", "fig5e", "fig5f", "fig6a", "fig6b"};
+    size_t k = 0;
+    figdef_file *f = malloc(sizeof *f);
+    for (size_t i = 0; i < 5; i++) {
+        int line;
+        if (figdef_load(files[i], f, &line, err, sizeof err) != RFBI_OK)
+            fail_msg("%s:%d: %s", files[i], line, err);
+        for (size_t p = 0; p < f->npanels; p++, k++) {
+            assert_true(k < 15);
+            assert_string_equal(f->panels[p].id, want[k]);
+            if (f->panels[p].kind == FIGDEF_PSD) {
+                /* MODEL.md: PSD plots over 0-10 Hz at least, log y */
+                assert_true(f->panels[p].stop >= 10.0 && f->panels[p].ylog);
+            }
+        }
+    }
+    assert_int_equal(k, 15);
+    /* spot checks against MODEL.md: Fig. 3 has six curves, Fig. 5d is a ratio */
+    int line;
+    assert_int_equal(figdef_load("figures/fig3.ini", f, &line, err, sizeof err), RFBI_OK);
+    assert_int_equal(f->panels[0].ncurves, 6);
+    assert_int_equal(figdef_load("figures/fig5.ini", f, &line, err, sizeof err), RFBI_OK);
+    assert_string_equal(f->panels[3].ratio, "base=fixed");
+    assert_true(f->panels[0].step <= 0.05);
+    free(f);
+}
+
+static void expect_bad(const char *text, int status, int want_line, const char *needle)
+{
+    figdef_file *f = malloc(sizeof *f);
+    const char *p = tmp_def(text);
+    int line = -1;
+    const int st = figdef_load(p, f, &line, err, sizeof err);
+    if (st != status || line != want_line || !strstr(err, needle))
+        fail_msg("status %d (want %d), line %d (want %d), message '%s' (want '%s')", st, status,
+                 line, want_line, err, needle);
+    unlink(p);
+    free(f);
+}
+
+static void test_bad_definitions_name_the_line_and_the_key(void **state)
+{
+    (void)state;
+    const char *head = "[figure]\nid = figX\ndefaults = xi=A\n[p1]\nkind = sweep\nx = Ts\n"
+                       "range = 0.1:1:0.1\nquantity = y5\n";
+    char text[1024];
+    snprintf(text, sizeof text, "%scurve = Tz=1 | bad\n", head);
+    expect_bad(text, RFBI_EINVAL, 9, "'Tz'");
+    snprintf(text, sizeof text, "%scurve = Ts=-1 | bad\n", head);
+    expect_bad(text, RFBI_EINVAL, 9, "'Ts'");
+    snprintf(text, sizeof text, "%scolour = red\n", head);
+    expect_bad(text, RFBI_EFORMAT, 9, "'colour'");
+    expect_bad("[figure]\nid = f\n[p]\nrange = 1:0:1\n", RFBI_EFORMAT, 4, "'range'");
+    expect_bad("[figure]\nid = f\n[p]\nkind = sweep\nx = N\n", RFBI_EINVAL, 5, "'x'");
+    expect_bad("[figure]\nid = f\n[p]\nkind = sweep\nx = Ts\nrange = 0:1:0.5\ncurve = Ts=1\n",
+               RFBI_EFORMAT, 4, "quantity");
+    expect_bad("[figure]\ndefaults = xi=Q\n", RFBI_EINVAL, 2, "'xi'");
+    expect_bad("[figure]\nid = f\nthis is not ini\n", RFBI_EFORMAT, 3, "malformed");
+    expect_bad("[p]\nkind = psd\n", RFBI_EFORMAT, 0, "id");
+    figdef_file *f = malloc(sizeof *f);
+    int line;
+    assert_int_equal(figdef_load("/nonexistent/fig.ini", f, &line, err, sizeof err), RFBI_EIO);
+    free(f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_the_committed_definitions_hold_every_panel_of_model_md),
+        cmocka_unit_test(test_bad_definitions_name_the_line_and_the_key),
+    };
+    return cmocka_run_group_tests_name("figdef", tests, NULL, NULL);
+}
