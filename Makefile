@@ -2,6 +2,7 @@
 #   make            build build/rfbi
 #   make test       install missing Debian packages, run every test, then the
 #                   same tests built with AddressSanitizer and UBSan
+#   make report     the main job: figures, report/report.md and report/report.pdf
 #   make figures    the paper's figures: report/figures/<panel>.{dat,gp,png,pdf}
 #                   from figures/*.ini, and Fig. 1 (fig1.png, fig1.pdf)
 #   make bench      the speed benchmarks (figures go in BENCHMARKS.md)
@@ -11,7 +12,8 @@
 
 PACKAGES := gcc make pkg-config liblapacke-dev liblapack-dev libblas-dev \
             libcmocka-dev libinih-dev libcairo2-dev gnuplot-nox fonts-dejavu-core \
-            poppler-utils
+            poppler-utils texlive-latex-base texlive-latex-recommended \
+            texlive-fonts-recommended lmodern
 PKGS     := lapacke lapack blas inih cairo
 
 CC       ?= cc
@@ -29,7 +31,7 @@ LIB_SRC  := $(filter-out src/main.c,$(wildcard src/*.c))
 HDRS     := $(wildcard src/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
-.PHONY: all test test-plain test-sanitize bench deps clean figures figures-build
+.PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build
 all: deps
 	@$(MAKE) --no-print-directory build/rfbi
 
@@ -59,7 +61,9 @@ build/asan/tests/%: tests/%.c tests/testutil.h build/asan/librfbi.a build/asan/r
 build/obj build/tests build/asan/obj build/asan/tests build/bench:
 	mkdir -p $@
 
+# The report tests check the built report, so the report is made first.
 test: deps
+	@$(MAKE) --no-print-directory report-build
 	@$(MAKE) --no-print-directory test-plain test-sanitize
 
 # Each test binary runs with RFBI_BIN naming the rfbi program of its build.
@@ -90,6 +94,24 @@ report/figures/fig1.png: build/rfbi
 	@./build/rfbi fig1 --out report/figures
 build/figstamps:
 	mkdir -p $@
+
+# ---- the report: Markdown and LaTeX from the templates, PDF by pdflatex in a
+# scratch folder; each output is renamed into place only when complete ----
+report: deps
+	@$(MAKE) --no-print-directory report-build
+report-build: build/report.stamp report/report.pdf
+build/report.stamp: build/rfbi templates/report.md.in templates/report.tex.in $(FIGDEFS) \
+                    $(FIGSTAMPS) report/figures/fig1.png
+	@./build/rfbi report --templates templates --out report $(FIGDEFS)
+	@touch $@
+report/report.pdf: build/report.stamp
+	@rm -rf build/latex && mkdir -p build/latex
+	@cp report/report.tex build/latex/ && ln -s ../../report/figures build/latex/figures
+	@cd build/latex && for pass in 1 2; do \
+	  pdflatex -interaction=nonstopmode -halt-on-error report.tex > pdflatex.log 2>&1 || \
+	  { tail -20 pdflatex.log; echo "pdflatex failed: build/latex/pdflatex.log"; exit 1; }; done
+	@mv build/latex/report.pdf report/report.pdf.tmp && mv report/report.pdf.tmp report/report.pdf
+	@echo "rfbi: report: report/report.pdf ($$(pdfinfo report/report.pdf | awk '/^Pages/ {print $$2}') pages)" >&2
 
 bench: deps
 	@$(MAKE) --no-print-directory build/bench/bench build/rfbi

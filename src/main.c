@@ -5,6 +5,7 @@
  *   rfbi psd   [-c FILE.ini] [KEY=VALUE ...] [--format table|csv]
  *   rfbi figures [--out DIR] FIGURE.ini ...
  *   rfbi fig1    [--out DIR] [N=5]
+ *   rfbi report  [--templates DIR] [--out DIR] FIGURE.ini ...
  *
  * Only this file prints and exits.  Exit status: 0 success; 1 numerical
  * failure (its cause said); 2 bad input or usage (one line naming the
@@ -16,6 +17,8 @@
 #include "engine.h"
 #include "figdef.h"
 #include "plot.h"
+#include "report.h"
+#include "reportgen.h"
 #include "rfbi.h"
 #include "sbuf.h"
 #include "schematic.h"
@@ -73,7 +76,9 @@ static void usage_main(FILE *fp)
             "  psd     input PSD and every response PSD over frequency\n"
             "  figures [--out DIR] FIGURE.ini ...: every panel of each figure definition:\n"
             "          data file, gnuplot script, PNG and PDF (default DIR report/figures)\n"
-            "  fig1    [--out DIR] [N=5]: the schematic of Fig. 1 (cairo), PNG and PDF\n\n"
+            "  fig1    [--out DIR] [N=5]: the schematic of Fig. 1 (cairo), PNG and PDF\n"
+            "  report  [--templates DIR] [--out DIR] FIGURE.ini ...: fill templates/report.md.in\n"
+            "          and report.tex.in into DIR/report.md and report.tex (default DIR report)\n\n"
             "'rfbi <command> --help' shows a command's options.  Keys (config file and\n"
             "command line alike; the command line wins):\n%s",
             config_help());
@@ -673,6 +678,125 @@ static int cmd_figures(int argc, char **argv)
     return rc;
 }
 
+static char *read_text(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    sbuf sb;
+    sbuf_init(&sb);
+    char buf[8192];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
+        sbuf_append(&sb, buf, n);
+    const int bad = ferror(fp) || sbuf_status(&sb) != RFBI_OK;
+    fclose(fp);
+    if (bad) {
+        sbuf_free(&sb);
+        return NULL;
+    }
+    if (!sb.text)
+        sbuf_puts(&sb, "");
+    return sb.text; /* owned by the caller */
+}
+
+/* rfbi report [--templates DIR] [--out DIR] FIGURE.ini ... */
+static int cmd_report(int argc, char **argv)
+{
+    const double t0 = seconds_now();
+    const char *tdir = "templates", *out = "report";
+    size_t nfiles = 0;
+    for (int i = 2; i < argc; i++) {
+        if ((strcmp(argv[i], "--templates") == 0 || strcmp(argv[i], "--out") == 0) && i + 1 < argc) {
+            if (argv[i][2] == 't')
+                tdir = argv[++i];
+            else
+                out = argv[++i];
+        } else if (argv[i][0] == '-') {
+            die_input("command line: unknown option '%s'", argv[i]);
+        } else {
+            nfiles++;
+        }
+    }
+    if (nfiles == 0)
+        die_input("command line: rfbi report needs the figure definition files (figures/*.ini)");
+    figdef_file *defs = calloc(nfiles, sizeof *defs);
+    if (!defs) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    char err[2 * CONFIG_ERR_MAX];
+    size_t k = 0;
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "--templates") == 0 || strcmp(argv[i], "--out") == 0) {
+            i++;
+            continue;
+        }
+        int line = 0;
+        if (figdef_load(argv[i], &defs[k], &line, err, sizeof err) != RFBI_OK) {
+            if (line > 0)
+                die_input("%s:%d: %s", argv[i], line, err);
+            die_input("%s: %s", argv[i], err);
+        }
+        k++;
+    }
+    static const char *const names[2] = {"report.md", "report.tex"};
+    char *tmpl[2];
+    char path[4096];
+    for (int f = 0; f < 2; f++) {
+        snprintf(path, sizeof path, "%s/%s.in", tdir, names[f]);
+        if (!(tmpl[f] = read_text(path)))
+            die_input("%s: cannot read the template", path);
+    }
+    /* provenance */
+    char gpv[128] = "gnuplot (version unknown)";
+    FILE *pp = popen("gnuplot --version 2>/dev/null", "r");
+    if (pp) {
+        if (fgets(gpv, sizeof gpv, pp))
+            gpv[strcspn(gpv, "\n")] = '\0';
+        pclose(pp);
+    }
+    sbuf cmd;
+    sbuf_init(&cmd);
+    sbuf_puts(&cmd, "rfbi");
+    for (int i = 1; i < argc; i++)
+        sbuf_printf(&cmd, " %s", argv[i]);
+    report_vars *vars = NULL;
+    int st = report_vars_alloc(&vars);
+    report_meta meta = {sbuf_text(&cmd), "figures", gpv, t0};
+    if (st == RFBI_OK)
+        st = report_compute(defs, nfiles, &meta, vars, err, sizeof err);
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: report: %s%s%s\n", rfbi_strerror(st), err[0] ? ": " : "", err);
+        return EXIT_NUMERIC;
+    }
+    /* fill both, and write only when both are good */
+    sbuf doc[2];
+    for (int f = 0; f < 2; f++) {
+        sbuf_init(&doc[f]);
+        snprintf(path, sizeof path, "%s/%s.in", tdir, names[f]);
+        st = report_fill(vars, tmpl[f], path, f ? REPORT_TEX : REPORT_MD, &doc[f], err, sizeof err);
+        if (st != RFBI_OK)
+            die_input("%s", err);
+    }
+    ensure_dir(out);
+    for (int f = 0; f < 2; f++) {
+        snprintf(path, sizeof path, "%s/%s", out, names[f]);
+        if (plot_write_atomic(path, sbuf_text(&doc[f]), doc[f].len) != RFBI_OK) {
+            fprintf(stderr, "rfbi: cannot write %s\n", path);
+            return EXIT_NUMERIC;
+        }
+        sbuf_free(&doc[f]);
+        free(tmpl[f]);
+    }
+    fprintf(stderr, "rfbi: report: %s/report.md and %s/report.tex in %.1f s\n", out, out,
+            seconds_now() - t0);
+    report_vars_free(vars);
+    sbuf_free(&cmd);
+    free(defs);
+    return 0;
+}
+
 /* rfbi fig1 [--out DIR] [N=5] */
 static int cmd_fig1(int argc, char **argv)
 {
@@ -720,6 +844,8 @@ int main(int argc, char **argv)
         return cmd_figures(argc, argv);
     if (strcmp(cmd, "fig1") == 0)
         return cmd_fig1(argc, argv);
+    if (strcmp(cmd, "report") == 0)
+        return cmd_report(argc, argv);
     int is_sigma = strcmp(cmd, "sigma") == 0, is_psd = strcmp(cmd, "psd") == 0;
     if (!is_sigma && !is_psd)
         die_input("unknown command '%s' (try 'rfbi --help')", cmd);
