@@ -695,9 +695,10 @@ static int b_conclusions_raw(gen *g, report_format f, sbuf *out, const void *arg
     /* (1) */
     sbuf_printf(out, "%s%s*Sensitivity studies of the isolator and superstructure parameters are "
                      "possible, quickly and accurately, by the frequency-domain method.* Evidence: "
-                     "the %zu configurations of Figs. 5 and 6 (every $\\sigma$ of each) took "
-                     "%.0f ms here, and the exact and quadrature routes agree to the figure in "
-                     "the verification section.",
+                     "the %zu configurations of Figs. 5 and 6 at the paper's resolution ($T_s$ "
+                     "step 0.05 s, $\\xi_b$ step 0.01; every $\\sigma$ of each) took %.0f ms "
+                     "here, and the exact and quadrature routes agree as the verification "
+                     "section says.",
                 item, tex ? "" : "1. ", ca->sweep_n, ca->sweep_ms);
     verdict(out, f, ca->sweep_ms < 1000.0, NULL);
     sbuf_puts(out, tex ? "\n" : "\n\n");
@@ -977,6 +978,25 @@ int report_compute(const figdef_file *figs, size_t nfigs, const report_meta *met
     if (st == RFBI_OK)
         st = set_built(&g, v, "conclusions", b_conclusions, &ca);
 
+    /* every point of every sweep panel, by both routes (the PSD panels share
+       the frequency responses that the quadrature route integrates) */
+    size_t panel_points = 0;
+    for (size_t i = 0; i < nfigs && st == RFBI_OK; i++)
+        for (size_t p = 0; p < figs[i].npanels && st == RFBI_OK; p++) {
+            const figdef_panel *pn = &figs[i].panels[p];
+            if (pn->kind != FIGDEF_SWEEP)
+                continue;
+            for (size_t c = 0; c < pn->ncurves && st == RFBI_OK; c++)
+                for (size_t k = 0; k < pn->npoints && st == RFBI_OK; k++) {
+                    char keys[FIGDEF_TEXT * 3];
+                    snprintf(keys, sizeof keys, "%s %s %s=%.15g%s%s", figs[i].defaults,
+                             pn->curves[c].keys, pn->x, pn->start + (double)k * pn->step,
+                             pn->ratio[0] ? " " : "", pn->ratio);
+                    st = run(&g, keys);
+                    panel_points++;
+                }
+        }
+
     /* the MODEL.md locking case */
     if (st == RFBI_OK) {
         config_default(g.c);
@@ -1004,16 +1024,18 @@ int report_compute(const figdef_file *figs, size_t nfigs, const report_meta *met
     }
     if (st == RFBI_OK)
         st = report_vars_setf(v, "verification",
-                              "Every configuration this report computes (%zu of them, in the "
-                              "figure paragraphs, the tables and the conclusions) was computed by "
-                              "both routes; the largest relative difference in any $\\sigma$ is "
-                              "%.1e (the tests require 1e-6), at `%s`. The figures' %zu sweep "
-                              "points use the same engine. Eq. (8), with the superstructure made "
+                              "Every configuration this report computes, in the figure paragraphs, "
+                              "the tables and the conclusions, and every point of every sweep "
+                              "panel (%zu points, with the ratio panels' fixed-base "
+                              "denominators; %zu configurations computed in all), was computed "
+                              "by both routes; the largest relative difference in any $\\sigma$ "
+                              "is %.1e (the tests require 1e-6), at `%s`. Eq. (8), with the "
+                              "superstructure made "
                               "rigid ($T_s$ = 1e-6 s), white noise $G_0$ = 2e-3 m$^2$/s$^3$, "
                               "$\\mu'$ = 0.05, $\\xi_b$ = 0.05: the general solver's "
                               "$\\sigma_{\\dot y_b}$ differs from the closed form by %.1e "
                               "($m_{\\mathrm{ref}} = M_t$) and %.1e ($m_{\\mathrm{ref}} = m_b$).",
-                              g.checked, g.worst, g.worst_where, ca.sweep_n, e8t, e8b);
+                              panel_points, g.checked, g.worst, g.worst_where, e8t, e8b);
     if (st == RFBI_OK) {
         /* LaTeX cannot take the backquotes: redefine its form */
         const char *md = report_vars_get(v, "verification", REPORT_MD);
