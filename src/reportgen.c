@@ -620,6 +620,42 @@ static int b_reductions(gen *g, report_format f, sbuf *out, const void *arg)
     return RFBI_OK;
 }
 
+/* Story-by-story drifts of the Fig. 3 configurations. */
+static int b_drifts(gen *g, report_format f, sbuf *out, const void *arg)
+{
+    (void)arg;
+    static const char *const rows[6][2] = {
+        {"fixed base, set A", "Ts=0.5 base=fixed xi=A"},
+        {"isolated, set A, 0.10", "Ts=0.5 xi=A xi_b=0.10 xi_e=0.10"},
+        {"isolated, set A, 0.20", "Ts=0.5 xi=A xi_b=0.20 xi_e=0.20"},
+        {"fixed base, set B", "Ts=0.5 base=fixed xi=B"},
+        {"isolated, set B, 0.10", "Ts=0.5 xi=B xi_b=0.10 xi_e=0.10"},
+        {"isolated, set B, 0.20", "Ts=0.5 xi=B xi_b=0.20 xi_e=0.20"},
+    };
+    report_table t;
+    report_table_init(&t, "$T_s$ = 0.5 s ($\\xi_b = \\xi_e$)|$d_1$|$d_2$|$d_3$|$d_4$|$d_5$",
+                      "lrrrrr");
+    int st = RFBI_OK;
+    for (size_t r = 0; r < 6 && st == RFBI_OK; r++) {
+        double d[5];
+        for (size_t i = 0; i < 5; i++) {
+            char name[8];
+            snprintf(name, sizeof name, "d%zu", i + 1);
+            d[i] = sig(g, &st, name, "%s", rows[r][1]);
+        }
+        if (st != RFBI_OK)
+            break;
+        char row[512];
+        snprintf(row, sizeof row, "%s|%.4g|%.4g|%.4g|%.4g|%.4g", rows[r][0], d[0] * 1e3,
+                 d[1] * 1e3, d[2] * 1e3, d[3] * 1e3, d[4] * 1e3);
+        report_table_row(&t, row);
+    }
+    if (st == RFBI_OK)
+        st = report_table_render(&t, f, out);
+    report_table_free(&t);
+    return st;
+}
+
 /* ---- the seven conclusions ---- */
 
 typedef struct {
@@ -975,6 +1011,8 @@ int report_compute(const figdef_file *figs, size_t nfigs, const report_meta *met
         st = set_built(&g, v, "fig6_text", b_fig6, NULL);
     if (st == RFBI_OK)
         st = set_built(&g, v, "reduction_tables", b_reductions, NULL);
+    if (st == RFBI_OK)
+        st = set_built(&g, v, "drift_table", b_drifts, NULL);
     if (st == RFBI_OK)
         st = set_built(&g, v, "conclusions", b_conclusions, &ca);
 
