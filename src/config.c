@@ -277,9 +277,17 @@ int config_set(config *c, const char *key, const char *value, const char *where,
 
 /* ---- INI ---------------------------------------------------------------- */
 
+char *config_line_read(char *str, int num, void *stream)
+{
+    config_line_reader *rd = stream;
+    char *r = fgets(str, num, rd->fp);
+    if (r)
+        rd->line++;
+    return r;
+}
+
 typedef struct {
-    FILE *fp;
-    int line;        /* lines read so far */
+    config_line_reader rd;
     config *c;
     const char *path;
     int err_line;    /* first handler error, 0 if none */
@@ -288,37 +296,28 @@ typedef struct {
     size_t errlen;
 } config_ini_ctx;
 
-static char *config_ini_read_line(char *str, int num, void *stream)
-{
-    config_ini_ctx *x = stream;
-    char *r = fgets(str, num, x->fp);
-    if (r)
-        x->line++;
-    return r;
-}
-
 static int config_ini_entry(void *user, const char *section, const char *name, const char *value)
 {
     config_ini_ctx *x = user;
     if (x->err_line)
         return 0;
     if (section && section[0]) {
-        x->err_line = x->line;
+        x->err_line = x->rd.line;
         x->err_status = RFBI_EFORMAT;
         snprintf(x->err, x->errlen, "section [%s]: a config file has no sections", section);
         return 0;
     }
     char where[CONFIG_WHERE_MAX];
-    snprintf(where, sizeof where, "%s:%d", x->path, x->line);
+    snprintf(where, sizeof where, "%s:%d", x->path, x->rd.line);
     if (!value) {
-        x->err_line = x->line;
+        x->err_line = x->rd.line;
         x->err_status = RFBI_EFORMAT;
         snprintf(x->err, x->errlen, "key '%s' has no value", name);
         return 0;
     }
     int st = config_set(x->c, name, value, where, x->err, x->errlen);
     if (st != RFBI_OK) {
-        x->err_line = x->line;
+        x->err_line = x->rd.line;
         x->err_status = st;
         return 0;
     }
@@ -335,8 +334,8 @@ int config_load_ini(config *c, const char *path, int *line, char *err, size_t er
         snprintf(err, errlen, "cannot open config file: %s", strerror(errno));
         return RFBI_EIO;
     }
-    config_ini_ctx x = {fp, 0, c, path, 0, RFBI_OK, err, errlen};
-    int r = ini_parse_stream(config_ini_read_line, &x, config_ini_entry, &x);
+    config_ini_ctx x = {{fp, 0}, c, path, 0, RFBI_OK, err, errlen};
+    int r = ini_parse_stream(config_line_read, &x.rd, config_ini_entry, &x);
     int rd_err = ferror(fp);
     fclose(fp);
     if (rd_err) {

@@ -15,6 +15,7 @@
 #include "spectrum.h"
 
 #include <stddef.h>
+#include <stdio.h>
 
 #define CONFIG_ERR_MAX 512
 #define CONFIG_WHERE_MAX 160
@@ -58,6 +59,15 @@ int config_set(config *c, const char *key, const char *value, const char *where,
  * value); *line receives the offending line number (0 for RFBI_EIO).
  */
 int config_load_ini(config *c, const char *path, int *line, char *err, size_t errlen);
+
+/* An inih reader (ini_parse_stream) that counts the lines it reads, so that
+   handlers can name the line of an entry: pass a config_line_reader * as the
+   stream. */
+typedef struct {
+    FILE *fp;
+    int line;  /* lines read so far */
+} config_line_reader;
+char *config_line_read(char *str, int num, void *stream);
 
 /*
  * Check the keys together and derive model.xi and spectrum: a damping list

@@ -35,8 +35,7 @@ int figdef_apply(void *cfgp, const char *keys, const char *where, char *err, siz
 }
 
 typedef struct {
-    FILE *fp;
-    int line;
+    config_line_reader rd;
     figdef_file *f;
     figdef_panel *cur;     /* NULL in [figure] */
     int in_figure;
@@ -44,15 +43,6 @@ typedef struct {
     char *err;
     size_t errlen;
 } figdef_ctx;
-
-static char *figdef_read_line(char *str, int num, void *stream)
-{
-    figdef_ctx *x = stream;
-    char *r = fgets(str, num, x->fp);
-    if (r)
-        x->line++;
-    return r;
-}
 
 static int figdef_fail(figdef_ctx *x, int status, const char *fmt, ...)
 {
@@ -64,7 +54,7 @@ static int figdef_fail(figdef_ctx *x, int status, const char *fmt, ...)
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     snprintf(x->err, x->errlen, "%s", msg);
-    x->err_line = x->line;
+    x->err_line = x->rd.line;
     x->err_status = status;
     return 0;
 }
@@ -108,7 +98,7 @@ static int figdef_entry(void *user, const char *section, const char *name, const
             config c;
             config_default(&c);
             char where[FIGDEF_TEXT + 16];
-            snprintf(where, sizeof where, "%s:%d", f->path, x->line);
+            snprintf(where, sizeof where, "%s:%d", f->path, x->rd.line);
             if (figdef_apply(&c, value, where, x->err, x->errlen) != RFBI_OK)
                 return figdef_fail(x, RFBI_EINVAL, "key 'defaults': %s", x->err);
             return copy_text(x, f->defaults, sizeof f->defaults, name, value);
@@ -131,7 +121,7 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         memset(x->cur, 0, sizeof *x->cur);
         snprintf(x->cur->id, sizeof x->cur->id, "%s", section);
         x->cur->scale = 1.0;
-        x->cur->line = x->line;
+        x->cur->line = x->rd.line;
     }
     figdef_panel *p = x->cur;
     if (strcmp(name, "title") == 0)
@@ -218,12 +208,12 @@ static int figdef_entry(void *user, const char *section, const char *name, const
             leg++;
         if (!copy_text(x, c->legend, sizeof c->legend, name, leg))
             return 0;
-        c->line = x->line;
+        c->line = x->rd.line;
         /* the curve's whole configuration must be valid */
         config cf;
         config_default(&cf);
         char where[FIGDEF_TEXT + 16];
-        snprintf(where, sizeof where, "%s:%d", f->path, x->line);
+        snprintf(where, sizeof where, "%s:%d", f->path, x->rd.line);
         if (figdef_apply(&cf, f->defaults, where, x->err, x->errlen) != RFBI_OK ||
             figdef_apply(&cf, c->keys, where, x->err, x->errlen) != RFBI_OK ||
             config_finish(&cf, x->err, x->errlen) != RFBI_OK)
@@ -250,8 +240,8 @@ int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t
         snprintf(err, errlen, "cannot open figure definition: %s", strerror(errno));
         return RFBI_EIO;
     }
-    figdef_ctx x = {fp, 0, out, NULL, 0, 0, RFBI_OK, err, errlen};
-    int r = ini_parse_stream(figdef_read_line, &x, figdef_entry, &x);
+    figdef_ctx x = {{fp, 0}, out, NULL, 0, 0, RFBI_OK, err, errlen};
+    int r = ini_parse_stream(config_line_read, &x.rd, figdef_entry, &x);
     int rd = ferror(fp);
     fclose(fp);
     if (rd) {

@@ -573,11 +573,50 @@ static void ensure_dir(const char *dir)
         die_input("command line: cannot create the folder %s", dir);
 }
 
+/* The figure definitions named on the command line of rfbi figures or rfbi
+   report (every argument that is not an option or an option's value), each
+   read and checked; any error is an input error naming file:line. */
+static figdef_file *load_definitions(int argc, char **argv, size_t *n)
+{
+    size_t nfiles = 0;
+    for (int i = 2; i < argc; i++) {
+        if (argv[i][0] == '-') {
+            i++; /* every option of these commands takes a value */
+            continue;
+        }
+        nfiles++;
+    }
+    if (nfiles == 0)
+        die_input("command line: rfbi %s needs the figure definition files (figures/*.ini)",
+                  argv[1]);
+    figdef_file *defs = calloc(nfiles, sizeof *defs);
+    if (!defs) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        exit(EXIT_NUMERIC);
+    }
+    char err[2 * CONFIG_ERR_MAX];
+    size_t k = 0;
+    for (int i = 2; i < argc; i++) {
+        if (argv[i][0] == '-') {
+            i++;
+            continue;
+        }
+        int line = 0;
+        if (figdef_load(argv[i], &defs[k], &line, err, sizeof err) != RFBI_OK) {
+            if (line > 0)
+                die_input("%s:%d: %s", argv[i], line, err);
+            die_input("%s: %s", argv[i], err);
+        }
+        k++;
+    }
+    *n = nfiles;
+    return defs;
+}
+
 /* rfbi figures [--out DIR] FIGURE.ini ... */
 static int cmd_figures(int argc, char **argv)
 {
     const char *out = "report/figures";
-    size_t nfiles = 0;
     for (int i = 2; i < argc; i++) {
         if (strcmp(argv[i], "--out") == 0) {
             if (i + 1 >= argc)
@@ -585,34 +624,11 @@ static int cmd_figures(int argc, char **argv)
             out = argv[++i];
         } else if (argv[i][0] == '-') {
             die_input("command line: unknown option '%s'", argv[i]);
-        } else {
-            nfiles++;
         }
     }
-    if (nfiles == 0)
-        die_input("command line: rfbi figures needs figure definition files (figures/*.ini)");
-    /* read and check every definition before computing anything */
-    figdef_file *defs = calloc(nfiles, sizeof *defs);
-    if (!defs) {
-        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
-        return EXIT_NUMERIC;
-    }
-    size_t k = 0;
+    size_t nfiles;
+    figdef_file *defs = load_definitions(argc, argv, &nfiles);
     char err[2 * CONFIG_ERR_MAX];
-    for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--out") == 0) {
-            i++;
-            continue;
-        }
-        int line = 0;
-        int st = figdef_load(argv[i], &defs[k], &line, err, sizeof err);
-        if (st != RFBI_OK) {
-            if (line > 0)
-                die_input("%s:%d: %s", argv[i], line, err);
-            die_input("%s: %s", argv[i], err);
-        }
-        k++;
-    }
     ensure_dir(out);
     engine *e = NULL;
     if (engine_alloc(&e) != RFBI_OK) {
@@ -705,7 +721,6 @@ static int cmd_report(int argc, char **argv)
 {
     const double t0 = seconds_now();
     const char *tdir = "templates", *out = "report";
-    size_t nfiles = 0;
     for (int i = 2; i < argc; i++) {
         if ((strcmp(argv[i], "--templates") == 0 || strcmp(argv[i], "--out") == 0) && i + 1 < argc) {
             if (argv[i][2] == 't')
@@ -714,32 +729,11 @@ static int cmd_report(int argc, char **argv)
                 out = argv[++i];
         } else if (argv[i][0] == '-') {
             die_input("command line: unknown option '%s'", argv[i]);
-        } else {
-            nfiles++;
         }
     }
-    if (nfiles == 0)
-        die_input("command line: rfbi report needs the figure definition files (figures/*.ini)");
-    figdef_file *defs = calloc(nfiles, sizeof *defs);
-    if (!defs) {
-        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
-        return EXIT_NUMERIC;
-    }
+    size_t nfiles;
+    figdef_file *defs = load_definitions(argc, argv, &nfiles);
     char err[2 * CONFIG_ERR_MAX];
-    size_t k = 0;
-    for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--templates") == 0 || strcmp(argv[i], "--out") == 0) {
-            i++;
-            continue;
-        }
-        int line = 0;
-        if (figdef_load(argv[i], &defs[k], &line, err, sizeof err) != RFBI_OK) {
-            if (line > 0)
-                die_input("%s:%d: %s", argv[i], line, err);
-            die_input("%s: %s", argv[i], err);
-        }
-        k++;
-    }
     static const char *const names[2] = {"report.md", "report.tex"};
     char *tmpl[2];
     char path[4096];

@@ -13,9 +13,11 @@
 
 /* Text with subscripts: "m_1", "k_b" and "M_t" are drawn with the part after
    each '_' (up to a space or comma) smaller and lowered. */
-static double text_width(cairo_t *cr, double size, const char *s)
+/* Lay out s from (x, y): measure it, and draw it when draw is set.
+   Returns the advance width. */
+static double text_run(cairo_t *cr, double x, double y, double size, const char *s, int draw)
 {
-    double w = 0.0;
+    double cx = x;
     int sub = 0;
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
         if (*p == '_') {
@@ -25,40 +27,26 @@ static double text_width(cairo_t *cr, double size, const char *s)
         if (*p == ' ' || *p == ',' || *p == '(' || *p == ')' || *p == ':' || *p == ';')
             sub = 0;
         /* whole UTF-8 sequences at once */
-        size_t len = (*p >= 0xF0) ? 4 : (*p >= 0xE0) ? 3 : (*p >= 0xC0) ? 2 : 1;
+        const size_t len = (*p >= 0xF0) ? 4 : (*p >= 0xE0) ? 3 : (*p >= 0xC0) ? 2 : 1;
         char seq[5] = {0};
         memcpy(seq, p, len);
         p += len - 1;
         cairo_set_font_size(cr, sub ? 0.7 * size : size);
-        cairo_text_extents_t e;
-        cairo_text_extents(cr, seq, &e);
-        w += e.x_advance;
-    }
-    return w;
-}
-
-static void text(cairo_t *cr, double x, double y, double size, const char *s, int anchor_right)
-{
-    double cx = anchor_right ? x - text_width(cr, size, s) : x;
-    int sub = 0;
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '_') {
-            sub = 1;
-            continue;
+        if (draw) {
+            cairo_move_to(cr, cx, sub ? y + 0.25 * size : y);
+            cairo_show_text(cr, seq);
         }
-        if (*p == ' ' || *p == ',' || *p == '(' || *p == ')' || *p == ':' || *p == ';')
-            sub = 0;
-        size_t len = (*p >= 0xF0) ? 4 : (*p >= 0xE0) ? 3 : (*p >= 0xC0) ? 2 : 1;
-        char seq[5] = {0};
-        memcpy(seq, p, len);
-        p += len - 1;
-        cairo_set_font_size(cr, sub ? 0.7 * size : size);
-        cairo_move_to(cr, cx, sub ? y + 0.25 * size : y);
-        cairo_show_text(cr, seq);
         cairo_text_extents_t e;
         cairo_text_extents(cr, seq, &e);
         cx += e.x_advance;
     }
+    return cx - x;
+}
+
+static void text(cairo_t *cr, double x, double y, double size, const char *s, int anchor_right)
+{
+    const double x0 = anchor_right ? x - text_run(cr, x, y, size, s, 0) : x;
+    text_run(cr, x0, y, size, s, 1);
 }
 
 /* A zig-zag spring between (x, y0) and (x, y1), vertical. */
