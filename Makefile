@@ -5,6 +5,9 @@
 #   make report     the main job: figures, report/report.md and report/report.pdf
 #   make figures    the paper's figures: report/figures/<panel>.{dat,gp,png,pdf}
 #                   from figures/*.ini, and Fig. 1 (fig1.png, fig1.pdf)
+#   make check-figures  regenerate every panel and compare it (data and pixels)
+#                   with the committed report/figures; summary in build/figdiff/
+#   make update-figures accept the regenerated figures as the new baseline
 #   make bench      the speed benchmarks (figures go in BENCHMARKS.md)
 #   make deps       install missing Debian packages (apt-get as root; else
 #                   print the command and stop)
@@ -27,11 +30,12 @@ LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(LDLIBS)
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 
-LIB_SRC  := $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_SRC  := $(filter-out src/main.c src/figdiff_cli.c,$(wildcard src/*.c))
 HDRS     := $(wildcard src/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
-.PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build
+.PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
+        check-figures update-figures
 all: deps
 	@$(MAKE) --no-print-directory build/rfbi
 
@@ -45,7 +49,9 @@ build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 build/rfbi: build/obj/main.o build/librfbi.a
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
-build/tests/%: tests/%.c tests/testutil.h build/librfbi.a build/rfbi | build/tests
+build/bin/figdiff: build/obj/figdiff_cli.o build/librfbi.a | build/bin
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
+build/tests/%: tests/%.c tests/testutil.h build/librfbi.a build/rfbi build/bin/figdiff | build/tests
 	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< build/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
 # ---- sanitized build (same sources, separate objects) ----
@@ -55,10 +61,12 @@ build/asan/librfbi.a: $(patsubst src/%.c,build/asan/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 build/asan/rfbi: build/asan/obj/main.o build/asan/librfbi.a
 	$(CC) $(WARN) $(SAN) -o $@ $^ $(LDLIBS_ALL)
-build/asan/tests/%: tests/%.c tests/testutil.h build/asan/librfbi.a build/asan/rfbi | build/asan/tests
+build/asan/bin/figdiff: build/asan/obj/figdiff_cli.o build/asan/librfbi.a | build/asan/bin
+	$(CC) $(WARN) $(SAN) -o $@ $^ $(LDLIBS_ALL)
+build/asan/tests/%: tests/%.c tests/testutil.h build/asan/librfbi.a build/asan/rfbi build/asan/bin/figdiff | build/asan/tests
 	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc -Itests $(PKG_CFLAGS) -o $@ $< build/asan/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
-build/obj build/tests build/asan/obj build/asan/tests build/bench:
+build/obj build/tests build/asan/obj build/asan/tests build/bench build/bin build/asan/bin:
 	mkdir -p $@
 
 # The report tests check the built report, so the report is made first.
@@ -69,14 +77,14 @@ test: deps
 # Each test binary runs with RFBI_BIN naming the rfbi program of its build.
 test-plain: $(addprefix build/tests/,$(TESTS))
 	@fail=0; for t in $(TESTS); do \
-	  RFBI_BIN=build/rfbi ./build/tests/$$t || fail=1; done; \
+	  RFBI_BIN=build/rfbi FIGDIFF_BIN=build/bin/figdiff ./build/tests/$$t || fail=1; done; \
 	  test $$fail -eq 0 && echo "plain build: all test binaries passed"
 
 test-sanitize: $(addprefix build/asan/tests/,$(TESTS))
 	@fail=0; for t in $(TESTS); do \
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
-	  RFBI_BIN=build/asan/rfbi ./build/asan/tests/$$t || fail=1; done; \
+	  RFBI_BIN=build/asan/rfbi FIGDIFF_BIN=build/asan/bin/figdiff ./build/asan/tests/$$t || fail=1; done; \
 	  test $$fail -eq 0 && echo "ASan+UBSan build: all test binaries passed"
 
 # ---- figures: one stamp per definition, so an unchanged definition (and an
@@ -112,6 +120,19 @@ report/report.pdf: build/report.stamp
 	  { tail -20 pdflatex.log; echo "pdflatex failed: build/latex/pdflatex.log"; exit 1; }; done
 	@mv build/latex/report.pdf report/report.pdf.tmp && mv report/report.pdf.tmp report/report.pdf
 	@echo "rfbi: report: report/report.pdf ($$(pdfinfo report/report.pdf | awk '/^Pages/ {print $$2}') pages)" >&2
+
+# ---- figure-diff checks: every panel regenerated into build/figdiff/result and
+# compared, data and pixels, with the committed report/figures (git HEAD) ----
+FIGDIR   ?= figures
+FIG_TOL  ?= 2
+check-figures: deps
+	@$(MAKE) --no-print-directory build/rfbi build/bin/figdiff
+	@FIG_TOL=$(FIG_TOL) sh tests/check-figures.sh $(FIGDIR) build/figdiff build/rfbi build/bin/figdiff
+# accept the regenerated figures as the new baseline (then commit report/)
+update-figures: deps
+	@rm -f build/figstamps/*.stamp report/figures/fig1.png
+	@$(MAKE) --no-print-directory figures-build
+	@echo "update-figures: report/figures regenerated; commit them to make them the baseline"
 
 bench: deps
 	@$(MAKE) --no-print-directory build/bench/bench build/rfbi

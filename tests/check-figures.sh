@@ -1,0 +1,77 @@
+#!/bin/sh
+# check-figures.sh FIGDIR OUT RFBI FIGDIFF — the body of `make check-figures`.
+#
+# Regenerates every panel of FIGDIR/*.ini (and Fig. 1) into OUT/result,
+# takes the baseline from the committed report/figures (git HEAD, not the
+# working tree, which `make report` may have rewritten), compares each
+# panel's data file (relative 1e-9, absolute 1e-300: the numbers are
+# deterministic, so only a change of model or numerics moves them) and PNG
+# (RMS in 0-255 units <= FIG_TOL, default 2), writes OUT/diff/<panel>.png and
+# a summary page (OUT/summary.md, OUT/summary.html), prints one line per
+# panel, and exits 1 if any panel is outside its tolerance (2 on an error).
+set -u
+figdir=$1 out=$2 rfbi=$3 figdiff=$4
+tol=${FIG_TOL:-2}
+rm -rf "$out" && mkdir -p "$out/baseline" "$out/result" "$out/diff" || exit 2
+if ! git archive HEAD report/figures 2>/dev/null | tar -x -C "$out/baseline" --strip-components=2; then
+    echo "check-figures: cannot read the committed report/figures (git HEAD)" >&2
+    exit 2
+fi
+if ! "$rfbi" figures --out "$out/result" "$figdir"/*.ini 2>"$out/rfbi.log" ||
+   ! "$rfbi" fig1 --out "$out/result" 2>>"$out/rfbi.log"; then
+    cat "$out/rfbi.log" >&2
+    exit 2
+fi
+md="$out/summary.md"
+html="$out/summary.html"
+printf '# Figure check\n\nBaseline: the committed `report/figures` (git HEAD, %s). Result: regenerated from `%s/*.ini`. Image tolerance: RMS %s (0-255 units); data: relative 1e-9.\n\n| panel | status | RMS | data | baseline | result | diff |\n|---|---|---:|---|---|---|---|\n' \
+    "$(git rev-parse --short HEAD)" "$figdir" "$tol" > "$md"
+printf '<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>Figure check</title>\n<style>body{font-family:sans-serif} img{width:380px} td{vertical-align:top;padding:4px} .FAIL{color:#b00;font-weight:bold}</style></head><body>\n<h1>Figure check</h1><p>Baseline: committed report/figures (git HEAD %s); result: regenerated from %s/*.ini; image tolerance RMS %s.</p>\n<table><tr><th>panel</th><th>status</th><th>RMS</th><th>data</th><th>baseline</th><th>result</th><th>diff</th></tr>\n' \
+    "$(git rev-parse --short HEAD)" "$figdir" "$tol" > "$html"
+fail=0
+for png in "$out"/result/*.png; do
+    id=$(basename "$png" .png)
+    status=ok
+    if [ ! -f "$out/baseline/$id.png" ]; then
+        img="no baseline (a new panel: make update-figures and commit it)"
+        rms="-"
+        status=FAIL
+    else
+        img=$("$figdiff" --tol "$tol" --diff "$out/diff/$id.png" "$out/baseline/$id.png" "$png" 2>&1)
+        rc=$?
+        [ $rc -ne 0 ] && status=FAIL
+        rms=$(printf '%s' "$img" | sed -n 's/.*RMS \([0-9.]*\).*/\1/p')
+        [ -n "$rms" ] || rms="-"
+    fi
+    data="no data file"
+    if [ -f "$out/result/$id.dat" ]; then
+        if [ -f "$out/baseline/$id.dat" ]; then
+            data=$("$figdiff" --data "$out/baseline/$id.dat" "$out/result/$id.dat" 2>&1) || status=FAIL
+        else
+            data="no baseline data"
+            status=FAIL
+        fi
+    fi
+    [ "$status" = FAIL ] && fail=1
+    echo "check-figures: $id: $status: RMS $rms (tolerance $tol); $data"
+    short=$(printf '%s' "$data" | sed 's/^figdiff: data [^ ]* vs [^ ]*: //; s/|/\\|/g')
+    printf '| %s | %s | %s | %s | ![](baseline/%s.png) | ![](result/%s.png) | ![](diff/%s.png) |\n' \
+        "$id" "$status" "$rms" "$short" "$id" "$id" "$id" >> "$md"
+    printf '<tr><td>%s</td><td class="%s">%s</td><td>%s</td><td>%s</td><td><img src="baseline/%s.png"></td><td><img src="result/%s.png"></td><td><img src="diff/%s.png"></td></tr>\n' \
+        "$id" "$status" "$status" "$rms" "$(printf '%s' "$short" | sed 's/&/\&amp;/g; s/</\&lt;/g')" "$id" "$id" "$id" >> "$html"
+done
+for b in "$out"/baseline/*.png; do
+    id=$(basename "$b" .png)
+    if [ ! -f "$out/result/$id.png" ]; then
+        echo "check-figures: $id: FAIL: in the baseline but no longer generated"
+        printf '| %s | FAIL | - | no longer generated | ![](baseline/%s.png) | | |\n' "$id" "$id" >> "$md"
+        fail=1
+    fi
+done
+printf '</table></body></html>\n' >> "$html"
+if [ $fail -ne 0 ]; then
+    echo "check-figures: FAILED: see $md (accept on purpose with make update-figures)" >&2
+    exit 1
+fi
+echo "check-figures: every panel within tolerance; summary in $md" >&2
+exit 0
