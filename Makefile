@@ -16,8 +16,8 @@
 PACKAGES := gcc make pkg-config liblapacke-dev liblapack-dev libblas-dev \
             libcmocka-dev libinih-dev libcairo2-dev gnuplot-nox fonts-dejavu-core \
             poppler-utils texlive-latex-base texlive-latex-recommended \
-            texlive-fonts-recommended lmodern
-PKGS     := lapacke lapack blas inih cairo
+            texlive-fonts-recommended lmodern libfftw3-dev
+PKGS     := lapacke lapack blas inih cairo fftw3
 
 CC       ?= cc
 OPT      ?= -O2

@@ -1,0 +1,50 @@
+/*
+ * record.h — recorded ground accelerations: PEER AT2 files and plain
+ * columns (time, then one or more acceleration columns), read into m/s^2 at
+ * a uniform time step.  The records of ../shared/data/records are read where
+ * they are (the path is the caller's), never copied.
+ *
+ * PEER AT2: four header lines, the fourth "NPTS= n, DT= dt SEC" (the third
+ * names the units; g is assumed unless told), then n values in rows.
+ * Columns: whitespace-separated numbers, '#' comments; column 1 is time (s),
+ * the acceleration column is chosen by number (2 = the first after time);
+ * the time step must be uniform: every time within 1% of a step of the grid
+ * from the first time to the last (records print float-rounded times such
+ * as 64.43999 for 64.44).
+ */
+#ifndef RECORD_H
+#define RECORD_H
+
+#include <stddef.h>
+
+typedef enum { RECORD_AUTO = 0, RECORD_AT2, RECORD_COLUMNS } record_format;
+
+typedef struct {
+    size_t n;          /* samples */
+    double dt;         /* s */
+    double t0;         /* time of the first sample, s */
+    double *acc;       /* [n] ground acceleration, m/s^2 (owned) */
+    double pga;        /* max |acc|, m/s^2 */
+    double t_pga;      /* its time, s */
+} record;
+
+/* The factor from a units name to m/s^2: "g", "m/s2" (or "m/s^2"),
+   "cm/s2" (or "cm/s^2", "gal").  Errors: RFBI_EINVAL. */
+int record_units(const char *name, double *to_si);
+
+/*
+ * Read path.  fmt RECORD_AUTO: AT2 when the name ends in .AT2/.at2, else
+ * columns.  column: the acceleration column (columns format; 0 = 2).
+ * to_si: units factor (0 = g).  On error *line is the offending line (0 for
+ * the file as a whole) and err says what.  Errors: RFBI_EIO (missing or
+ * unreadable), RFBI_EFORMAT (no header, a bad NPTS/DT line, a non-number,
+ * wrong counts, too few columns, a non-uniform step, an empty file),
+ * RFBI_ENOMEM.
+ */
+int record_read(const char *path, record_format fmt, size_t column, double to_si, record **out,
+                int *line, char *err, size_t errlen);
+
+/* NULL-safe. */
+void record_free(record *r);
+
+#endif

@@ -1,0 +1,115 @@
+/*
+ * test_record.c — recorded accelerations: the three records of
+ * ../shared/data/records (read where they are; RFBI_RECORDS overrides the
+ * folder) give the counts, steps and peaks their README states (PGA to its
+ * three printed digits, times to the step); malformed files (no header,
+ * wrong counts, a non-number, an empty file, a non-uniform step, a missing
+ * column) are refused with the line and the reason; units.
+ */
+#include "record.h"
+#include "rfbi.h"
+#include "testutil.h"
+
+static char err[512];
+
+static const char *rec_path(const char *name)
+{
+    static char p[512];
+    const char *dir = getenv("RFBI_RECORDS");
+    snprintf(p, sizeof p, "%s/%s", dir ? dir : "../shared/data/records", name);
+    return p;
+}
+
+static void expect(const char *name, record_format fmt, size_t col, size_t n, double dt,
+                   double pga_g, double t_pga)
+{
+    record *r;
+    int line;
+    if (record_read(rec_path(name), fmt, col, 0.0, &r, &line, err, sizeof err) != RFBI_OK)
+        fail_msg("%s:%d: %s", rec_path(name), line, err);
+    assert_int_equal(r->n, n);
+    assert_rel(r->dt, dt, 1e-12, "dt");
+    /* the README prints the PGA to three digits of g */
+    assert_true(fabs(r->pga / RFBI_G - pga_g) <= 0.0005 + 1e-12);
+    assert_true(fabs(r->t_pga - t_pga) <= 0.5 * dt + 0.05); /* printed to 0.01 s (SCT: 0.1 s) */
+    record_free(r);
+}
+
+static void test_the_shared_records_match_their_readme(void **state)
+{
+    (void)state;
+    expect("elcentro-1940-NS.AT2", RECORD_AUTO, 0, 1559, 0.02, 0.319, 2.02);
+    expect("elcentro-1940-NS-full.dat", RECORD_AUTO, 2, 2688, 0.02, 0.349, 2.12);
+    expect("sct-1985-09-19.txt", RECORD_COLUMNS, 3, 8171, 0.02, 0.171, 58.1);
+}
+
+static const char *tmp(const char *suffix, const char *text)
+{
+    static char p[64];
+    snprintf(p, sizeof p, "/tmp/rfbi-rec-test%s", suffix);
+    FILE *fp = fopen(p, "w");
+    fputs(text, fp);
+    fclose(fp);
+    return p;
+}
+
+static void bad(const char *suffix, const char *text, size_t col, int want_line, const char *needle)
+{
+    record *r = NULL;
+    int line = -1;
+    const char *p = tmp(suffix, text);
+    const int st = record_read(p, RECORD_AUTO, col, 0.0, &r, &line, err, sizeof err);
+    if (st != RFBI_EFORMAT || line != want_line || !strstr(err, needle))
+        fail_msg("status %d, line %d (want %d), '%s' (want '%s')", st, line, want_line, err, needle);
+    assert_null(r);
+    unlink(p);
+}
+
+static void test_malformed_records_are_refused_with_line_and_reason(void **state)
+{
+    (void)state;
+    bad(".AT2", "title\nmore\n", 0, 3, "header");
+    bad(".AT2", "", 0, 1, "empty");
+    bad(".AT2", "a\nb\nc\nNPTS is missing\n1 2 3\n", 0, 4, "NPTS");
+    bad(".AT2", "a\nb\nc\nNPTS=  4, DT= .02 SEC\n0.1 0.2 0.3\n", 0, 0, "3 values but NPTS = 4");
+    bad(".AT2", "a\nb\nc\nNPTS=  2, DT= .02 SEC\n0.1 0.2 0.3\n", 0, 5, "more values");
+    bad(".AT2", "a\nb\nc\nNPTS=  3, DT= .02 SEC\n0.1 x 0.3\n", 0, 5, "not a number");
+    bad(".txt", "", 0, 0, "no data");
+    bad(".txt", "0.0 1\n0.1 2\n0.25 3\n0.3 4\n", 0, 3, "uniform step");
+    bad(".txt", "0.0 1\n0.1 2 5\n", 0, 2, "columns");
+    bad(".txt", "0.0 1\n0.1 2\n", 3, 1, "column 3");
+    bad(".txt", "# comment\n0.0 1\n0.1 abc\n", 0, 3, "not a number");
+    record *r;
+    int line;
+    assert_int_equal(record_read("/nonexistent/x.AT2", RECORD_AUTO, 0, 0.0, &r, &line, err,
+                                 sizeof err),
+                     RFBI_EIO);
+}
+
+static void test_units_convert_to_si(void **state)
+{
+    (void)state;
+    double f;
+    assert_int_equal(record_units("gal", &f), RFBI_OK);
+    assert_true(f == 0.01);
+    assert_int_equal(record_units("g", &f), RFBI_OK);
+    assert_true(f == RFBI_G);
+    assert_int_equal(record_units("furlongs", &f), RFBI_EINVAL);
+    const char *p = tmp(".txt", "0 1\n0.5 -2\n1.0 3\n");
+    record *r;
+    int line;
+    assert_int_equal(record_read(p, RECORD_COLUMNS, 2, 0.01, &r, &line, err, sizeof err), RFBI_OK);
+    assert_true(r->n == 3 && r->dt == 0.5 && r->acc[2] == 0.03 && r->pga == 0.03);
+    record_free(r);
+    unlink(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_the_shared_records_match_their_readme),
+        cmocka_unit_test(test_malformed_records_are_refused_with_line_and_reason),
+        cmocka_unit_test(test_units_convert_to_si),
+    };
+    return cmocka_run_group_tests_name("record", tests, NULL, NULL);
+}
