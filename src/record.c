@@ -63,6 +63,27 @@ static int blank(const char *s)
     return 1;
 }
 
+/* The next number of a line: 1 read into *v, 0 at the end of the line, -1
+   not a number (err filled).  need_space: the number must end at a space
+   (columns); AT2's fixed-width fields may touch ("-0.00128-0.00364"). */
+static int next_number(char **s, int need_space, double *v, char *err, size_t errlen)
+{
+    while (isspace((unsigned char)**s))
+        (*s)++;
+    if (!**s)
+        return 0;
+    char *end;
+    errno = 0;
+    *v = strtod(*s, &end);
+    if (end == *s || errno == ERANGE || !isfinite(*v) ||
+        (need_space && *end && !isspace((unsigned char)*end))) {
+        snprintf(err, errlen, "'%.20s' is not a number", *s);
+        return -1;
+    }
+    *s = end;
+    return 1;
+}
+
 static int read_at2(FILE *fp, double to_si, double **acc, size_t *n, double *dt, int *line,
                     char *err, size_t errlen)
 {
@@ -98,26 +119,18 @@ static int read_at2(FILE *fp, double to_si, double **acc, size_t *n, double *dt,
     while (fgets(buf, sizeof buf, fp)) {
         (*line)++;
         char *s = buf;
-        for (;;) {
-            while (isspace((unsigned char)*s))
-                s++;
-            if (!*s)
-                break;
-            char *end;
-            errno = 0;
-            const double v = strtod(s, &end);
-            if (end == s || errno == ERANGE || !isfinite(v)) {
-                snprintf(err, errlen, "'%.20s' is not a number", s);
-                return RFBI_EFORMAT;
-            }
+        double v;
+        int got;
+        while ((got = next_number(&s, 0, &v, err, errlen)) > 0) {
             if ((long)*n >= npts) {
                 snprintf(err, errlen, "more values than NPTS = %ld", npts);
                 return RFBI_EFORMAT;
             }
             if (push(acc, n, &cap, v * to_si) != RFBI_OK)
                 return RFBI_ENOMEM;
-            s = end;
         }
+        if (got < 0)
+            return RFBI_EFORMAT;
     }
     if ((long)*n != npts) {
         *line = 0;
@@ -140,32 +153,22 @@ static int read_columns(FILE *fp, size_t column, double to_si, double **acc, siz
         (*line)++;
         if (buf[0] == '#' || blank(buf))
             continue;
-        double v[64];
+        double v[64], x;
         size_t k = 0;
         char *s = buf;
-        for (;;) {
-            while (isspace((unsigned char)*s))
-                s++;
-            if (!*s)
-                break;
-            char *end;
-            errno = 0;
-            const double x = strtod(s, &end);
-            if (end == s || errno == ERANGE || !isfinite(x) || (*end && !isspace((unsigned char)*end))) {
-                snprintf(err, errlen, "'%.20s' is not a number", s);
-                st = RFBI_EFORMAT;
-                break;
-            }
+        int got;
+        while ((got = next_number(&s, 1, &x, err, errlen)) > 0) {
             if (k == 64) {
                 snprintf(err, errlen, "more than 64 columns");
-                st = RFBI_EFORMAT;
+                got = -1;
                 break;
             }
             v[k++] = x;
-            s = end;
         }
-        if (st != RFBI_OK)
+        if (got < 0) {
+            st = RFBI_EFORMAT;
             break;
+        }
         if (ncols == 0)
             ncols = k;
         if (k != ncols) {

@@ -999,22 +999,18 @@ int report_compute(const figdef_file *figs, size_t nfigs, const report_meta *met
             snprintf(name, sizeof name, "figure_%s", figs[i].panels[p].id);
             st = set_built(&g, v, name, b_figure, &pa);
         }
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "fig2_text", b_fig2, NULL);
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "fig3_text", b_fig3, NULL);
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "fig4_text", b_fig4, NULL);
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "fig5_text", b_fig5, NULL);
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "fig6_text", b_fig6, NULL);
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "reduction_tables", b_reductions, NULL);
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "drift_table", b_drifts, NULL);
-    if (st == RFBI_OK)
-        st = set_built(&g, v, "conclusions", b_conclusions, &ca);
+    const struct {
+        const char *name;
+        builder b;
+        const void *arg;
+    } parts[] = {
+        {"fig2_text", b_fig2, NULL},          {"fig3_text", b_fig3, NULL},
+        {"fig4_text", b_fig4, NULL},          {"fig5_text", b_fig5, NULL},
+        {"fig6_text", b_fig6, NULL},          {"reduction_tables", b_reductions, NULL},
+        {"drift_table", b_drifts, NULL},      {"conclusions", b_conclusions, &ca},
+    };
+    for (size_t i = 0; i < sizeof parts / sizeof parts[0] && st == RFBI_OK; i++)
+        st = set_built(&g, v, parts[i].name, parts[i].b, parts[i].arg);
 
     /* every point of every sweep panel, by both routes (the PSD panels share
        the frequency responses that the quadrature route integrates) */
