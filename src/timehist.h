@@ -1,0 +1,75 @@
+/*
+ * timehist.h — nonlinear time histories of a linear structure with Coulomb
+ * friction on degree of freedom 0, with true stick-slip (MODEL.md,
+ * "Nonlinear (time history)"):
+ *
+ *     M q'' + C q' + K q + e_0 F = -r yg''(t),
+ *     sliding:  F = fmax sgn(q_0'),
+ *     sticking: q_0' = q_0'' = 0 and F is whatever holds the base, as long
+ *               as |F| <= fmax (then it slips, in the direction of F).
+ *
+ * For the R-FBI building, q = (y_b, y_1..y_N) with the summed matrices of
+ * model.h less the equivalent damper, and fmax = mu' M_t g.  Integration:
+ * classical Runge-Kutta (4th order) on a fixed step h, the ground
+ * acceleration linear within each step (the usual reading of a record or a
+ * sample; against a smooth forcing it is an O(h^2) approximation, so substep
+ * a record rather than resample it); the transitions are located inside
+ * the step (slip to stick or reversal: q_0' = 0; stick to slip:
+ * |F| = fmax) by the Illinois method on the step fraction, to a fraction
+ * tolerance of 64 DBL_EPSILON, and integration restarts there in the new
+ * regime.  The work of the ground, the viscous and friction dissipation are
+ * integrated with the state, for the energy balance
+ *     E_in = kinetic + strain + viscous + friction.
+ */
+#ifndef TIMEHIST_H
+#define TIMEHIST_H
+
+#include <stddef.h>
+
+typedef struct {
+    size_t n;             /* degrees of freedom */
+    const double *M, *C, *K;  /* [n x n] column-major; C without any friction */
+    const double *r;      /* [n] influence vector */
+    double fmax;          /* friction capacity on DOF 0 (0: no friction) */
+} timehist_system;
+
+typedef struct timehist_workspace timehist_workspace;
+
+/* Errors: RFBI_EINVAL, RFBI_ENOMEM. */
+int timehist_workspace_alloc(size_t n, timehist_workspace **out);
+/* NULL-safe. */
+void timehist_workspace_free(timehist_workspace *w);
+
+/*
+ * Start at rest-or-given state q0, v0 (NULL: zeros) at time 0: factor M,
+ * decide stick or slip from the state and yg''(0) = ag0.  Errors:
+ * RFBI_EINVAL, RFBI_ESING (M not positive definite).
+ */
+int timehist_start(timehist_workspace *w, const timehist_system *s, const double *q0,
+                   const double *v0, double ag0);
+
+/*
+ * Advance by h with yg'' going linearly from ag0 to ag1; never allocates.
+ * Errors: RFBI_EINVAL, RFBI_ENOCONV (a transition could not be located).
+ */
+int timehist_step(timehist_workspace *w, const timehist_system *s, double h, double ag0,
+                  double ag1);
+
+/* The current state (read-only views, valid until the next step). */
+typedef struct {
+    double t;
+    const double *q, *v;  /* [n] */
+    int stuck;            /* 1 while DOF 0 sticks */
+    double F;             /* the friction force now */
+    double e_in, e_visc, e_fric;  /* energies since the start */
+    size_t transitions;   /* stick/slip changes and reversals located */
+    double t_event, q0_event; /* time and q_0 of the last of them */
+} timehist_state;
+
+void timehist_get(const timehist_workspace *w, timehist_state *out);
+
+/* kinetic 0.5 v'Mv and strain 0.5 q'Kq of the current state. */
+void timehist_energy(const timehist_workspace *w, const timehist_system *s, double *kinetic,
+                     double *strain);
+
+#endif
