@@ -2,6 +2,7 @@
  * config.c — configuration keys; see config.h.
  */
 #include "config.h"
+#include "record.h"
 #include "rfbi.h"
 
 #include <errno.h>
@@ -15,8 +16,11 @@
 enum {
     K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
     K_INPUT, K_G0, K_S0, K_FC, K_XI_C, K_FG, K_XI_G, K_FM, K_XI_M, K_METHOD, K_FMIN,
-    K_FMAX, K_POINTS, K_COUNT
+    K_FMAX, K_POINTS, K_RECORD, K_RECORDS, K_COLUMN, K_UNITS, K_SEED, K_DURATION, K_DT,
+    K_SUBSTEPS, K_COUNT
 };
+
+_Static_assert(K_COUNT <= CONFIG_KEYS_MAX, "config.h: raise CONFIG_KEYS_MAX");
 
 static const struct {
     const char *name;
@@ -48,6 +52,15 @@ static const struct {
     [K_FMIN] = {"fmin", 0, "psd: lowest frequency, Hz (default 0)"},
     [K_FMAX] = {"fmax", 0, "psd: highest frequency, Hz (default 10)"},
     [K_POINTS] = {"points", 0, "psd: number of frequencies (default 1001)"},
+    [K_RECORD] = {"record", 0, "timehist: a record file (AT2 or columns), or 'sample'"},
+    [K_RECORDS] = {"records", 0, "timehist: folder of records named without a '/' "
+                                 "(default ../shared/data/records)"},
+    [K_COLUMN] = {"column", 0, "timehist: the acceleration column of a columns record (default 2)"},
+    [K_UNITS] = {"units", 0, "timehist: record units g | m/s2 | cm/s2 | gal (default g)"},
+    [K_SEED] = {"seed", 0, "timehist: seed of record=sample (default 1)"},
+    [K_DURATION] = {"duration", 0, "timehist: length of record=sample, s (default 20)"},
+    [K_DT] = {"dt", 0, "timehist: step of record=sample, s (default 0.01)"},
+    [K_SUBSTEPS] = {"substeps", 0, "timehist: integration steps per record step (default 4)"},
 };
 
 static int key_index(const char *key)
@@ -68,7 +81,7 @@ int config_key_numeric(const char *key)
 
 const char *config_help(void)
 {
-    static char buf[4096];
+    static char buf[8192];
     if (buf[0])
         return buf;
     size_t off = 0;
@@ -100,6 +113,13 @@ void config_default(config *c)
     c->fmin = 0.0;
     c->fmax = 10.0;
     c->points = 1001;
+    strcpy(c->records, "../shared/data/records");
+    c->column = 2;
+    c->units = RFBI_G;
+    c->seed = 1;
+    c->duration = 20.0;
+    c->dt = 0.01;
+    c->substeps = 4;
 }
 
 static int fail(char *err, size_t errlen, const char *fmt, ...)
@@ -268,6 +288,22 @@ int config_set(config *c, const char *key, const char *value, const char *where,
     case K_FMIN: st = num(key, value, NONNEG, &c->fmin, err, errlen); break;
     case K_FMAX: st = num(key, value, POS, &c->fmax, err, errlen); break;
     case K_POINTS: st = integer(key, value, 2, 1000000, &c->points, err, errlen); break;
+    case K_RECORD:
+    case K_RECORDS:
+        if (!*value || strlen(value) >= sizeof c->record)
+            st = fail(err, errlen, "key '%s': value '%s' is empty or too long", key, value);
+        else
+            snprintf(k == K_RECORD ? c->record : c->records, sizeof c->record, "%s", value);
+        break;
+    case K_COLUMN: st = integer(key, value, 2, 64, &c->column, err, errlen); break;
+    case K_UNITS:
+        if (record_units(value, &c->units) != RFBI_OK)
+            st = fail(err, errlen, "key 'units': value '%s' is not g, m/s2, cm/s2 or gal", value);
+        break;
+    case K_SEED: st = integer(key, value, 0, 2147483647L, &c->seed, err, errlen); break;
+    case K_DURATION: st = num(key, value, POS, &c->duration, err, errlen); break;
+    case K_DT: st = num(key, value, POS, &c->dt, err, errlen); break;
+    case K_SUBSTEPS: st = integer(key, value, 1, 1000, &c->substeps, err, errlen); break;
     default: st = fail(err, errlen, "unknown key '%s'", key); break;
     }
     if (st == RFBI_OK)

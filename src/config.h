@@ -19,6 +19,7 @@
 
 #define CONFIG_ERR_MAX 512
 #define CONFIG_WHERE_MAX 160
+#define CONFIG_KEYS_MAX 48
 
 typedef enum { CONFIG_LYAPUNOV = 0, CONFIG_QUADRATURE } config_method;
 
@@ -36,8 +37,15 @@ typedef struct {
     config_method method;
     double fmin, fmax;         /* psd grid, Hz */
     size_t points;
+    char record[512];          /* timehist: record file or "sample" ("" = none) */
+    char records[512];         /* folder for record names without '/' */
+    size_t column;             /* acceleration column of a columns record */
+    double units;              /* record units to m/s^2 */
+    size_t seed;               /* record=sample */
+    double duration, dt;       /* record=sample, s */
+    size_t substeps;           /* integration steps per record step */
     /* where each key was last set ("" = default), for cross-key messages */
-    char where[32][CONFIG_WHERE_MAX];
+    char where[CONFIG_KEYS_MAX][CONFIG_WHERE_MAX];
 } config;
 
 /* The figure defaults of MODEL.md (see model_params_default), input M7.3,

@@ -6,6 +6,7 @@
  *   rfbi figures [--out DIR] FIGURE.ini ...
  *   rfbi fig1    [--out DIR] [N=5]
  *   rfbi report  [--templates DIR] [--out DIR] FIGURE.ini ...
+ *   rfbi timehist [-c FILE.ini] [KEY=VALUE ...] record=FILE|sample
  *
  * Only this file prints and exits.  Exit status: 0 success; 1 numerical
  * failure (its cause said); 2 bad input or usage (one line naming the
@@ -18,8 +19,11 @@
 #include "figdef.h"
 #include "plot.h"
 #include "report.h"
+#include "record.h"
 #include "reportgen.h"
 #include "rfbi.h"
+#include "sample.h"
+#include "timehist.h"
 #include "sbuf.h"
 #include "schematic.h"
 
@@ -77,6 +81,7 @@ static void usage_main(FILE *fp)
             "  figures [--out DIR] FIGURE.ini ...: every panel of each figure definition:\n"
             "          data file, gnuplot script, PNG and PDF (default DIR report/figures)\n"
             "  fig1    [--out DIR] [N=5]: the schematic of Fig. 1 (cairo), PNG and PDF\n"
+            "  timehist [KEY=VALUE ...] record=FILE|sample: nonlinear stick-slip history (csv)\n"
             "  report  [--templates DIR] [--out DIR] FIGURE.ini ...: fill templates/report.md.in\n"
             "          and report.tex.in into DIR/report.md and report.tex (default DIR report)\n\n"
             "'rfbi <command> --help' shows a command's options.  Keys (config file and\n"
@@ -823,6 +828,156 @@ static int cmd_fig1(int argc, char **argv)
     return 0;
 }
 
+/* rfbi timehist: the nonlinear stick-slip response to a record or a sample. */
+static int cmd_timehist(const config *c)
+{
+    if (!c->record[0])
+        die_input("command line: rfbi timehist needs record=FILE or record=sample");
+    /* the ground acceleration */
+    double *ag = NULL, dt = 0.0;
+    size_t npts = 0;
+    record *rec = NULL;
+    char err[2 * CONFIG_ERR_MAX], path[1100];
+    if (strcmp(c->record, "sample") == 0) {
+        const double n = floor(c->duration / c->dt + 0.5) + 1.0;
+        if (n > 1e7)
+            die_input("command line: duration / dt is more than 1e7 steps");
+        size_t m = 16;
+        while ((double)m < n)
+            m *= 2;
+        sample_workspace *sw = NULL;
+        ag = malloc(m * sizeof *ag);
+        if (!ag || sample_workspace_alloc(&c->spectrum, m, c->dt, &sw) != RFBI_OK ||
+            sample_draw(sw, (uint64_t)c->seed, 0, ag) != RFBI_OK) {
+            fprintf(stderr, "rfbi: timehist: cannot draw the sample\n");
+            return EXIT_NUMERIC;
+        }
+        sample_workspace_free(sw);
+        npts = (size_t)n;
+        dt = c->dt;
+    } else {
+        if (strchr(c->record, '/'))
+            snprintf(path, sizeof path, "%s", c->record);
+        else
+            snprintf(path, sizeof path, "%s/%s", c->records, c->record);
+        int line = 0;
+        const int st = record_read(path, RECORD_AUTO, c->column, c->units, &rec, &line, err, sizeof err);
+        if (st != RFBI_OK) {
+            if (line > 0)
+                die_input("%s:%d: %s", path, line, err);
+            die_input("%s: %s", path, err);
+        }
+        ag = rec->acc;
+        npts = rec->n;
+        dt = rec->dt;
+    }
+    /* the building, with the friction itself in place of xi_e */
+    model_params p = c->model;
+    p.xi_e = 0.0;
+    model *mdl = NULL;
+    int st = model_alloc(p.n_stories, p.base, &mdl);
+    if (st == RFBI_OK)
+        st = model_build(mdl, &p);
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
+        return EXIT_NUMERIC;
+    }
+    const int iso = p.base == MODEL_BASE_ISOLATED;
+    const size_t N = mdl->N, n = mdl->n;
+    const double fmax = iso && c->have_mu ? c->mu * mdl->M_t * RFBI_G : 0.0;
+    timehist_system sys = {n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
+    timehist_workspace *w = NULL;
+    double *qdd = malloc(n * sizeof *qdd);
+    const size_t ncol = 1 + 3 * (iso ? N + 1 : N) + (iso ? 2 : 0); /* ag, y, v, a, stuck, F */
+    double *row = malloc(ncol * sizeof *row), *peak = calloc(ncol, sizeof *peak),
+           *tpeak = calloc(ncol, sizeof *tpeak);
+    if (!qdd || !row || !peak || !tpeak || timehist_workspace_alloc(n, &w) != RFBI_OK ||
+        timehist_start(w, &sys, NULL, NULL, ag[0]) != RFBI_OK) {
+        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    sbuf body;
+    sbuf_init(&body);
+    const double h = dt / (double)c->substeps;
+    const size_t o = iso ? 1 : 0, blk = iso ? N + 1 : N;
+    for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
+        timehist_state s;
+        timehist_get(w, &s);
+        timehist_accel(w, &sys, ag[i], qdd);
+        row[0] = ag[i];
+        for (size_t k = 0; k < N; k++) {
+            row[1 + k] = s.q[o + k];
+            row[1 + blk + k] = s.v[o + k];
+            row[1 + 2 * blk + k] = ag[i] + qdd[o + k] + (iso ? qdd[0] : 0.0);
+        }
+        if (iso) {
+            row[1 + N] = s.q[0];
+            row[1 + blk + N] = s.v[0];
+            row[1 + 2 * blk + N] = ag[i] + qdd[0];
+            row[ncol - 2] = s.stuck;
+            row[ncol - 1] = s.F;
+        }
+        const double t = (rec ? rec->t0 : 0.0) + (double)i * dt;
+        sbuf_printf(&body, "%.6f", t);
+        for (size_t k = 0; k < ncol; k++) {
+            sbuf_printf(&body, ",%.10e", row[k]);
+            if (fabs(row[k]) > peak[k]) {
+                peak[k] = fabs(row[k]);
+                tpeak[k] = t;
+            }
+        }
+        sbuf_puts(&body, "\n");
+        if (i + 1 < npts)
+            for (size_t k = 0; k < c->substeps && st == RFBI_OK; k++) {
+                const double a0 = ag[i] + (ag[i + 1] - ag[i]) * (double)k / (double)c->substeps;
+                const double a1 = ag[i] + (ag[i + 1] - ag[i]) * (double)(k + 1) / (double)c->substeps;
+                st = timehist_step(w, &sys, h, a0, a1);
+            }
+    }
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
+        return EXIT_NUMERIC;
+    }
+    /* the peaks first, as comments; then the header and the rows */
+    sbuf out;
+    sbuf_init(&out);
+    char name[32];
+    const char *unit;
+    sbuf_printf(&out, "# rfbi timehist: %s, %s base, N = %zu, mu' = %g, %zu steps of %g s "
+                      "(%zu substeps)\n",
+                c->record, iso ? "isolated" : "fixed", N, iso && c->have_mu ? c->mu : 0.0, npts,
+                dt, c->substeps);
+    sbuf_printf(&out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", peak[0], tpeak[0]);
+    for (size_t k = 0; k < 3 * blk; k++) {
+        model_output_label(N, p.base, k, name, sizeof name, &unit);
+        sbuf_printf(&out, "# peak |%s| = %.6e %s at t = %.4f s\n", name, peak[1 + k], unit,
+                    tpeak[1 + k]);
+    }
+    sbuf_puts(&out, "t,ag");
+    for (size_t k = 0; k < 3 * blk; k++) {
+        model_output_label(N, p.base, k, name, sizeof name, NULL);
+        sbuf_printf(&out, ",%s", name);
+    }
+    if (iso)
+        sbuf_puts(&out, ",stuck,F");
+    sbuf_puts(&out, "\n");
+    sbuf_append(&out, sbuf_text(&body), body.len);
+    const int rc = emit(&out, stdout);
+    sbuf_free(&out);
+    sbuf_free(&body);
+    timehist_workspace_free(w);
+    model_free(mdl);
+    free(qdd);
+    free(row);
+    free(peak);
+    free(tpeak);
+    if (rec)
+        record_free(rec);
+    else
+        free(ag);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -841,7 +996,8 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "report") == 0)
         return cmd_report(argc, argv);
     int is_sigma = strcmp(cmd, "sigma") == 0, is_psd = strcmp(cmd, "psd") == 0;
-    if (!is_sigma && !is_psd)
+    const int is_th = strcmp(cmd, "timehist") == 0;
+    if (!is_sigma && !is_psd && !is_th)
         die_input("unknown command '%s' (try 'rfbi --help')", cmd);
 
     out_format fmt = FMT_TABLE;
@@ -956,7 +1112,7 @@ int main(int argc, char **argv)
         if (config_finish(&last, err, sizeof err) != RFBI_OK)
             die_input("%s", err);
     }
-    int rc = is_sigma ? cmd_sigma(c, sw, nsw, fmt) : cmd_psd(c, fmt);
+    int rc = is_sigma ? cmd_sigma(c, sw, nsw, fmt) : is_th ? cmd_timehist(c) : cmd_psd(c, fmt);
     free(c);
     return rc;
 }

@@ -77,7 +77,10 @@ static int next_number(char **s, int need_space, double *v, char *err, size_t er
     *v = strtod(*s, &end);
     if (end == *s || errno == ERANGE || !isfinite(*v) ||
         (need_space && *end && !isspace((unsigned char)*end))) {
-        snprintf(err, errlen, "'%.20s' is not a number", *s);
+        size_t len = 0; /* the token alone, never the line's newline */
+        while ((*s)[len] && !isspace((unsigned char)(*s)[len]) && len < 20)
+            len++;
+        snprintf(err, errlen, "'%.*s' is not a number", (int)len, *s);
         return -1;
     }
     *s = end;

@@ -329,6 +329,13 @@ void timehist_get(const timehist_workspace *w, timehist_state *out)
     out->q0_event = w->q0_event;
 }
 
+void timehist_accel(timehist_workspace *w, const timehist_system *s, double ag, double *qdd)
+{
+    double F;
+    deriv(w, s, w->mode, w->dir, ag, w->y, w->k4, &F);
+    memcpy(qdd, w->k4 + w->n, w->n * sizeof(double));
+}
+
 void timehist_energy(const timehist_workspace *w, const timehist_system *s, double *kinetic,
                      double *strain)
 {

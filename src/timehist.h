@@ -68,6 +68,10 @@ typedef struct {
 
 void timehist_get(const timehist_workspace *w, timehist_state *out);
 
+/* q'' of the current state at ground acceleration ag (in the current
+   regime: q_0'' = 0 while stuck). */
+void timehist_accel(timehist_workspace *w, const timehist_system *s, double ag, double *qdd);
+
 /* kinetic 0.5 v'Mv and strain 0.5 q'Kq of the current state. */
 void timehist_energy(const timehist_workspace *w, const timehist_system *s, double *kinetic,
                      double *strain);

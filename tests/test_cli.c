@@ -169,6 +169,74 @@ static void test_a_locked_isolator_is_an_outcome_said_on_stderr(void **state)
     run_free(&r);
 }
 
+static size_t data_rows(const char *out)
+{
+    size_t n = 0;
+    for (const char *p = out; *p;) {
+        const char *nl = strchr(p, '\n');
+        if (*p != '#' && strncmp(p, "t,", 2) != 0)
+            n++;
+        if (!nl)
+            break;
+        p = nl + 1;
+    }
+    return n;
+}
+
+static void test_timehist_reads_a_record_where_it_is_and_reports_its_peaks(void **state)
+{
+    (void)state;
+    run_result r = run_rfbi((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", "mu=0.05",
+                                             NULL});
+    if (r.status != 0)
+        fail_msg("status %d: %s", r.status, r.err);
+    assert_int_equal(data_rows(r.out), 1559);
+    assert_non_null(strstr(r.out, "\nt,ag,y1,"));
+    assert_non_null(strstr(r.out, ",stuck,F\n"));
+    /* the record's README: PGA 0.319 g at 2.02 s */
+    const char *p = strstr(r.out, "# peak |ag| = ");
+    assert_non_null(p);
+    const double pga = strtod(p + 14, NULL);
+    assert_true(fabs(pga / 9.80665 - 0.319) <= 0.0005);
+    assert_non_null(strstr(p, "at t = 2.0200 s"));
+    run_free(&r);
+    r = run_rfbi((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", "base=fixed", NULL});
+    assert_int_equal(r.status, 0);
+    assert_null(strstr(r.out, "stuck"));
+    run_free(&r);
+}
+
+static void test_timehist_samples_repeat_by_seed(void **state)
+{
+    (void)state;
+    const char *a[] = {"timehist", "record=sample", "seed=3", "duration=4", "mu=0.03", NULL};
+    const char *b[] = {"timehist", "record=sample", "seed=4", "duration=4", "mu=0.03", NULL};
+    run_result x = run_rfbi(a), y = run_rfbi(a), z = run_rfbi(b);
+    assert_int_equal(x.status, 0);
+    assert_int_equal(data_rows(x.out), 401);
+    assert_string_equal(x.out, y.out);
+    assert_true(strcmp(x.out, z.out) != 0);
+    run_free(&x);
+    run_free(&y);
+    run_free(&z);
+}
+
+static void test_bad_record_files_exit_2_with_one_line(void **state)
+{
+    (void)state;
+    const char *p = tmp_ini("0.0 0.1\n0.02 0.2\n0.04 abc\n");
+    char where[96], arg[96];
+    snprintf(where, sizeof where, "%s:3", p);
+    snprintf(arg, sizeof arg, "record=%s", p);
+    expect_input_error((const char *[]){"timehist", arg, NULL}, where, "not a number");
+    unlink(p);
+    expect_input_error((const char *[]){"timehist", "record=/nonexistent/x.AT2", NULL},
+                       "/nonexistent/x.AT2", NULL);
+    expect_input_error((const char *[]){"timehist", NULL}, "record=", NULL);
+    expect_input_error((const char *[]){"timehist", "record=sample", "units=furlongs", NULL},
+                       "'units'", NULL);
+}
+
 static void test_help_lists_every_key(void **state)
 {
     (void)state;
@@ -192,6 +260,9 @@ int main(void)
         cmocka_unit_test(test_the_same_inputs_give_byte_identical_output),
         cmocka_unit_test(test_psd_prints_a_header_and_the_requested_grid),
         cmocka_unit_test(test_a_locked_isolator_is_an_outcome_said_on_stderr),
+        cmocka_unit_test(test_timehist_reads_a_record_where_it_is_and_reports_its_peaks),
+        cmocka_unit_test(test_timehist_samples_repeat_by_seed),
+        cmocka_unit_test(test_bad_record_files_exit_2_with_one_line),
         cmocka_unit_test(test_help_lists_every_key),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
