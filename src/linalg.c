@@ -38,3 +38,18 @@ int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B,
             C[i] /= scale;
     return RFBI_OK;
 }
+
+int linalg_spd_inverse(size_t n, double *A)
+{
+    lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n);
+    if (info == 0)
+        info = LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n);
+    if (info > 0)
+        return RFBI_ESING;
+    if (info < 0)
+        return RFBI_ELAPACK;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < j; i++)
+            A[i + j * n] = A[j + i * n];
+    return RFBI_OK;
+}

@@ -26,4 +26,11 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
  */
 int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B, double *C);
 
+/*
+ * A <- A^-1 for a symmetric positive definite n x n A (Cholesky, LAPACK
+ * dpotrf and dpotri; both triangles filled).  Errors: RFBI_ESING (not
+ * positive definite), RFBI_ELAPACK.
+ */
+int linalg_spd_inverse(size_t n, double *A);
+
 #endif

@@ -381,18 +381,9 @@ int model_build(model *mdl, const model_params *p)
 
     /* Ms^-1 by Cholesky (Ms is symmetric positive definite). */
     memcpy(mdl->Minv, mdl->Ms, n * n * sizeof(double));
-    lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, mdl->Minv,
-                                          (lapack_int)n);
-    if (info > 0)
-        return RFBI_ESING;
-    if (info < 0)
-        return RFBI_ELAPACK;
-    info = LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, mdl->Minv, (lapack_int)n);
-    if (info != 0)
-        return info > 0 ? RFBI_ESING : RFBI_ELAPACK;
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = 0; i < j; i++)
-            mdl->Minv[i + j * n] = mdl->Minv[j + i * n];
+    int sti = linalg_spd_inverse(n, mdl->Minv);
+    if (sti != RFBI_OK)
+        return sti;
 
     /* L: displacements, velocities, absolute accelerations, drifts. */
     memset(mdl->L, 0, nq * ns * sizeof(double));

@@ -2,10 +2,10 @@
  * timehist.c — stick-slip time integration; see timehist.h.
  */
 #include "timehist.h"
+#include "linalg.h"
 #include "rfbi.h"
 
 #include <float.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -150,14 +150,9 @@ int timehist_start(timehist_workspace *w, const timehist_system *s, const double
         return RFBI_EINVAL;
     const size_t n = w->n;
     memcpy(w->Minv, s->M, n * n * sizeof(double));
-    lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, w->Minv, (lapack_int)n);
-    if (info == 0)
-        info = LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, w->Minv, (lapack_int)n);
-    if (info != 0)
-        return info > 0 ? RFBI_ESING : RFBI_ELAPACK;
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = 0; i < j; i++)
-            w->Minv[i + j * n] = w->Minv[j + i * n];
+    int st = linalg_spd_inverse(n, w->Minv);
+    if (st != RFBI_OK)
+        return st;
     memset(w->y, 0, w->m * sizeof(double));
     if (q0)
         memcpy(w->y, q0, n * sizeof(double));
@@ -231,6 +226,19 @@ static int locate(timehist_workspace *w, const timehist_system *s, event_fn g, d
     return RFBI_ENOCONV;
 }
 
+/* Bookkeeping at a located transition: the time advanced by `done` (the
+   state already integrated there), the rest of the step shortened, the
+   ground acceleration now `at`. */
+static void at_transition(timehist_workspace *w, double done, double *rem, double *a0, double at)
+{
+    w->t += done;
+    *rem -= done;
+    *a0 = at;
+    w->transitions++;
+    w->t_event = w->t;
+    w->q0_event = w->y[0];
+}
+
 int timehist_step(timehist_workspace *w, const timehist_system *s, double h, double ag0,
                   double ag1)
 {
@@ -266,12 +274,7 @@ int timehist_step(timehist_workspace *w, const timehist_system *s, double h, dou
             const double at = a0 + th * (a1 - a0);
             rk4(w, s, SLIP, w->dir, th * rem, a0, at, w->y0, w->y);
             w->y[n] = 0.0;
-            w->t += th * rem;
-            rem -= th * rem;
-            a0 = at;
-            w->transitions++;
-            w->t_event = w->t;
-            w->q0_event = w->y[0];
+            at_transition(w, th * rem, &rem, &a0, at);
             const double F = holding_force(w, s, at, w->y);
             if (fabs(F) <= s->fmax) {
                 w->mode = STICK;
@@ -300,12 +303,7 @@ int timehist_step(timehist_workspace *w, const timehist_system *s, double h, dou
         const double at = a0 + th * (a1 - a0);
         rk4(w, s, STICK, 0, th * rem, a0, at, w->y0, w->y);
         const double F = holding_force(w, s, at, w->y);
-        w->t += th * rem;
-        rem -= th * rem;
-        a0 = at;
-        w->transitions++;
-        w->t_event = w->t;
-        w->q0_event = w->y[0];
+        at_transition(w, th * rem, &rem, &a0, at);
         w->mode = SLIP;
         w->dir = F > 0.0 ? 1 : -1;
         w->F = s->fmax * (double)w->dir;
