@@ -455,6 +455,13 @@ static int k4_inverse(const double *Ba, const double *Bb, double *Kinv)
     return RFBI_OK;
 }
 
+/* acc += X g for a 2 x 2 block X and a 2-vector g. */
+static void blk_mulvec_add(const double *X, const double *g, double *acc)
+{
+    acc[0] += X[0] * g[0] + X[2] * g[1];
+    acc[1] += X[1] * g[0] + X[3] * g[1];
+}
+
 static void k4_apply(const double *Kinv, const double *Y, double *X)
 {
     for (size_t r = 0; r < 4; r++)
@@ -564,7 +571,7 @@ static void t_matrix(const modal_ctx *c)
                     col[1] += p[2] * g[0] + p[3] * g[1];
                 }
                 for (size_t a = 1; a < nb; a++) {
-                    double acc0 = 0.0, acc1 = 0.0;
+                    double acc[2] = {0.0, 0.0};
                     for (size_t b = 1; b < nb; b++) {
                         const double *pb = Pc + 4 * b;
                         const double pbT[4] = {pb[0], pb[2], pb[1], pb[3]};
@@ -573,12 +580,10 @@ static void t_matrix(const modal_ctx *c)
                         for (size_t i = 0; i < 4; i++)
                             y[i] = -(t[i] + t2[i]);
                         k4_apply(KINV(c, a, b), y, x);
-                        const double *g = v + 2 * b;
-                        acc0 += x[0] * g[0] + x[2] * g[1];
-                        acc1 += x[1] * g[0] + x[3] * g[1];
+                        blk_mulvec_add(x, v + 2 * b, acc);
                     }
-                    col[2 * a] += acc0;
-                    col[2 * a + 1] += acc1;
+                    col[2 * a] += acc[0];
+                    col[2 * a + 1] += acc[1];
                 }
                 continue;
             }
@@ -595,7 +600,7 @@ static void t_matrix(const modal_ctx *c)
             }
             const double Pc0T[4] = {Pc0[0], Pc0[2], Pc0[1], Pc0[3]};
             /* row cb: sum over every b of P_cb,b g_b */
-            double acc0 = 0.0, acc1 = 0.0;
+            double acc[2] = {0.0, 0.0};
             for (size_t b = 1; b < nb; b++) {
                 for (size_t j = 0; j < 2; j++)
                     for (size_t i = 0; i < 2; i++)
@@ -610,12 +615,10 @@ static void t_matrix(const modal_ctx *c)
                         y[i] -= t[i];
                 }
                 k4_apply(KINV(c, cb, b), y, x);
-                const double *g = v + 2 * b;
-                acc0 += x[0] * g[0] + x[2] * g[1];
-                acc1 += x[1] * g[0] + x[3] * g[1];
+                blk_mulvec_add(x, v + 2 * b, acc);
             }
-            col[2 * cb] += acc0;
-            col[2 * cb + 1] += acc1;
+            col[2 * cb] += acc[0];
+            col[2 * cb + 1] += acc[1];
             /* rows a != cb: P_a,cb g_cb with P_a,cb = K^-1(u_a e_s' - F_a P_cb,0') */
             const double *g = v + 2 * cb;
             for (size_t a = 1; a < nb; a++) {
@@ -628,8 +631,7 @@ static void t_matrix(const modal_ctx *c)
                 for (size_t i = 0; i < 4; i++)
                     y[i] -= t[i];
                 k4_apply(KINV(c, a, cb), y, x);
-                col[2 * a] += x[0] * g[0] + x[2] * g[1];
-                col[2 * a + 1] += x[1] * g[0] + x[3] * g[1];
+                blk_mulvec_add(x, g, col + 2 * a);
             }
         }
 }

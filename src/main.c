@@ -298,15 +298,15 @@ static int emit(sbuf *sb, FILE *fp)
 
 static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format fmt)
 {
-    engine *e = NULL;
-    if (engine_alloc(&e) != RFBI_OK) {
-        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
-        return EXIT_NUMERIC;
-    }
     sbuf sb;
     sbuf_init(&sb);
     int rc = 0;
     if (nsw == 0) {
+        engine *e = NULL;
+        if (engine_alloc(&e) != RFBI_OK) {
+            fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+            return EXIT_NUMERIC;
+        }
         engine_result *r = malloc(sizeof *r);
         int st = r ? engine_sigma(e, base, r) : RFBI_ENOMEM;
         if (st != RFBI_OK) {
@@ -505,7 +505,6 @@ out:
     free(res);
     free(wk);
     free(th);
-    engine_free(e);
     return rc;
 }
 
@@ -1089,8 +1088,6 @@ int main(int argc, char **argv)
             nsw++;
             continue;
         }
-        if (strchr(value, ':') && !config_key_known(key))
-            die_input("command line: argument '%s': unknown key '%s'", a, key);
         if (strchr(value, ':') && (strcmp(key, "N") == 0))
             die_input("command line: argument '%s': key 'N' cannot be swept (the outputs "
                       "change with N); run one N at a time",

@@ -483,6 +483,26 @@ static int b_fig5(gen *g, report_format f, sbuf *out, const void *arg)
     return RFBI_OK;
 }
 
+/* sigma_a5 over xi_b = 0.02 .. 0.40 (step 0.01, xi_e = 0.05, set A) at Ts: where
+   it is smallest, and whether it falls at every step. */
+static void a5_over_xi_b(gen *g, int *st, double Ts, double *argmin, int *falls)
+{
+    double best = INFINITY, prev = INFINITY;
+    *argmin = NAN;
+    *falls = 1;
+    for (size_t j = 0; j <= 38 && *st == RFBI_OK; j++) {
+        const double xb = 0.02 + 0.01 * (double)j;
+        const double a5 = sig(g, st, "a5", "xi=A xi_e=0.05 Ts=%.1f xi_b=%.2f", Ts, xb);
+        if (a5 < best) {
+            best = a5;
+            *argmin = xb;
+        }
+        if (a5 > prev)
+            *falls = 0;
+        prev = a5;
+    }
+}
+
 static int b_fig6(gen *g, report_format f, sbuf *out, const void *arg)
 {
     (void)arg;
@@ -491,20 +511,11 @@ static int b_fig6(gen *g, report_format f, sbuf *out, const void *arg)
     double yb_lo[5], yb_hi[5], y5_lo[5], y5_hi[5], a5_lo[5], a5_hi[5], a5_argmin[5];
     int a5_monotone = 1;
     for (size_t i = 0; i < 5; i++) {
-        double best = INFINITY;
-        a5_argmin[i] = NAN;
-        for (size_t j = 0; j <= 38; j++) {
-            const double xb = 0.02 + 0.01 * (double)j;
-            const double a5 = sig(g, &st, "a5", "xi=A xi_e=0.05 Ts=%.1f xi_b=%.2f", ts[i], xb);
-            if (st != RFBI_OK)
-                return st;
-            if (a5 < best) {
-                best = a5;
-                a5_argmin[i] = xb;
-            }
-        }
-        if (a5_argmin[i] < 0.40 - 1e-9)
-            a5_monotone = 0;
+        int falls;
+        a5_over_xi_b(g, &st, ts[i], &a5_argmin[i], &falls);
+        if (st != RFBI_OK)
+            return st;
+        a5_monotone = a5_monotone && falls;
         yb_lo[i] = sig(g, &st, "yb", "xi=A xi_e=0.05 Ts=%.1f xi_b=0.02", ts[i]);
         y5_lo[i] = sig(g, &st, "y5", "xi=A xi_e=0.05 Ts=%.1f xi_b=0.02", ts[i]);
         a5_lo[i] = sig(g, &st, "a5", "xi=A xi_e=0.05 Ts=%.1f xi_b=0.02", ts[i]);
@@ -845,14 +856,10 @@ static int b_conclusions_raw(gen *g, report_format f, sbuf *out, const void *arg
     int mono = 1;
     static const double ts6[5] = {0.1, 0.5, 1.0, 1.5, 2.0};
     for (size_t i = 0; i < 5 && st == RFBI_OK; i++) {
-        double prev = INFINITY;
-        for (size_t j = 0; j <= 38; j++) {
-            const double a = sig(g, &st, "a5", "xi=A xi_e=0.05 Ts=%.1f xi_b=%.2f", ts6[i],
-                                 0.02 + 0.01 * (double)j);
-            if (a > prev)
-                mono = 0;
-            prev = a;
-        }
+        double argmin;
+        int falls;
+        a5_over_xi_b(g, &st, ts6[i], &argmin, &falls);
+        mono = mono && falls;
     }
     if (st != RFBI_OK)
         return st;
