@@ -17,7 +17,7 @@ enum {
     K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
     K_INPUT, K_G0, K_S0, K_FC, K_XI_C, K_FG, K_XI_G, K_FM, K_XI_M, K_METHOD, K_FMIN,
     K_FMAX, K_POINTS, K_RECORD, K_RECORDS, K_COLUMN, K_UNITS, K_SEED, K_DURATION, K_DT,
-    K_SUBSTEPS, K_COUNT
+    K_SUBSTEPS, K_SAMPLES, K_TRANSIENT, K_THREADS, K_COUNT
 };
 
 _Static_assert(K_COUNT <= CONFIG_KEYS_MAX, "config.h: raise CONFIG_KEYS_MAX");
@@ -57,10 +57,16 @@ static const struct {
                                  "(default ../shared/data/records)"},
     [K_COLUMN] = {"column", 0, "timehist: the acceleration column of a columns record (default 2)"},
     [K_UNITS] = {"units", 0, "timehist: record units g | m/s2 | cm/s2 | gal (default g)"},
-    [K_SEED] = {"seed", 0, "timehist: seed of record=sample (default 1)"},
-    [K_DURATION] = {"duration", 0, "timehist: length of record=sample, s (default 20)"},
-    [K_DT] = {"dt", 0, "timehist: step of record=sample, s (default 0.01)"},
-    [K_SUBSTEPS] = {"substeps", 0, "timehist: integration steps per record step (default 4)"},
+    [K_SEED] = {"seed", 0, "timehist, montecarlo: seed of the samples (default 1)"},
+    [K_DURATION] = {"duration", 0, "timehist: length of record=sample; montecarlo: the "
+                                   "averaging window after the transient, s (default 20)"},
+    [K_DT] = {"dt", 0, "timehist, montecarlo: step of the samples, s (default 0.01)"},
+    [K_SUBSTEPS] = {"substeps", 0, "timehist: integration steps per record step (default 4); "
+                                   "montecarlo: at least this many (default: omega_max h <= 0.25)"},
+    [K_SAMPLES] = {"samples", 0, "montecarlo: ensemble size (>= 10; default 200)"},
+    [K_TRANSIENT] = {"transient", 0, "montecarlo: discarded start, s, or auto (default auto: "
+                                     "ln(1e6) / (2 x slowest decay rate))"},
+    [K_THREADS] = {"threads", 0, "montecarlo: threads, 0 = one per processor (default 0)"},
 };
 
 static int key_index(const char *key)
@@ -120,6 +126,15 @@ void config_default(config *c)
     c->duration = 20.0;
     c->dt = 0.01;
     c->substeps = 4;
+    c->samples = 200;
+    c->transient = -1.0;
+    c->threads = 0;
+}
+
+int config_key_set(const config *c, const char *key)
+{
+    const int i = key_index(key);
+    return c && i >= 0 && c->where[i][0] != '\0';
 }
 
 static int fail(char *err, size_t errlen, const char *fmt, ...)
@@ -304,6 +319,14 @@ int config_set(config *c, const char *key, const char *value, const char *where,
     case K_DURATION: st = num(key, value, POS, &c->duration, err, errlen); break;
     case K_DT: st = num(key, value, POS, &c->dt, err, errlen); break;
     case K_SUBSTEPS: st = integer(key, value, 1, 1000, &c->substeps, err, errlen); break;
+    case K_SAMPLES: st = integer(key, value, 10, 100000000L, &c->samples, err, errlen); break;
+    case K_TRANSIENT:
+        if (strcmp(value, "auto") == 0)
+            c->transient = -1.0;
+        else
+            st = num(key, value, NONNEG, &c->transient, err, errlen);
+        break;
+    case K_THREADS: st = integer(key, value, 0, 64, &c->threads, err, errlen); break;
     default: st = fail(err, errlen, "unknown key '%s'", key); break;
     }
     if (st == RFBI_OK)

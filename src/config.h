@@ -44,6 +44,9 @@ typedef struct {
     size_t seed;               /* record=sample */
     double duration, dt;       /* record=sample, s */
     size_t substeps;           /* integration steps per record step */
+    size_t samples;            /* montecarlo: ensemble size */
+    double transient;          /* montecarlo: discarded start, s (< 0: automatic) */
+    size_t threads;            /* montecarlo: 0 = one per processor */
     /* where each key was last set ("" = default), for cross-key messages */
     char where[CONFIG_KEYS_MAX][CONFIG_WHERE_MAX];
 } config;
@@ -88,6 +91,9 @@ int config_finish(config *c, char *err, size_t errlen);
 /* 1 if a sweep may range over key: the real-valued model and input keys
    (not N, whose change changes the outputs, nor the psd grid keys). */
 int config_key_numeric(const char *key);
+
+/* 1 if key was set (by a file or the command line), not left at its default. */
+int config_key_set(const config *c, const char *key);
 
 /* 1 if key is a known key. */
 int config_key_known(const char *key);

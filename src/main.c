@@ -23,6 +23,7 @@
 #include "reportgen.h"
 #include "rfbi.h"
 #include "sample.h"
+#include "montecarlo.h"
 #include "timehist.h"
 #include "sbuf.h"
 #include "schematic.h"
@@ -82,6 +83,8 @@ static void usage_main(FILE *fp)
             "          data file, gnuplot script, PNG and PDF (default DIR report/figures)\n"
             "  fig1    [--out DIR] [N=5]: the schematic of Fig. 1 (cairo), PNG and PDF\n"
             "  timehist [KEY=VALUE ...] record=FILE|sample: nonlinear stick-slip history (csv)\n"
+            "  montecarlo [KEY=VALUE ...] [--format FMT]: ensemble sigma of the nonlinear\n"
+            "          model under samples of the input, beside equivalent linearization\n"
             "  report  [--templates DIR] [--out DIR] FIGURE.ini ...: fill templates/report.md.in\n"
             "          and report.tex.in into DIR/report.md and report.tex (default DIR report)\n\n"
             "'rfbi <command> --help' shows a command's options.  Keys (config file and\n"
@@ -98,6 +101,25 @@ static void usage_sigma(FILE *fp)
             "yb, vb, ab.  With mu given, also xi_e and the iterations of its solve, or\n"
             "the locked outcome.  A real-valued key given as KEY=start:stop:step (one or\n"
             "two such keys: a grid) prints one row per point.\n\nKeys:\n%s",
+            config_help());
+}
+
+static void usage_montecarlo(FILE *fp)
+{
+    fprintf(fp,
+            "usage: rfbi montecarlo [-c FILE.ini] [KEY=VALUE ...] [samples=200] [duration=20]\n"
+            "       [seed=1] [transient=auto] [threads=0] [--format table|csv|json]\n\n"
+            "Runs 'samples' stationary ground motions drawn from the input PSD through the\n"
+            "nonlinear stick-slip model (friction mu' M_t g on the base; mu is required for\n"
+            "the isolated base) and prints, for every output of 'rfbi sigma', the ensemble\n"
+            "sigma with its 95%% confidence interval, the equivalent-linearization sigma for\n"
+            "the same mu and the relative difference sigma_mc / sigma_el - 1; the table and\n"
+            "json add the mean peak over the window with its interval, the peak predicted\n"
+            "as Davenport's peak factor times sigma_el, and sigma_el of the sampled\n"
+            "spectrum (the discrete frequencies the samples carry).  Each sample is\n"
+            "integrated from rest; the transient is discarded and 'duration' seconds are\n"
+            "averaged.  Runs on every processor; a progress bar on stderr when it is a\n"
+            "terminal.  The numbers do not depend on the number of threads.\n\nKeys:\n%s",
             config_help());
 }
 
@@ -886,11 +908,11 @@ static int cmd_timehist(const config *c)
     const double fmax = iso && c->have_mu ? c->mu * mdl->M_t * RFBI_G : 0.0;
     timehist_system sys = {n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
     timehist_workspace *w = NULL;
-    double *qdd = malloc(n * sizeof *qdd);
+    double *qdd = malloc(n * sizeof *qdd), *x = malloc(mdl->nq * sizeof *x);
     const size_t ncol = 1 + 3 * (iso ? N + 1 : N) + (iso ? 2 : 0); /* ag, y, v, a, stuck, F */
     double *row = malloc(ncol * sizeof *row), *peak = calloc(ncol, sizeof *peak),
            *tpeak = calloc(ncol, sizeof *tpeak);
-    if (!qdd || !row || !peak || !tpeak || timehist_workspace_alloc(n, &w) != RFBI_OK ||
+    if (!qdd || !x || !row || !peak || !tpeak || timehist_workspace_alloc(n, &w) != RFBI_OK ||
         timehist_start(w, &sys, NULL, NULL, ag[0]) != RFBI_OK) {
         fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(RFBI_ENOMEM));
         return EXIT_NUMERIC;
@@ -898,21 +920,15 @@ static int cmd_timehist(const config *c)
     sbuf body;
     sbuf_init(&body);
     const double h = dt / (double)c->substeps;
-    const size_t o = iso ? 1 : 0, blk = iso ? N + 1 : N;
+    const size_t blk = iso ? N + 1 : N;
     for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
         timehist_state s;
         timehist_get(w, &s);
         timehist_accel(w, &sys, ag[i], qdd);
         row[0] = ag[i];
-        for (size_t k = 0; k < N; k++) {
-            row[1 + k] = s.q[o + k];
-            row[1 + blk + k] = s.v[o + k];
-            row[1 + 2 * blk + k] = ag[i] + qdd[o + k] + (iso ? qdd[0] : 0.0);
-        }
+        model_state_outputs(mdl, s.q, s.v, qdd, ag[i], x);
+        memcpy(row + 1, x, 3 * blk * sizeof *row); /* y, v, a: the drifts are not columns */
         if (iso) {
-            row[1 + N] = s.q[0];
-            row[1 + blk + N] = s.v[0];
-            row[1 + 2 * blk + N] = ag[i] + qdd[0];
             row[ncol - 2] = s.stuck;
             row[ncol - 1] = s.F;
         }
@@ -967,6 +983,7 @@ static int cmd_timehist(const config *c)
     timehist_workspace_free(w);
     model_free(mdl);
     free(qdd);
+    free(x);
     free(row);
     free(peak);
     free(tpeak);
@@ -974,6 +991,235 @@ static int cmd_timehist(const config *c)
         record_free(rec);
     else
         free(ag);
+    return rc;
+}
+
+/* ---- rfbi montecarlo ---------------------------------------------------- */
+
+typedef struct {
+    int tty;
+    double t0;
+    size_t shown; /* last bar length drawn */
+} progress_bar;
+
+static void progress_draw(size_t done, size_t total, void *ctx)
+{
+    progress_bar *pb = ctx;
+    if (!pb->tty)
+        return;
+    enum { WIDTH = 40 };
+    const size_t fill = done * WIDTH / total;
+    if (fill == pb->shown && done != total && done % 16 != 0)
+        return;
+    pb->shown = fill;
+    char bar[WIDTH + 1];
+    for (size_t i = 0; i < WIDTH; i++)
+        bar[i] = i < fill ? '#' : '.';
+    bar[WIDTH] = '\0';
+    const double el = seconds_now() - pb->t0;
+    const double eta = done ? el * (double)(total - done) / (double)done : 0.0;
+    fprintf(stderr, "\rrfbi: montecarlo [%s] %zu/%zu samples, %.0f s left ", bar, done, total,
+            eta);
+    if (done == total)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+/* rfbi montecarlo: the ensemble sigma of the nonlinear model beside the
+   equivalent linearization of the same configuration. */
+static int cmd_montecarlo(const config *c, out_format fmt)
+{
+    const int iso = c->model.base == MODEL_BASE_ISOLATED;
+    if (iso && !c->have_mu)
+        die_input("command line: rfbi montecarlo on the isolated base needs mu= (the friction "
+                  "itself; xi_e is what linearization makes of it)");
+    montecarlo_opts o;
+    montecarlo_opts_default(&o);
+    o.samples = c->samples;
+    o.seed = (uint64_t)c->seed;
+    o.duration = c->duration;
+    o.transient = c->transient;
+    o.dt = c->dt;
+    o.substeps = config_key_set(c, "substeps") ? c->substeps : 1;
+    o.threads = c->threads;
+    /* the nonlinear model (friction in place of c_e) and, for the plan, the
+       stuck building */
+    model_params p = c->model;
+    p.xi_e = 0.0;
+    model_params pf = p;
+    pf.base = MODEL_BASE_FIXED;
+    model *mdl = NULL, *stuck = NULL;
+    int st = model_alloc(p.n_stories, p.base, &mdl);
+    if (st == RFBI_OK)
+        st = model_build(mdl, &p);
+    if (st == RFBI_OK && iso && c->mu > 0.0) {
+        st = model_alloc(p.n_stories, MODEL_BASE_FIXED, &stuck);
+        if (st == RFBI_OK)
+            st = model_build(stuck, &pf);
+    }
+    montecarlo_plan plan;
+    if (st == RFBI_OK)
+        st = montecarlo_plan_init(mdl, stuck, &o, &plan);
+    if (st == RFBI_EINVAL)
+        die_input("command line: duration, transient and dt give more than 2^26 points a "
+                  "sample, or a window of fewer than 2 points");
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: montecarlo: %s%s\n", rfbi_strerror(st),
+                st == RFBI_EUNSTABLE ? " (the structure without friction has an undamped "
+                                       "mode: give xi_b > 0 and damping ratios > 0)"
+                                     : "");
+        model_free(mdl);
+        model_free(stuck);
+        return EXIT_NUMERIC;
+    }
+    const size_t nq = mdl->nq, N = mdl->N;
+    const double fmax = iso ? c->mu * mdl->M_t * RFBI_G : 0.0;
+    /* equivalent linearization: sigma, and the sampled spectrum's moments */
+    engine *e = NULL;
+    engine_result *r = malloc(sizeof *r);
+    double *ms = malloc(o.samples * nq * sizeof *ms), *pk = malloc(o.samples * nq * sizeof *pk);
+    double *row = malloc((nq + 1) * sizeof *row), *lam = malloc(3 * nq * sizeof *lam);
+    if (!r || !ms || !pk || !row || !lam || engine_alloc(&e) != RFBI_OK) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    const double t_el0 = seconds_now();
+    st = engine_sigma(e, c, r);
+    const double t_el = seconds_now() - t_el0;
+    engine_result rp;
+    if (st == RFBI_OK)
+        st = engine_psd_prepare(e, c, &rp);
+    if (st == RFBI_OK)
+        st = montecarlo_moments(e, nq, &plan, o.dt, row, lam);
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: montecarlo: equivalent linearization: %s\n", rfbi_strerror(st));
+        return EXIT_NUMERIC;
+    }
+    progress_bar pb = {isatty(fileno(stderr)), seconds_now(), (size_t)-1};
+    size_t bad = 0;
+    st = montecarlo_run(mdl, fmax, &c->spectrum, &o, &plan, progress_draw, &pb, ms, pk, &bad);
+    const double t_mc = seconds_now() - pb.t0;
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: montecarlo: sample %zu: %s\n", bad, rfbi_strerror(st));
+        return EXIT_NUMERIC;
+    }
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    const size_t nth = o.threads ? o.threads : (ncpu < 1 ? 1 : (size_t)ncpu);
+    const double steps = (double)o.samples * (double)(plan.n_transient + plan.n_window - 1) *
+                         (double)plan.substeps;
+    fprintf(stderr,
+            "rfbi: montecarlo: %zu samples in %.2f s on %zu threads (%.3g steps/s); "
+            "equivalent linearization %.3g s\n",
+            o.samples, t_mc, nth, steps / t_mc, t_el);
+
+    sbuf out;
+    sbuf_init(&out);
+    char name[32];
+    const char *unit;
+    if (fmt == FMT_CSV)
+        sbuf_puts(&out, "quantity,sigma_mc,ci_low,ci_high,sigma_el,rel_diff\n");
+    else if (fmt == FMT_JSON) {
+        sbuf_printf(&out, "{\"base\": \"%s\", \"N\": %zu, \"mu\": ", iso ? "isolated" : "fixed",
+                    N);
+        json_num(&out, iso ? c->mu : 0.0);
+        sbuf_printf(&out, ", \"samples\": %zu, \"seed\": %zu, \"duration\": ", o.samples,
+                    c->seed);
+        json_num(&out, (double)plan.n_window * o.dt);
+        sbuf_puts(&out, ", \"transient\": ");
+        json_num(&out, plan.transient);
+        sbuf_puts(&out, ", \"dt\": ");
+        json_num(&out, o.dt);
+        sbuf_puts(&out, ", \"h\": ");
+        json_num(&out, plan.h);
+        sbuf_puts(&out, ", \"period\": ");
+        json_num(&out, plan.period);
+        sbuf_puts(&out, ", \"confidence\": ");
+        json_num(&out, o.confidence);
+        sbuf_puts(&out, ", \"xi_e\": ");
+        json_num(&out, r->have_mu ? r->xi_e : c->model.xi_e);
+        sbuf_printf(&out, ", \"locked\": %s, \"quantities\": [\n", r->locked ? "true" : "false");
+    } else {
+        sbuf_printf(&out,
+                    "# rfbi montecarlo: %s base, N = %zu, mu' = %g, input %s; %zu samples "
+                    "(seed %zu) of %g s after a %g s transient; dt = %g s, h = %g s, "
+                    "sample period %g s\n",
+                    iso ? "isolated" : "fixed", N, iso ? c->mu : 0.0, c->input, o.samples,
+                    c->seed, (double)plan.n_window * o.dt, plan.transient, o.dt, plan.h,
+                    plan.period);
+        if (iso) {
+            if (r->locked)
+                sbuf_printf(&out, "# equivalent linearization: locked (mu' >= mu_lock = %.6g)\n",
+                            r->mu_lock);
+            else
+                sbuf_printf(&out, "# equivalent linearization: xi_e = %.6g (mu_lock = %.6g)\n",
+                            r->xi_e, r->mu_lock);
+        }
+        sbuf_printf(&out, "# ci: %g%% interval of sigma_mc; peaks: mean of max |x| over the "
+                          "window; peak_el = Davenport factor x sigma_el, peak_el_dk = with Der Kiureghian's "
+                          "bandwidth correction\n",
+                    100.0 * o.confidence);
+        sbuf_printf(&out, "%-8s %16s %16s %16s %16s %10s %16s %16s %16s %16s  %s\n", "quantity",
+                    "sigma_mc", "ci_low", "ci_high", "sigma_el", "rel_diff", "sigma_el_sampled",
+                    "peak_mc", "peak_el", "peak_el_dk", "unit");
+    }
+    const double T = (double)plan.n_window * o.dt;
+    for (size_t k = 0; k < nq; k++) {
+        montecarlo_stat s;
+        montecarlo_summarize(o.samples, nq, k, ms, pk, o.confidence, &s);
+        model_output_name(mdl, k, name, sizeof name, &unit);
+        const double sel = r->sigma[k];
+        const double rel = sel > 0.0 ? s.sigma / sel - 1.0 : (s.sigma > 0.0 ? INFINITY : 0.0);
+        /* predicted peaks: Davenport, and with Der Kiureghian's bandwidth
+           correction (none for an output the linearization holds at 0) */
+        const double *l = lam + 3 * k;
+        double pf = 0.0, pfd = 0.0;
+        if (l[0] > 0.0 && (montecarlo_peak_factor(l[0], l[1], l[2], T, 0, &pf) != RFBI_OK ||
+                           montecarlo_peak_factor(l[0], l[1], l[2], T, 1, &pfd) != RFBI_OK))
+            die_input("command line: duration=%g s is too short for a peak factor of %s "
+                      "(nu T < 2)", T, name);
+        const double pel = pf * sel, peld = pfd * sel;
+        if (fmt == FMT_CSV) {
+            sbuf_printf(&out, "%s", name);
+            const double v[5] = {s.sigma, s.sigma_lo, s.sigma_hi, sel, rel};
+            for (size_t j = 0; j < 5; j++) {
+                sbuf_puts(&out, ",");
+                fmt_num(&out, v[j]);
+            }
+            sbuf_puts(&out, "\n");
+        } else if (fmt == FMT_JSON) {
+            sbuf_printf(&out, "  {\"quantity\": \"%s\", \"unit\": \"%s\"", name, unit);
+            const char *keys[] = {"sigma_mc", "ci_low", "ci_high", "sigma_el", "rel_diff",
+                                  "sigma_el_sampled", "peak_mc", "peak_ci_low",
+                                  "peak_ci_high", "peak_factor", "peak_el",
+                                  "peak_factor_dk", "peak_el_dk"};
+            const double v[] = {s.sigma, s.sigma_lo, s.sigma_hi, sel, rel, sqrt(l[0]),
+                                s.peak, s.peak_lo, s.peak_hi, pf, pel, pfd, peld};
+            for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+                sbuf_printf(&out, ", \"%s\": ", keys[j]);
+                json_num(&out, v[j]);
+            }
+            sbuf_puts(&out, k + 1 < nq ? "},\n" : "}\n");
+        } else {
+            sbuf_printf(&out, "%-8s", name);
+            const double v[3] = {s.sigma, s.sigma_lo, s.sigma_hi};
+            for (size_t j = 0; j < 3; j++)
+                sbuf_printf(&out, " %16.9e", v[j]);
+            sbuf_printf(&out, " %16.9e %+10.4f %16.9e %16.9e %16.9e %16.9e  %s\n", sel, rel,
+                        sqrt(l[0]), s.peak, pel, peld, unit);
+        }
+    }
+    if (fmt == FMT_JSON)
+        sbuf_puts(&out, "]}\n");
+    const int rc = emit(&out, stdout);
+    sbuf_free(&out);
+    engine_free(e);
+    model_free(mdl);
+    model_free(stuck);
+    free(r);
+    free(ms);
+    free(pk);
+    free(row);
+    free(lam);
     return rc;
 }
 
@@ -995,8 +1241,8 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "report") == 0)
         return cmd_report(argc, argv);
     int is_sigma = strcmp(cmd, "sigma") == 0, is_psd = strcmp(cmd, "psd") == 0;
-    const int is_th = strcmp(cmd, "timehist") == 0;
-    if (!is_sigma && !is_psd && !is_th)
+    const int is_th = strcmp(cmd, "timehist") == 0, is_mc = strcmp(cmd, "montecarlo") == 0;
+    if (!is_sigma && !is_psd && !is_th && !is_mc)
         die_input("unknown command '%s' (try 'rfbi --help')", cmd);
 
     out_format fmt = FMT_TABLE;
@@ -1006,6 +1252,8 @@ int main(int argc, char **argv)
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             if (is_sigma)
                 usage_sigma(stdout);
+            else if (is_mc)
+                usage_montecarlo(stdout);
             else
                 usage_psd(stdout);
             return 0;
@@ -1109,7 +1357,10 @@ int main(int argc, char **argv)
         if (config_finish(&last, err, sizeof err) != RFBI_OK)
             die_input("%s", err);
     }
-    int rc = is_sigma ? cmd_sigma(c, sw, nsw, fmt) : is_th ? cmd_timehist(c) : cmd_psd(c, fmt);
+    int rc = is_sigma ? cmd_sigma(c, sw, nsw, fmt)
+             : is_th  ? cmd_timehist(c)
+             : is_mc  ? cmd_montecarlo(c, fmt)
+                      : cmd_psd(c, fmt);
     free(c);
     return rc;
 }

@@ -452,6 +452,26 @@ int model_output_label(size_t N, model_base base, size_t k, char *name, size_t s
     return RFBI_OK;
 }
 
+void model_state_outputs(const model *mdl, const double *q, const double *v, const double *qdd,
+                         double ag, double *out)
+{
+    const size_t N = mdl->N;
+    const int iso = mdl->base == MODEL_BASE_ISOLATED;
+    const size_t o = iso ? 1 : 0, blk = iso ? N + 1 : N;
+    const double ab = ag + (iso ? qdd[0] : 0.0);
+    for (size_t i = 0; i < N; i++) {
+        out[i] = q[o + i];
+        out[blk + i] = v[o + i];
+        out[2 * blk + i] = ab + qdd[o + i];
+        out[3 * blk + i] = q[o + i] - (i > 0 ? q[o + i - 1] : 0.0);
+    }
+    if (iso) {
+        out[N] = q[0];
+        out[blk + N] = v[0];
+        out[2 * blk + N] = ab;
+    }
+}
+
 int model_output_name(const model *mdl, size_t k, char *name, size_t size,
                       const char **unit)
 {

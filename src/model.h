@@ -133,6 +133,18 @@ int model_output_name(const model *mdl, size_t k, char *name, size_t size,
 int model_output_label(size_t N, model_base base, size_t k, char *name, size_t size,
                        const char **unit);
 
+/*
+ * The nq outputs (the order above) of a state of the equations of motion
+ * whose forces need not be linear (a friction base, timehist.h): q, v and
+ * qdd are the [n] displacements, velocities and accelerations of the
+ * degrees of freedom, ag the ground acceleration (m/s^2), so that
+ * a_i = ag + q''_b + q''_i (isolated) and a_b = ag + q''_b.  For the linear
+ * model this equals L x (with qdd from the equations of motion).
+ * Never fails on valid pointers; writes out[0..nq-1].
+ */
+void model_state_outputs(const model *mdl, const double *q, const double *v, const double *qdd,
+                         double ag, double *out);
+
 /* Index of the first output of each kind in the output order above. */
 size_t model_output_first(const model *mdl, char kind /* 'y','v','a','d' */);
 

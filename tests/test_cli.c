@@ -237,6 +237,42 @@ static void test_bad_record_files_exit_2_with_one_line(void **state)
                        "'units'", NULL);
 }
 
+static void test_montecarlo_csv_has_the_documented_header_and_the_el_sigma(void **state)
+{
+    (void)state;
+    run_result r = run_rfbi((const char *[]){"montecarlo", "mu=0.05", "samples=12", "duration=4",
+                                             "--format", "csv", NULL});
+    if (r.status != 0)
+        fail_msg("status %d: %s", r.status, r.err);
+    const char *head = "quantity,sigma_mc,ci_low,ci_high,sigma_el,rel_diff\n";
+    assert_true(strncmp(r.out, head, strlen(head)) == 0);
+    assert_int_equal(count_lines(r.out), 1 + 23);
+    run_result s = run_rfbi((const char *[]){"sigma", "mu=0.05", "--format", "csv", NULL});
+    assert_int_equal(s.status, 0);
+    /* every row: the interval holds sigma_mc, sigma_el is rfbi sigma's */
+    const char *p = r.out + strlen(head), *q = strchr(s.out, '\n') + 1;
+    for (int k = 0; k < 23; k++) {
+        char name[16], sname[16];
+        double v[5], sel;
+        assert_int_equal(sscanf(p, "%15[^,],%lf,%lf,%lf,%lf,%lf", name, &v[0], &v[1], &v[2],
+                                &v[3], &v[4]),
+                         6);
+        assert_int_equal(sscanf(q, "%15[^,],%lf", sname, &sel), 2);
+        assert_string_equal(name, sname);
+        assert_true(v[1] <= v[0] && v[0] <= v[2]);
+        assert_true(v[3] == sel);
+        assert_rel(v[4], v[0] / v[3] - 1.0, 1e-9, name);
+        p = strchr(p, '\n') + 1;
+        q = strchr(q, '\n') + 1;
+    }
+    run_free(&r);
+    run_free(&s);
+    /* the isolated base needs the friction itself */
+    expect_input_error((const char *[]){"montecarlo", "samples=12", NULL}, "needs mu=", NULL);
+    expect_input_error((const char *[]){"montecarlo", "mu=0.05", "samples=3", NULL}, "samples",
+                       "'3'");
+}
+
 static void test_help_lists_every_key(void **state)
 {
     (void)state;
@@ -263,6 +299,7 @@ int main(void)
         cmocka_unit_test(test_timehist_reads_a_record_where_it_is_and_reports_its_peaks),
         cmocka_unit_test(test_timehist_samples_repeat_by_seed),
         cmocka_unit_test(test_bad_record_files_exit_2_with_one_line),
+        cmocka_unit_test(test_montecarlo_csv_has_the_documented_header_and_the_el_sigma),
         cmocka_unit_test(test_help_lists_every_key),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
