@@ -10,6 +10,7 @@
 #include "covariance.h"
 #include "engine.h"
 #include "model.h"
+#include "montecarlo.h"
 #include "rfbi.h"
 #include "spectrum.h"
 
@@ -127,6 +128,93 @@ static double run_cli(char *const argv[])
         exit(1);
     }
     return t;
+}
+
+/* Samples for a 95 % interval of sigma within +-target of sigma for every
+   output: half-width of sigma ~ t cv / (2 sqrt n), cv of the per-sample
+   mean squares from the pilot. */
+static size_t samples_for(const montecarlo_result *pilot, double target, double *worst_cv)
+{
+    double cv = 0.0;
+    for (size_t k = 0; k < pilot->nq; k++) {
+        montecarlo_stat s;
+        double pe;
+        if (pilot->el.sigma[k] > 0.0 && montecarlo_result_stat(pilot, k, 0, &s, &pe) == RFBI_OK)
+            cv = fmax(cv, s.cv);
+    }
+    *worst_cv = cv;
+    const double n = ceil(pow(1.96 * cv / (2.0 * target), 2.0));
+    return n < MONTECARLO_SAMPLES_MIN ? MONTECARLO_SAMPLES_MIN : (size_t)n;
+}
+
+/* the widest relative half-width of the sigma interval over the outputs */
+static double widest(const montecarlo_result *r)
+{
+    double w = 0.0;
+    for (size_t k = 0; k < r->nq; k++) {
+        montecarlo_stat s;
+        double pe;
+        if (r->el.sigma[k] > 0.0 && montecarlo_result_stat(r, k, 0, &s, &pe) == RFBI_OK)
+            w = fmax(w, 0.5 * (s.sigma_hi - s.sigma_lo) / s.sigma);
+    }
+    return w;
+}
+
+static void bench_montecarlo(config *c)
+{
+    /* the default configuration with mu' = 0.05 */
+    config_default(c);
+    char err[CONFIG_ERR_MAX];
+    config_set(c, "mu", "0.05", "bench", err, sizeof err);
+    config_set(c, "samples", "100", "bench", err, sizeof err);
+    config_finish(c, err, sizeof err);
+    montecarlo_result pilot, r5, r1, s1;
+    if (montecarlo_config_run(E, c, NULL, NULL, &pilot) != RFBI_OK)
+        return;
+    double cv;
+    const size_t n5 = samples_for(&pilot, 0.05, &cv), n1 = samples_for(&pilot, 0.01, &cv);
+    char v[32];
+    snprintf(v, sizeof v, "%zu", n5);
+    config_set(c, "samples", v, "bench", err, sizeof err);
+    montecarlo_config_run(E, c, NULL, NULL, &r5);
+    snprintf(v, sizeof v, "%zu", n1);
+    config_set(c, "samples", v, "bench", err, sizeof err);
+    montecarlo_config_run(E, c, NULL, NULL, &r1);
+    config_set(c, "threads", "1", "bench", err, sizeof err);
+    montecarlo_config_run(E, c, NULL, NULL, &s1);
+    /* the EL time: the median of many (one run is a millisecond) */
+    double te[101];
+    engine_result er;
+    for (int k = 0; k < 101; k++) {
+        const double t0 = now();
+        engine_sigma(E, c, &er);
+        te[k] = now() - t0;
+    }
+    const double tel = median(te, 101);
+    const montecarlo_plan *pl = &r1.plan;
+    const double steps = (double)n1 * (double)(pl->n_transient + pl->n_window - 1) *
+                         (double)pl->substeps;
+    printf("\nThe paper's claim in numbers: equivalent linearization against Monte Carlo for the\n"
+           "sigma of every output (isolated, N = 5, set A, Ts = 0.5 s, Tb = 2 s, mu' = 0.05,\n"
+           "M 7.3; samples of %g s after a %g s transient, h = %g s; one run of each):\n\n",
+           (double)pl->n_window * r1.opts.dt, pl->transient, pl->h);
+    printf("| measure | value |\n|---|---|\n");
+    printf("| EL, every sigma (xi_e solved from mu', one core) | %.3g ms |\n", tel * 1e3);
+    printf("| Monte Carlo, 95 %% interval within 5 %% of sigma for every output: %zu samples "
+           "(pilot cv %.3f), both cores | %.3g s (widest interval %.1f %%) |\n",
+           n5, cv, r5.seconds_mc, 100.0 * widest(&r5));
+    printf("| Monte Carlo, within 1 %%: %zu samples, both cores | %.3g s (widest %.2f %%) |\n", n1,
+           r1.seconds_mc, 100.0 * widest(&r1));
+    printf("| ratio MC / EL, 5 %% | %.0f |\n| ratio MC / EL, 1 %% | %.0f |\n",
+           r5.seconds_mc / tel, r1.seconds_mc / tel);
+    printf("| integrator steps per second (RK4 with stick-slip, N = 5), both cores | %.3g |\n",
+           steps / r1.seconds_mc);
+    printf("| the 1 %% ensemble on one core | %.3g s |\n| speed-up from both cores | %.2f |\n",
+           s1.seconds_mc, s1.seconds_mc / r1.seconds_mc);
+    montecarlo_result_free(&pilot);
+    montecarlo_result_free(&r5);
+    montecarlo_result_free(&r1);
+    montecarlo_result_free(&s1);
 }
 
 int main(void)
@@ -256,6 +344,7 @@ int main(void)
         tg[i] = time_config(c, Ng[i] >= 100 ? 11 : 201, r);
         printf("| %zu | %.3g ms | %zu |\n", Ng[i], tg[i] * 1e3, 2 * (Ng[i] + 1));
     }
+    bench_montecarlo(c);
     printf("\nFitted exponent p in time ~ N^p: %.2f (N = 5..20), %.2f (N = 50..200).\n",
            log(tg[2] / tg[0]) / log(20.0 / 5.0), log(tg[5] / tg[3]) / log(200.0 / 50.0));
     engine_free(E);

@@ -138,13 +138,15 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         return copy_text(x, p->ratio, sizeof p->ratio, name, value);
     }
     if (strcmp(name, "kind") == 0) {
-        if (strcmp(value, "sweep") == 0)
-            p->kind = FIGDEF_SWEEP;
-        else if (strcmp(value, "psd") == 0)
-            p->kind = FIGDEF_PSD;
-        else
-            return figdef_fail(x, RFBI_EFORMAT, "key 'kind': '%s' is not sweep or psd", value);
-        return 1;
+        static const char *const kinds[] = {"sweep", "psd", "montecarlo", "history", "peaks"};
+        for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
+            if (strcmp(value, kinds[i]) == 0) {
+                p->kind = (figdef_kind)i;
+                return 1;
+            }
+        return figdef_fail(x, RFBI_EFORMAT,
+                           "key 'kind': '%s' is not sweep, psd, montecarlo, history or peaks",
+                           value);
     }
     if (strcmp(name, "x") == 0) {
         if (!config_key_numeric(value))
@@ -183,6 +185,12 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         p->scale = strtod(value, &end);
         if (end == value || *end || !isfinite(p->scale) || p->scale == 0.0)
             return figdef_fail(x, RFBI_EFORMAT, "key 'scale': '%s' is not a non-zero number", value);
+        return 1;
+    }
+    if (strcmp(name, "normalize") == 0) {
+        if (strcmp(value, "0") && strcmp(value, "1"))
+            return figdef_fail(x, RFBI_EFORMAT, "key 'normalize': '%s' is not 0 or 1", value);
+        p->normalize = value[0] == '1';
         return 1;
     }
     if (strcmp(name, "ylog") == 0) {
@@ -276,12 +284,16 @@ int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t
             snprintf(err, errlen, "panel [%s]: no 'curve'", p->id);
             return RFBI_EFORMAT;
         }
-        if (p->kind == FIGDEF_SWEEP && !p->x[0]) {
+        const int swept = p->kind == FIGDEF_SWEEP || p->kind == FIGDEF_MONTECARLO ||
+                          p->kind == FIGDEF_PEAKS;
+        if (swept && !p->x[0]) {
             snprintf(err, errlen, "panel [%s]: a sweep needs 'x'", p->id);
             return RFBI_EFORMAT;
         }
         if (p->kind == FIGDEF_PSD)
             snprintf(p->x, sizeof p->x, "f");
+        if (p->kind == FIGDEF_HISTORY)
+            snprintf(p->x, sizeof p->x, "t");
     }
     *line = 0;
     if (out->npanels == 0) {

@@ -10,7 +10,8 @@
  *
  *   [fig5a]                                  ; a panel, named by its section
  *   title    = Standard deviation of ...     ; the caption
- *   kind     = sweep                         ; sweep (sigma over a key) | psd
+ *   kind     = sweep                         ; sweep (sigma over a key) | psd |
+ *                                            ; montecarlo | history | peaks (below)
  *   x        = Ts                            ; sweep: the swept key
  *   range    = 0.1:2.0:0.05                  ; start:stop:step (psd: in Hz)
  *   quantity = y5 yb                         ; outputs (psd: PSD of it; 'input' = Phi_g)
@@ -21,6 +22,17 @@
  *   ylog     = 0                             ; 1: logarithmic y axis
  *   curve    = xi_b=0.05 xi_e=0.05 | {/Symbol x}_b = {/Symbol x}_e = 0.05
  *   curve    = base=fixed | fixed base       ; one line per curve: keys | legend
+ *
+ *   normalize = 1                            ; montecarlo: plot sigma_mc / sigma_el
+ *
+ * montecarlo: at each x, rfbi montecarlo of the curve (its samples=,
+ * duration=, seed= keys): sigma_el as a line, sigma_mc with its 95 %
+ * interval as points with bars.  history: the curve's record= through the
+ * nonlinear model, t over range (step: the plotting interval, rounded to a
+ * multiple of the record step).  peaks: at each x, the peak of |quantity|
+ * under the curve's record= beside the peak predicted from the EL sigma of
+ * the curve's input= (Der Kiureghian's peak factor over the record's
+ * significant duration D_5-95, record.h).
  *
  * Every key of every curve (defaults + curve + ratio + the swept key) is
  * checked against config.h when the file is read, so a bad definition is an
@@ -36,7 +48,13 @@
 #define FIGDEF_MAX_Q 3
 #define FIGDEF_TEXT 256
 
-typedef enum { FIGDEF_SWEEP = 0, FIGDEF_PSD } figdef_kind;
+typedef enum {
+    FIGDEF_SWEEP = 0,  /* sigma over a key */
+    FIGDEF_PSD,        /* PSD over f */
+    FIGDEF_MONTECARLO, /* EL sigma and the Monte Carlo sigma with its interval over a key */
+    FIGDEF_HISTORY,    /* nonlinear response to each curve's record over t in range */
+    FIGDEF_PEAKS       /* peak under the record and the predicted peak over a key */
+} figdef_kind;
 
 typedef struct {
     char keys[FIGDEF_TEXT];    /* "KEY=VALUE KEY=VALUE" */
@@ -57,6 +75,7 @@ typedef struct {
     double scale;
     char xlabel[FIGDEF_TEXT], ylabel[FIGDEF_TEXT];
     int ylog;
+    int normalize;             /* montecarlo: plot sigma_mc / sigma_el */
     size_t ncurves;
     figdef_curve curves[FIGDEF_MAX_CURVES];
     int line;                  /* line of the panel's first key */

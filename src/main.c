@@ -783,7 +783,9 @@ static int cmd_report(int argc, char **argv)
         sbuf_printf(&cmd, " %s", argv[i]);
     report_vars *vars = NULL;
     int st = report_vars_alloc(&vars);
-    report_meta meta = {sbuf_text(&cmd), "figures", gpv, t0};
+    char datadir[4096];
+    snprintf(datadir, sizeof datadir, "%s/figures", out);
+    report_meta meta = {sbuf_text(&cmd), "figures", datadir, gpv, t0};
     if (st == RFBI_OK)
         st = report_compute(defs, nfiles, &meta, vars, err, sizeof err);
     if (st != RFBI_OK) {
@@ -877,10 +879,8 @@ static int cmd_timehist(const config *c)
         npts = (size_t)n;
         dt = c->dt;
     } else {
-        if (strchr(c->record, '/'))
-            snprintf(path, sizeof path, "%s", c->record);
-        else
-            snprintf(path, sizeof path, "%s/%s", c->records, c->record);
+        if (record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
+            die_input("command line: key 'record': the path is too long");
         int line = 0;
         const int st = record_read(path, RECORD_AUTO, c->column, c->units, &rec, &line, err, sizeof err);
         if (st != RFBI_OK) {
@@ -904,33 +904,33 @@ static int cmd_timehist(const config *c)
         return EXIT_NUMERIC;
     }
     const int iso = p.base == MODEL_BASE_ISOLATED;
-    const size_t N = mdl->N, n = mdl->n;
+    const size_t N = mdl->N, nq = mdl->nq;
     const double fmax = iso && c->have_mu ? c->mu * mdl->M_t * RFBI_G : 0.0;
-    timehist_system sys = {n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
-    timehist_workspace *w = NULL;
-    double *qdd = malloc(n * sizeof *qdd), *x = malloc(mdl->nq * sizeof *x);
+    const double omega_h = 0.25;
+    const size_t substeps = timehist_model_substeps(mdl, dt, c->substeps, omega_h);
     const size_t ncol = 1 + 3 * (iso ? N + 1 : N) + (iso ? 2 : 0); /* ag, y, v, a, stuck, F */
+    double *x = malloc(npts * nq * sizeof *x), *F = malloc(npts * sizeof *F);
+    int *stk = malloc(npts * sizeof *stk);
     double *row = malloc(ncol * sizeof *row), *peak = calloc(ncol, sizeof *peak),
            *tpeak = calloc(ncol, sizeof *tpeak);
-    if (!qdd || !x || !row || !peak || !tpeak || timehist_workspace_alloc(n, &w) != RFBI_OK ||
-        timehist_start(w, &sys, NULL, NULL, ag[0]) != RFBI_OK) {
+    if (!x || !F || !stk || !row || !peak || !tpeak) {
         fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    st = timehist_model_run(mdl, fmax, ag, npts, dt, c->substeps, omega_h, x, stk, F);
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
         return EXIT_NUMERIC;
     }
     sbuf body;
     sbuf_init(&body);
-    const double h = dt / (double)c->substeps;
     const size_t blk = iso ? N + 1 : N;
-    for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
-        timehist_state s;
-        timehist_get(w, &s);
-        timehist_accel(w, &sys, ag[i], qdd);
+    for (size_t i = 0; i < npts; i++) {
         row[0] = ag[i];
-        model_state_outputs(mdl, s.q, s.v, qdd, ag[i], x);
-        memcpy(row + 1, x, 3 * blk * sizeof *row); /* y, v, a: the drifts are not columns */
+        memcpy(row + 1, x + i * nq, 3 * blk * sizeof *row); /* y, v, a: drifts are not columns */
         if (iso) {
-            row[ncol - 2] = s.stuck;
-            row[ncol - 1] = s.F;
+            row[ncol - 2] = stk[i];
+            row[ncol - 1] = F[i];
         }
         const double t = (rec ? rec->t0 : 0.0) + (double)i * dt;
         sbuf_printf(&body, "%.6f", t);
@@ -942,16 +942,6 @@ static int cmd_timehist(const config *c)
             }
         }
         sbuf_puts(&body, "\n");
-        if (i + 1 < npts)
-            for (size_t k = 0; k < c->substeps && st == RFBI_OK; k++) {
-                const double a0 = ag[i] + (ag[i + 1] - ag[i]) * (double)k / (double)c->substeps;
-                const double a1 = ag[i] + (ag[i + 1] - ag[i]) * (double)(k + 1) / (double)c->substeps;
-                st = timehist_step(w, &sys, h, a0, a1);
-            }
-    }
-    if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
-        return EXIT_NUMERIC;
     }
     /* the peaks first, as comments; then the header and the rows */
     sbuf out;
@@ -961,7 +951,7 @@ static int cmd_timehist(const config *c)
     sbuf_printf(&out, "# rfbi timehist: %s, %s base, N = %zu, mu' = %g, %zu steps of %g s "
                       "(%zu substeps)\n",
                 c->record, iso ? "isolated" : "fixed", N, iso && c->have_mu ? c->mu : 0.0, npts,
-                dt, c->substeps);
+                dt, substeps);
     sbuf_printf(&out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", peak[0], tpeak[0]);
     for (size_t k = 0; k < 3 * blk; k++) {
         model_output_label(N, p.base, k, name, sizeof name, &unit);
@@ -980,10 +970,10 @@ static int cmd_timehist(const config *c)
     const int rc = emit(&out, stdout);
     sbuf_free(&out);
     sbuf_free(&body);
-    timehist_workspace_free(w);
     model_free(mdl);
-    free(qdd);
     free(x);
+    free(F);
+    free(stk);
     free(row);
     free(peak);
     free(tpeak);
@@ -1033,84 +1023,40 @@ static int cmd_montecarlo(const config *c, out_format fmt)
     if (iso && !c->have_mu)
         die_input("command line: rfbi montecarlo on the isolated base needs mu= (the friction "
                   "itself; xi_e is what linearization makes of it)");
-    montecarlo_opts o;
-    montecarlo_opts_default(&o);
-    o.samples = c->samples;
-    o.seed = (uint64_t)c->seed;
-    o.duration = c->duration;
-    o.transient = c->transient;
-    o.dt = c->dt;
-    o.substeps = config_key_set(c, "substeps") ? c->substeps : 1;
-    o.threads = c->threads;
-    /* the nonlinear model (friction in place of c_e) and, for the plan, the
-       stuck building */
-    model_params p = c->model;
-    p.xi_e = 0.0;
-    model_params pf = p;
-    pf.base = MODEL_BASE_FIXED;
-    model *mdl = NULL, *stuck = NULL;
-    int st = model_alloc(p.n_stories, p.base, &mdl);
-    if (st == RFBI_OK)
-        st = model_build(mdl, &p);
-    if (st == RFBI_OK && iso && c->mu > 0.0) {
-        st = model_alloc(p.n_stories, MODEL_BASE_FIXED, &stuck);
-        if (st == RFBI_OK)
-            st = model_build(stuck, &pf);
+    engine *e = NULL;
+    if (engine_alloc(&e) != RFBI_OK) {
+        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
     }
-    montecarlo_plan plan;
-    if (st == RFBI_OK)
-        st = montecarlo_plan_init(mdl, stuck, &o, &plan);
+    progress_bar pb = {isatty(fileno(stderr)), seconds_now(), (size_t)-1};
+    montecarlo_result res;
+    int st = montecarlo_config_run(e, c, progress_draw, &pb, &res);
     if (st == RFBI_EINVAL)
         die_input("command line: duration, transient and dt give more than 2^26 points a "
                   "sample, or a window of fewer than 2 points");
     if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: montecarlo: %s%s\n", rfbi_strerror(st),
-                st == RFBI_EUNSTABLE ? " (the structure without friction has an undamped "
-                                       "mode: give xi_b > 0 and damping ratios > 0)"
-                                     : "");
-        model_free(mdl);
-        model_free(stuck);
+        if (res.ms && res.bad)
+            fprintf(stderr, "rfbi: montecarlo: sample %zu: %s\n", res.bad, rfbi_strerror(st));
+        else
+            fprintf(stderr, "rfbi: montecarlo: %s%s\n", rfbi_strerror(st),
+                    st == RFBI_EUNSTABLE ? " (the structure without friction has an undamped "
+                                           "mode: give xi_b > 0 and damping ratios > 0)"
+                                         : "");
         return EXIT_NUMERIC;
     }
-    const size_t nq = mdl->nq, N = mdl->N;
-    const double fmax = iso ? c->mu * mdl->M_t * RFBI_G : 0.0;
-    /* equivalent linearization: sigma, and the sampled spectrum's moments */
-    engine *e = NULL;
-    engine_result *r = malloc(sizeof *r);
-    double *ms = malloc(o.samples * nq * sizeof *ms), *pk = malloc(o.samples * nq * sizeof *pk);
-    double *row = malloc((nq + 1) * sizeof *row), *lam = malloc(3 * nq * sizeof *lam);
-    if (!r || !ms || !pk || !row || !lam || engine_alloc(&e) != RFBI_OK) {
-        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
-        return EXIT_NUMERIC;
-    }
-    const double t_el0 = seconds_now();
-    st = engine_sigma(e, c, r);
-    const double t_el = seconds_now() - t_el0;
-    engine_result rp;
-    if (st == RFBI_OK)
-        st = engine_psd_prepare(e, c, &rp);
-    if (st == RFBI_OK)
-        st = montecarlo_moments(e, nq, &plan, o.dt, row, lam);
-    if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: montecarlo: equivalent linearization: %s\n", rfbi_strerror(st));
-        return EXIT_NUMERIC;
-    }
-    progress_bar pb = {isatty(fileno(stderr)), seconds_now(), (size_t)-1};
-    size_t bad = 0;
-    st = montecarlo_run(mdl, fmax, &c->spectrum, &o, &plan, progress_draw, &pb, ms, pk, &bad);
-    const double t_mc = seconds_now() - pb.t0;
-    if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: montecarlo: sample %zu: %s\n", bad, rfbi_strerror(st));
-        return EXIT_NUMERIC;
-    }
+    const montecarlo_opts *o = &res.opts;
+    const montecarlo_plan *plan = &res.plan;
+    const engine_result *r = &res.el;
+    const size_t nq = res.nq, N = c->model.n_stories;
+    const double T = (double)plan->n_window * o->dt;
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-    const size_t nth = o.threads ? o.threads : (ncpu < 1 ? 1 : (size_t)ncpu);
-    const double steps = (double)o.samples * (double)(plan.n_transient + plan.n_window - 1) *
-                         (double)plan.substeps;
+    const size_t nth = o->threads ? o->threads : (ncpu < 1 ? 1 : (size_t)ncpu);
+    const double steps = (double)o->samples * (double)(plan->n_transient + plan->n_window - 1) *
+                         (double)plan->substeps;
     fprintf(stderr,
             "rfbi: montecarlo: %zu samples in %.2f s on %zu threads (%.3g steps/s); "
             "equivalent linearization %.3g s\n",
-            o.samples, t_mc, nth, steps / t_mc, t_el);
+            o->samples, res.seconds_mc, nth, steps / res.seconds_mc, res.seconds_el);
 
     sbuf out;
     sbuf_init(&out);
@@ -1122,30 +1068,22 @@ static int cmd_montecarlo(const config *c, out_format fmt)
         sbuf_printf(&out, "{\"base\": \"%s\", \"N\": %zu, \"mu\": ", iso ? "isolated" : "fixed",
                     N);
         json_num(&out, iso ? c->mu : 0.0);
-        sbuf_printf(&out, ", \"samples\": %zu, \"seed\": %zu, \"duration\": ", o.samples,
-                    c->seed);
-        json_num(&out, (double)plan.n_window * o.dt);
-        sbuf_puts(&out, ", \"transient\": ");
-        json_num(&out, plan.transient);
-        sbuf_puts(&out, ", \"dt\": ");
-        json_num(&out, o.dt);
-        sbuf_puts(&out, ", \"h\": ");
-        json_num(&out, plan.h);
-        sbuf_puts(&out, ", \"period\": ");
-        json_num(&out, plan.period);
-        sbuf_puts(&out, ", \"confidence\": ");
-        json_num(&out, o.confidence);
-        sbuf_puts(&out, ", \"xi_e\": ");
-        json_num(&out, r->have_mu ? r->xi_e : c->model.xi_e);
+        sbuf_printf(&out, ", \"samples\": %zu, \"seed\": %zu", o->samples, c->seed);
+        const char *keys[] = {"duration", "transient", "dt", "h", "period", "confidence", "xi_e"};
+        const double v[] = {T, plan->transient, o->dt, plan->h, plan->period, o->confidence,
+                            r->have_mu ? r->xi_e : c->model.xi_e};
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+            sbuf_printf(&out, ", \"%s\": ", keys[j]);
+            json_num(&out, v[j]);
+        }
         sbuf_printf(&out, ", \"locked\": %s, \"quantities\": [\n", r->locked ? "true" : "false");
     } else {
         sbuf_printf(&out,
                     "# rfbi montecarlo: %s base, N = %zu, mu' = %g, input %s; %zu samples "
                     "(seed %zu) of %g s after a %g s transient; dt = %g s, h = %g s, "
                     "sample period %g s\n",
-                    iso ? "isolated" : "fixed", N, iso ? c->mu : 0.0, c->input, o.samples,
-                    c->seed, (double)plan.n_window * o.dt, plan.transient, o.dt, plan.h,
-                    plan.period);
+                    iso ? "isolated" : "fixed", N, iso ? c->mu : 0.0, c->input, o->samples,
+                    c->seed, T, plan->transient, o->dt, plan->h, plan->period);
         if (iso) {
             if (r->locked)
                 sbuf_printf(&out, "# equivalent linearization: locked (mu' >= mu_lock = %.6g)\n",
@@ -1155,29 +1093,22 @@ static int cmd_montecarlo(const config *c, out_format fmt)
                             r->xi_e, r->mu_lock);
         }
         sbuf_printf(&out, "# ci: %g%% interval of sigma_mc; peaks: mean of max |x| over the "
-                          "window; peak_el = Davenport factor x sigma_el, peak_el_dk = with Der Kiureghian's "
-                          "bandwidth correction\n",
-                    100.0 * o.confidence);
+                          "window; peak_el = Davenport factor x sigma_el, peak_el_dk = with Der "
+                          "Kiureghian's bandwidth correction\n",
+                    100.0 * o->confidence);
         sbuf_printf(&out, "%-8s %16s %16s %16s %16s %10s %16s %16s %16s %16s  %s\n", "quantity",
                     "sigma_mc", "ci_low", "ci_high", "sigma_el", "rel_diff", "sigma_el_sampled",
                     "peak_mc", "peak_el", "peak_el_dk", "unit");
     }
-    const double T = (double)plan.n_window * o.dt;
     for (size_t k = 0; k < nq; k++) {
         montecarlo_stat s;
-        montecarlo_summarize(o.samples, nq, k, ms, pk, o.confidence, &s);
-        model_output_name(mdl, k, name, sizeof name, &unit);
-        const double sel = r->sigma[k];
+        double pel, peld;
+        if (montecarlo_result_stat(&res, k, 0, &s, &pel) != RFBI_OK ||
+            montecarlo_result_stat(&res, k, 1, &s, &peld) != RFBI_OK)
+            die_input("command line: duration=%g s is too short for a peak factor (nu T < 2)", T);
+        model_output_label(N, c->model.base, k, name, sizeof name, &unit);
+        const double sel = r->sigma[k], l0 = res.lambda[3 * k];
         const double rel = sel > 0.0 ? s.sigma / sel - 1.0 : (s.sigma > 0.0 ? INFINITY : 0.0);
-        /* predicted peaks: Davenport, and with Der Kiureghian's bandwidth
-           correction (none for an output the linearization holds at 0) */
-        const double *l = lam + 3 * k;
-        double pf = 0.0, pfd = 0.0;
-        if (l[0] > 0.0 && (montecarlo_peak_factor(l[0], l[1], l[2], T, 0, &pf) != RFBI_OK ||
-                           montecarlo_peak_factor(l[0], l[1], l[2], T, 1, &pfd) != RFBI_OK))
-            die_input("command line: duration=%g s is too short for a peak factor of %s "
-                      "(nu T < 2)", T, name);
-        const double pel = pf * sel, peld = pfd * sel;
         if (fmt == FMT_CSV) {
             sbuf_printf(&out, "%s", name);
             const double v[5] = {s.sigma, s.sigma_lo, s.sigma_hi, sel, rel};
@@ -1188,12 +1119,11 @@ static int cmd_montecarlo(const config *c, out_format fmt)
             sbuf_puts(&out, "\n");
         } else if (fmt == FMT_JSON) {
             sbuf_printf(&out, "  {\"quantity\": \"%s\", \"unit\": \"%s\"", name, unit);
-            const char *keys[] = {"sigma_mc", "ci_low", "ci_high", "sigma_el", "rel_diff",
-                                  "sigma_el_sampled", "peak_mc", "peak_ci_low",
-                                  "peak_ci_high", "peak_factor", "peak_el",
-                                  "peak_factor_dk", "peak_el_dk"};
-            const double v[] = {s.sigma, s.sigma_lo, s.sigma_hi, sel, rel, sqrt(l[0]),
-                                s.peak, s.peak_lo, s.peak_hi, pf, pel, pfd, peld};
+            const char *keys[] = {"sigma_mc", "ci_low",  "ci_high",     "sigma_el",
+                                  "rel_diff", "sigma_el_sampled", "peak_mc", "peak_ci_low",
+                                  "peak_ci_high", "peak_el", "peak_el_dk"};
+            const double v[] = {s.sigma, s.sigma_lo, s.sigma_hi, sel,       rel, sqrt(l0),
+                                s.peak,  s.peak_lo,  s.peak_hi,  pel, peld};
             for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
                 sbuf_printf(&out, ", \"%s\": ", keys[j]);
                 json_num(&out, v[j]);
@@ -1205,7 +1135,7 @@ static int cmd_montecarlo(const config *c, out_format fmt)
             for (size_t j = 0; j < 3; j++)
                 sbuf_printf(&out, " %16.9e", v[j]);
             sbuf_printf(&out, " %16.9e %+10.4f %16.9e %16.9e %16.9e %16.9e  %s\n", sel, rel,
-                        sqrt(l[0]), s.peak, pel, peld, unit);
+                        sqrt(l0), s.peak, pel, peld, unit);
         }
     }
     if (fmt == FMT_JSON)
@@ -1213,13 +1143,7 @@ static int cmd_montecarlo(const config *c, out_format fmt)
     const int rc = emit(&out, stdout);
     sbuf_free(&out);
     engine_free(e);
-    model_free(mdl);
-    model_free(stuck);
-    free(r);
-    free(ms);
-    free(pk);
-    free(row);
-    free(lam);
+    montecarlo_result_free(&res);
     return rc;
 }
 

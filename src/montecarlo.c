@@ -4,6 +4,7 @@
  * see montecarlo.h.
  */
 #include "montecarlo.h"
+#include "config.h"
 #include "rfbi.h"
 #include "sample.h"
 #include "timehist.h"
@@ -14,6 +15,7 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #define POINTS_MAX ((size_t)1 << 26)
@@ -155,7 +157,7 @@ static int run_sample(run_worker *w, size_t i)
     const run_shared *sh = w->sh;
     const montecarlo_plan *p = sh->plan;
     const model *mdl = sh->mdl;
-    const size_t nq = mdl->nq, ns = p->substeps;
+    const size_t nq = mdl->nq;
     double *ms = sh->ms + i * nq, *pk = sh->peak + i * nq;
     int st = sample_draw(w->sw, sh->o->seed, (uint64_t)i, w->ag);
     if (st == RFBI_OK)
@@ -180,13 +182,9 @@ static int run_sample(run_worker *w, size_t i)
         }
         if (j + 1 == npts)
             break;
-        const double d = ag[j + 1] - ag[j];
-        for (size_t s = 0; s < ns; s++) {
-            const double a0 = ag[j] + d * (double)s / (double)ns;
-            const double a1 = s + 1 == ns ? ag[j + 1] : ag[j] + d * (double)(s + 1) / (double)ns;
-            if ((st = timehist_step(w->tw, &sh->sys, p->h, a0, a1)) != RFBI_OK)
-                return st;
-        }
+        if ((st = timehist_advance(w->tw, &sh->sys, sh->o->dt, p->substeps, ag[j], ag[j + 1])) !=
+            RFBI_OK)
+            return st;
     }
     for (size_t k = 0; k < nq; k++)
         ms[k] /= (double)p->n_window;
@@ -351,14 +349,13 @@ int montecarlo_summarize(size_t n, size_t nq, size_t k, const double *ms, const 
     return RFBI_OK;
 }
 
-int montecarlo_moments(engine *e, size_t nq, const montecarlo_plan *plan, double dt,
-                       double *row, double *lambda)
+int montecarlo_moments(engine *e, size_t nq, size_t m, double dt, double *row, double *lambda)
 {
-    if (!e || !plan || !row || !lambda || !(dt > 0.0) || plan->m < 4)
+    if (!e || !row || !lambda || !(dt > 0.0) || m < 4)
         return RFBI_EINVAL;
-    const double P = (double)plan->m * dt;
+    const double P = (double)m * dt;
     memset(lambda, 0, 3 * nq * sizeof *lambda);
-    for (size_t j = 1; j < plan->m / 2; j++) {
+    for (size_t j = 1; j < m / 2; j++) {
         const double f = (double)j / P, w = 2.0 * M_PI * f;
         const int st = engine_psd_row(e, f, row);
         if (st != RFBI_OK)
@@ -389,5 +386,110 @@ int montecarlo_peak_factor(double l0, double l1, double l2, double T, int bandwi
         return RFBI_EINVAL;
     const double r = sqrt(2.0 * log(nu * T));
     *out = r + 0.5772156649015329 / r; /* Euler's gamma */
+    return RFBI_OK;
+}
+
+/* ---- one configuration -------------------------------------------------- */
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void montecarlo_result_free(montecarlo_result *r)
+{
+    if (!r)
+        return;
+    free(r->ms);
+    free(r->peak);
+    free(r->lambda);
+    r->ms = r->peak = r->lambda = NULL;
+}
+
+int montecarlo_config_run(engine *e, const config *c, montecarlo_progress progress, void *ctx,
+                          montecarlo_result *out)
+{
+    if (!out)
+        return RFBI_EINVAL;
+    memset(out, 0, sizeof *out);
+    const int iso = c && c->model.base == MODEL_BASE_ISOLATED;
+    if (!e || !c || (iso && !c->have_mu))
+        return RFBI_EINVAL;
+    montecarlo_opts *o = &out->opts;
+    montecarlo_opts_default(o);
+    o->samples = c->samples;
+    o->seed = (uint64_t)c->seed;
+    o->duration = c->duration;
+    o->transient = c->transient;
+    o->dt = c->dt;
+    o->substeps = config_key_set(c, "substeps") ? c->substeps : 1;
+    o->threads = c->threads;
+    /* the nonlinear model (the friction replaces c_e) and the stuck building */
+    model_params p = c->model;
+    p.xi_e = 0.0;
+    model_params pf = p;
+    pf.base = MODEL_BASE_FIXED;
+    model *mdl = NULL, *stuck = NULL;
+    double *row = NULL;
+    int st = model_alloc(p.n_stories, p.base, &mdl);
+    if (st == RFBI_OK)
+        st = model_build(mdl, &p);
+    if (st == RFBI_OK && iso && c->mu > 0.0) {
+        st = model_alloc(p.n_stories, MODEL_BASE_FIXED, &stuck);
+        if (st == RFBI_OK)
+            st = model_build(stuck, &pf);
+    }
+    if (st == RFBI_OK)
+        st = montecarlo_plan_init(mdl, stuck, o, &out->plan);
+    if (st == RFBI_OK) {
+        const size_t nq = out->nq = mdl->nq;
+        out->ms = malloc(o->samples * nq * sizeof *out->ms);
+        out->peak = malloc(o->samples * nq * sizeof *out->peak);
+        out->lambda = malloc(3 * nq * sizeof *out->lambda);
+        row = malloc((nq + 1) * sizeof *row);
+        if (!out->ms || !out->peak || !out->lambda || !row)
+            st = RFBI_ENOMEM;
+    }
+    /* the linearized side: sigma, and the moments of the sampled spectrum */
+    const double t0 = wall_now();
+    if (st == RFBI_OK)
+        st = engine_sigma(e, c, &out->el);
+    out->seconds_el = wall_now() - t0;
+    engine_result rp;
+    if (st == RFBI_OK)
+        st = engine_psd_prepare(e, c, &rp);
+    if (st == RFBI_OK)
+        st = montecarlo_moments(e, out->nq, out->plan.m, o->dt, row, out->lambda);
+    const double t1 = wall_now();
+    if (st == RFBI_OK) {
+        const double fmax = iso ? c->mu * mdl->M_t * RFBI_G : 0.0;
+        st = montecarlo_run(mdl, fmax, &c->spectrum, o, &out->plan, progress, ctx, out->ms,
+                            out->peak, &out->bad);
+    }
+    out->seconds_mc = wall_now() - t1;
+    free(row);
+    model_free(mdl);
+    model_free(stuck);
+    return st;
+}
+
+int montecarlo_result_stat(const montecarlo_result *r, size_t k, int bandwidth,
+                           montecarlo_stat *s, double *peak_el)
+{
+    if (!r || !s || !peak_el || k >= r->nq ||
+        montecarlo_summarize(r->opts.samples, r->nq, k, r->ms, r->peak, r->opts.confidence, s) !=
+            RFBI_OK)
+        return RFBI_EINVAL;
+    const double *l = r->lambda + 3 * k;
+    *peak_el = 0.0;
+    if (l[0] > 0.0) {
+        double pf;
+        if (montecarlo_peak_factor(l[0], l[1], l[2], (double)r->plan.n_window * r->opts.dt,
+                                   bandwidth, &pf) != RFBI_OK)
+            return RFBI_EINVAL;
+        *peak_el = pf * r->el.sigma[k];
+    }
     return RFBI_OK;
 }

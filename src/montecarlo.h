@@ -47,6 +47,7 @@
 #ifndef MONTECARLO_H
 #define MONTECARLO_H
 
+#include "config.h"
 #include "engine.h"
 #include "model.h"
 #include "spectrum.h"
@@ -142,14 +143,13 @@ int montecarlo_t_quantile(double confidence, double dof, double *out);
 /*
  * The spectral moments of the sampled spectrum of every output of the
  * configuration prepared in e (engine_psd_prepare): lambda[3 k + i],
- * i = 0, 1, 2, the sums over the sample's frequencies f_j = j / P,
- * 0 < j < m / 2, of (2 pi f_j)^i Phi_k(f_j) / P: lambda_0 is exactly the
+ * i = 0, 1, 2, the sums over the frequencies f_j = j / P of samples of m
+ * points at step dt (P = m dt), 0 < j < m / 2, of (2 pi f_j)^i Phi_k(f_j) / P: lambda_0 is exactly the
  * variance the samples can reach, lambda_2 that of the derivative.  nq
  * outputs; row is scratch of nq + 1.  Never allocates.  Errors: those of
  * engine_psd_row.
  */
-int montecarlo_moments(engine *e, size_t nq, const montecarlo_plan *plan, double dt,
-                       double *row, double *lambda);
+int montecarlo_moments(engine *e, size_t nq, size_t m, double dt, double *row, double *lambda);
 
 /*
  * The peak factor E[max |x|] / sigma over T (s) from the moments l0, l1, l2
@@ -159,5 +159,41 @@ int montecarlo_moments(engine *e, size_t nq, const montecarlo_plan *plan, double
  */
 int montecarlo_peak_factor(double l0, double l1, double l2, double T, int bandwidth,
                            double *out);
+
+/* One configuration end to end (what rfbi montecarlo and the figures run). */
+typedef struct {
+    montecarlo_opts opts;      /* as run */
+    montecarlo_plan plan;
+    size_t nq;                 /* outputs (model.h order) */
+    engine_result el;          /* the equivalent linearization of the same mu */
+    double *ms, *peak;         /* [samples x nq], owned */
+    double *lambda;            /* [3 nq] sampled-spectrum moments of the EL outputs */
+    double seconds_el, seconds_mc; /* wall time of each */
+    size_t bad;                /* on a sample failure: the lowest failing sample */
+} montecarlo_result;
+
+/*
+ * Run configuration c (after config_finish): the keys samples, seed,
+ * duration, transient, dt, threads and, when set, substeps; the friction
+ * mu' M_t g on the isolated base (c must have mu; the fixed base has none).
+ * e is the caller's engine for the linearized side.  out is filled (free it
+ * with montecarlo_result_free, also after a failure).  Errors: RFBI_EINVAL
+ * (an isolated c without mu, or options montecarlo_plan_init refuses), and
+ * those of model_build, engine_sigma, montecarlo_plan_init, montecarlo_run.
+ */
+int montecarlo_config_run(engine *e, const config *c, montecarlo_progress progress, void *ctx,
+                          montecarlo_result *out);
+
+/* NULL-safe; frees what montecarlo_config_run allocated. */
+void montecarlo_result_free(montecarlo_result *r);
+
+/*
+ * The statistics of output k of a result, and the predicted peak over the
+ * window: peak_factor (Davenport or, bandwidth = 1, Der Kiureghian) times
+ * the EL sigma (0 for an output the linearization holds at 0).  Errors:
+ * RFBI_EINVAL (k out of range, or a window too short for the factor).
+ */
+int montecarlo_result_stat(const montecarlo_result *r, size_t k, int bandwidth,
+                           montecarlo_stat *s, double *peak_el);
 
 #endif

@@ -4,7 +4,10 @@
 #include "plot.h"
 #include "config.h"
 #include "model.h"
+#include "montecarlo.h"
+#include "record.h"
 #include "rfbi.h"
+#include "timehist.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -39,11 +42,16 @@ static int curve_config(const figdef_file *f, const figdef_curve *cv, const char
     return RFBI_OK;
 }
 
+static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat,
+                          char *err, size_t errlen);
+
 int plot_panel_data(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat, char *err,
                     size_t errlen)
 {
     if (!e || !f || !p || !dat)
         return RFBI_EINVAL;
+    if (p->kind == FIGDEF_MONTECARLO || p->kind == FIGDEF_HISTORY || p->kind == FIGDEF_PEAKS)
+        return data_nonlinear(e, f, p, dat, err, errlen);
     const size_t nc = p->ncurves * p->nq + 1, np = p->npoints;
     double *v = malloc(np * nc * sizeof(double));
     config *c = malloc(sizeof *c), *cr = malloc(sizeof *cr);
@@ -162,6 +170,263 @@ int plot_panel_data(engine *e, const figdef_file *f, const figdef_panel *p, sbuf
     return st;
 }
 
+/* ---- the nonlinear kinds: montecarlo, history, peaks -------------------- */
+
+/* The nonlinear model of c (the friction itself in place of c_e) and the
+   friction capacity mu' M_t g (0 on a fixed base or without mu). */
+static int nonlinear_model(const config *c, model **out, double *fmax)
+{
+    model_params mp = c->model;
+    mp.xi_e = 0.0;
+    int st = model_alloc(mp.n_stories, mp.base, out);
+    if (st == RFBI_OK)
+        st = model_build(*out, &mp);
+    *fmax = (st == RFBI_OK && mp.base == MODEL_BASE_ISOLATED && c->have_mu)
+                ? c->mu * (*out)->M_t * RFBI_G
+                : 0.0;
+    return st;
+}
+
+static int load_record(const figdef_file *f, const figdef_curve *cv, const config *c,
+                       record **rec, char *err, size_t errlen)
+{
+    char path[1100];
+    if (!c->record[0] || strcmp(c->record, "sample") == 0) {
+        snprintf(err, errlen, "%s:%d: this panel needs record=FILE in its curve keys", f->path,
+                 cv->line);
+        return RFBI_EINVAL;
+    }
+    int line = 0;
+    char e2[CONFIG_ERR_MAX];
+    if (record_path(c->records, c->record, path, sizeof path) != RFBI_OK ||
+        record_read(path, RECORD_AUTO, c->column, c->units, rec, &line, e2, sizeof e2) !=
+            RFBI_OK) {
+        snprintf(err, errlen, "%s:%d: record %s%s%.0d: %s", f->path, cv->line, path,
+                 line ? ":" : "", line, e2);
+        return RFBI_EINVAL;
+    }
+    return RFBI_OK;
+}
+
+/* Peak of |quantity k| under the record, and the peak predicted from the EL
+   sigma of c's input over the record's significant duration D_5-95 (Der
+   Kiureghian's factor). */
+static int record_peak(engine *e, const config *c, const record *rec, size_t k, double *peak,
+                       double *predicted)
+{
+    model *m = NULL;
+    double fcap, *x = NULL, *row = NULL, *lam = NULL;
+    engine_result *r = malloc(sizeof *r), rp;
+    int st = r ? nonlinear_model(c, &m, &fcap) : RFBI_ENOMEM;
+    if (st == RFBI_OK) {
+        x = malloc(rec->n * m->nq * sizeof *x);
+        row = malloc((m->nq + 1) * sizeof *row);
+        lam = malloc(3 * m->nq * sizeof *lam);
+        st = x && row && lam ? RFBI_OK : RFBI_ENOMEM;
+    }
+    if (st == RFBI_OK)
+        st = timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, c->substeps, 0.25, x, NULL,
+                                NULL);
+    if (st == RFBI_OK) {
+        *peak = 0.0;
+        for (size_t i = 0; i < rec->n; i++)
+            *peak = fmax(*peak, fabs(x[i * m->nq + k]));
+    }
+    /* the prediction: sigma, and the moments of the spectrum on a fine grid
+       (16384 points at 0.01 s: f_j = j / 163.84 s up to 50 Hz) */
+    if (st == RFBI_OK)
+        st = engine_sigma(e, c, r);
+    if (st == RFBI_OK)
+        st = engine_psd_prepare(e, c, &rp);
+    if (st == RFBI_OK)
+        st = montecarlo_moments(e, m->nq, 16384, 0.01, row, lam);
+    if (st == RFBI_OK) {
+        double pf = 0.0;
+        const double *l = lam + 3 * k;
+        double T = 0.0;
+        st = record_significant_duration(rec, 0.05, 0.95, &T);
+        if (st == RFBI_OK && l[0] > 0.0)
+            st = montecarlo_peak_factor(l[0], l[1], l[2], T, 1, &pf);
+        *predicted = pf * r->sigma[k];
+    }
+    model_free(m);
+    free(x);
+    free(row);
+    free(lam);
+    free(r);
+    return st;
+}
+
+static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat,
+                          char *err, size_t errlen)
+{
+    const int mc = p->kind == FIGDEF_MONTECARLO, hist = p->kind == FIGDEF_HISTORY;
+    const size_t per = mc ? 4 : hist ? 1 : 2; /* columns per curve and quantity */
+    const size_t nc = 1 + p->ncurves * p->nq * per;
+    config *c = malloc(sizeof *c);
+    record **rec = calloc(p->ncurves, sizeof *rec);
+    if (errlen)
+        err[0] = '\0';
+    size_t np = p->npoints, every = 1;
+    double t0 = 0.0, dt = 0.0;
+    int st = c && rec ? RFBI_OK : RFBI_ENOMEM;
+    /* the configurations, checked; the records of history and peak panels */
+    long idx[FIGDEF_MAX_CURVES][FIGDEF_MAX_Q];
+    for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
+        const figdef_curve *cv = &p->curves[ci];
+        if ((st = curve_config(f, cv, NULL, c, err, errlen)) != RFBI_OK ||
+            (st = config_finish(c, err, errlen)) != RFBI_OK)
+            break;
+        for (size_t q = 0; q < p->nq && st == RFBI_OK; q++)
+            if ((idx[ci][q] = output_index(c->model.n_stories, c->model.base, p->q[q])) < 0) {
+                snprintf(err, errlen, "%s:%d: panel [%s]: quantity '%s' is not an output",
+                         f->path, cv->line, p->id, p->q[q]);
+                st = RFBI_EINVAL;
+            }
+        if (st == RFBI_OK && mc && c->model.base == MODEL_BASE_ISOLATED && !c->have_mu &&
+            strcmp(p->x, "mu") != 0) {
+            snprintf(err, errlen, "%s:%d: panel [%s]: a montecarlo curve on the isolated base "
+                                  "needs mu=", f->path, cv->line, p->id);
+            st = RFBI_EINVAL;
+        }
+        if (st == RFBI_OK && !mc)
+            st = load_record(f, cv, c, &rec[ci], err, errlen);
+        if (st == RFBI_OK && hist) {
+            if (ci == 0) {
+                dt = rec[0]->dt;
+                t0 = rec[0]->t0;
+            } else if (rec[ci]->n != rec[0]->n || rec[ci]->dt != dt) {
+                snprintf(err, errlen, "%s:%d: panel [%s]: every curve of a history needs the "
+                                      "same record grid", f->path, cv->line, p->id);
+                st = RFBI_EINVAL;
+            }
+        }
+    }
+    if (st == RFBI_OK && hist) {
+        const double ev = floor(p->step / dt + 0.5);
+        every = ev < 1.0 ? 1 : (size_t)ev;
+        np = 0;
+        for (size_t i = 0; i < rec[0]->n; i += every)
+            if (t0 + (double)i * dt >= p->start && t0 + (double)i * dt <= p->stop)
+                np++;
+        if (np < 2) {
+            snprintf(err, errlen, "panel [%s]: fewer than 2 record points in the range", p->id);
+            st = RFBI_EINVAL;
+        }
+    }
+    double *v = st == RFBI_OK ? malloc(np * nc * sizeof *v) : NULL;
+    if (st == RFBI_OK && !v)
+        st = RFBI_ENOMEM;
+    if (st == RFBI_OK && hist) {
+        /* one history per curve, sampled at the plotted points */
+        for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
+            curve_config(f, &p->curves[ci], NULL, c, err, errlen);
+            config_finish(c, err, errlen);
+            model *m = NULL;
+            double fcap;
+            double *x = NULL;
+            st = nonlinear_model(c, &m, &fcap);
+            if (st == RFBI_OK && !(x = malloc(rec[ci]->n * m->nq * sizeof *x)))
+                st = RFBI_ENOMEM;
+            if (st == RFBI_OK)
+                st = timehist_model_run(m, fcap, rec[ci]->acc, rec[ci]->n, dt, c->substeps, 0.25,
+                                        x, NULL, NULL);
+            size_t j = 0;
+            for (size_t i = 0; st == RFBI_OK && i < rec[ci]->n; i += every) {
+                const double t = t0 + (double)i * dt;
+                if (t < p->start || t > p->stop)
+                    continue;
+                v[j * nc] = t;
+                for (size_t q = 0; q < p->nq; q++)
+                    v[j * nc + 1 + ci * p->nq + q] = p->scale * x[i * m->nq + (size_t)idx[ci][q]];
+                j++;
+            }
+            free(x);
+            model_free(m);
+        }
+    }
+    for (size_t i = 0; st == RFBI_OK && !hist && i < np; i++) {
+        char val[64];
+        snprintf(val, sizeof val, "%.15g", p->start + (double)i * p->step);
+        v[i * nc] = strtod(val, NULL);
+        for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
+            if ((st = curve_config(f, &p->curves[ci], NULL, c, err, errlen)) != RFBI_OK ||
+                (st = config_set(c, p->x, val, f->path, err, errlen)) != RFBI_OK ||
+                (st = config_finish(c, err, errlen)) != RFBI_OK)
+                break;
+            double *cell = v + i * nc + 1 + ci * p->nq * per;
+            if (mc) {
+                montecarlo_result res;
+                st = montecarlo_config_run(e, c, NULL, NULL, &res);
+                for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
+                    montecarlo_stat sm;
+                    double pe;
+                    st = montecarlo_result_stat(&res, (size_t)idx[ci][q], 1, &sm, &pe);
+                    const double el = res.el.sigma[idx[ci][q]];
+                    cell[q * 4] = p->scale * el;
+                    cell[q * 4 + 1] = p->scale * sm.sigma;
+                    cell[q * 4 + 2] = p->scale * sm.sigma_lo;
+                    cell[q * 4 + 3] = p->scale * sm.sigma_hi;
+                }
+                montecarlo_result_free(&res);
+            } else {
+                for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
+                    double pk = 0.0, pr = 0.0;
+                    st = record_peak(e, c, rec[ci], (size_t)idx[ci][q], &pk, &pr);
+                    cell[q * 2] = p->scale * pk;
+                    cell[q * 2 + 1] = p->scale * pr;
+                }
+            }
+            if (st != RFBI_OK && !err[0])
+                snprintf(err, errlen, "%s:%d: at %s = %s", f->path, p->curves[ci].line, p->x,
+                         val);
+        }
+    }
+    if (st == RFBI_OK) {
+        static const char *const what[] = {"", "", "the equivalent-linearization sigma, then the "
+                                           "Monte Carlo sigma and its 95% interval (el mc lo hi)",
+                                           "the nonlinear response to the record",
+                                           "the peak under the record, then the peak predicted "
+                                           "from the EL sigma (rec pred)"};
+        sbuf_printf(dat, "# rfbi figure data: panel %s of %s (%s)\n", p->id, f->id, f->path);
+        sbuf_printf(dat, "# %s\n", p->title);
+        sbuf_printf(dat, "# x: %s; y: %s, of %s", hist ? "t (s)" : p->x, what[p->kind], p->q[0]);
+        for (size_t q = 1; q < p->nq; q++)
+            sbuf_printf(dat, ", %s", p->q[q]);
+        sbuf_puts(dat, " (SI units)\n");
+        if (p->scale != 1.0)
+            sbuf_printf(dat, "# every value is multiplied by %.17g\n", p->scale);
+        sbuf_puts(dat, "# every curve: rfbi defaults (rfbi sigma --help), then the figure "
+                       "defaults, then its keys\n");
+        for (size_t ci = 0; ci < p->ncurves; ci++)
+            sbuf_printf(dat, "# curve %zu \"%s\": %s %s\n", ci + 1, p->curves[ci].legend,
+                        f->defaults, p->curves[ci].keys);
+        static const char *const sfx[3][4] = {{"el", "mc", "lo", "hi"}, {""}, {"rec", "pred"}};
+        sbuf_printf(dat, "# columns: %s", p->x);
+        for (size_t ci = 0; ci < p->ncurves; ci++)
+            for (size_t q = 0; q < p->nq; q++)
+                for (size_t j = 0; j < per; j++)
+                    sbuf_printf(dat, " c%zu_%s%s%s", ci + 1, p->q[q], hist ? "" : "_",
+                                sfx[mc ? 0 : hist ? 1 : 2][j]);
+        sbuf_puts(dat, "\n");
+        for (size_t i = 0; i < np; i++) {
+            for (size_t k = 0; k < nc; k++) {
+                if (k)
+                    sbuf_puts(dat, " ");
+                sbuf_double(dat, v[i * nc + k]);
+            }
+            sbuf_puts(dat, "\n");
+        }
+        st = sbuf_status(dat);
+    }
+    for (size_t ci = 0; rec && ci < p->ncurves; ci++)
+        record_free(rec[ci]);
+    free(rec);
+    free(v);
+    free(c);
+    return st;
+}
+
 /* Append s with gnuplot double-quote escapes. */
 static void gp_string(sbuf *gp, const char *s)
 {
@@ -172,6 +437,71 @@ static void gp_string(sbuf *gp, const char *s)
         sbuf_append(gp, s, 1);
     }
     sbuf_puts(gp, "\"");
+}
+
+/* The plot command of the nonlinear kinds.  montecarlo: per curve and
+   quantity the EL sigma as a line and the Monte Carlo sigma with its interval
+   as points with bars (normalize: sigma_mc / sigma_el, and the line 1);
+   history: lines; peaks: the record's peaks as points on a line, the
+   predicted peaks dashed in the same colour. */
+static void plot_lines_nonlinear(const figdef_panel *p, sbuf *gp, const char *const *colour,
+                                 const char *const *dash, const int *marker)
+{
+    const size_t per = p->kind == FIGDEF_MONTECARLO ? 4 : p->kind == FIGDEF_HISTORY ? 1 : 2;
+    const size_t n = p->ncurves * p->nq;
+    if (p->kind == FIGDEF_MONTECARLO)
+        sbuf_puts(gp, "set offsets graph 0.02, graph 0.02, 0, 0\nset autoscale x\n");
+    sbuf_puts(gp, "plot \\\n");
+    if (p->kind == FIGDEF_MONTECARLO && p->normalize)
+        sbuf_puts(gp, "  1 with lines lw 1.5 lc rgb \"#000000\" title \"equivalent linearization\", \\\n");
+    for (size_t i = 0; i < n; i++) {
+        const size_t ci = i / p->nq, q = i % p->nq, col = 2 + i * per;
+        const size_t style = p->nq > 1 ? q : ci;
+        const char *lc = colour[style % 8];
+        char title[2 * FIGDEF_TEXT];
+        if (p->nq > 1 && p->ncurves > 1)
+            snprintf(title, sizeof title, "%s, %s", p->curves[ci].legend, p->q[q]);
+        else if (p->nq > 1)
+            snprintf(title, sizeof title, "%s", p->q[q]);
+        else
+            snprintf(title, sizeof title, "%s", p->curves[ci].legend);
+        char t2[2 * FIGDEF_TEXT + 64];
+        if (p->kind == FIGDEF_MONTECARLO && p->normalize) {
+            sbuf_printf(gp,
+                        "  \"%s.dat\" using 1:($%zu/$%zu):($%zu/$%zu):($%zu/$%zu) with yerrorlines "
+                        "lw 1.5 dt %s lc rgb \"%s\" pt %d ps 1.3 title ",
+                        p->id, col + 1, col, col + 2, col, col + 3, col, dash[style % 8], lc,
+                        marker[style % 8]);
+            snprintf(t2, sizeof t2, "%s: Monte Carlo / EL, 95%% interval", title);
+            gp_string(gp, t2);
+        } else if (p->kind == FIGDEF_MONTECARLO) {
+            sbuf_printf(gp, "  \"%s.dat\" using 1:%zu with lines lw 1.5 dt %s lc rgb \"%s\" title ",
+                        p->id, col, dash[style % 8], lc);
+            snprintf(t2, sizeof t2, "%s: equivalent linearization", title);
+            gp_string(gp, t2);
+            sbuf_printf(gp, ", \\\n  \"%s.dat\" using 1:%zu:%zu:%zu with yerrorbars lc rgb \"%s\" "
+                            "pt %d ps 1.3 title ",
+                        p->id, col + 1, col + 2, col + 3, lc, marker[style % 8]);
+            snprintf(t2, sizeof t2, "%s: Monte Carlo, 95%% interval", title);
+            gp_string(gp, t2);
+        } else if (p->kind == FIGDEF_HISTORY) {
+            sbuf_printf(gp, "  \"%s.dat\" using 1:%zu with lines lw %s dt %s lc rgb \"%s\" title ",
+                        p->id, col, ci ? "1.2" : "0.9", dash[style % 8], lc);
+            gp_string(gp, title);
+        } else {
+            sbuf_printf(gp, "  \"%s.dat\" using 1:%zu with linespoints lw 1.5 lc rgb \"%s\" "
+                            "pt %d ps 1.1 title ",
+                        p->id, col, lc, marker[style % 8]);
+            snprintf(t2, sizeof t2, "%s: under the record", title);
+            gp_string(gp, t2);
+            sbuf_printf(gp, ", \\\n  \"%s.dat\" using 1:%zu with lines lw 1.5 dt 2 lc rgb \"%s\" "
+                            "title ",
+                        p->id, col + 1, lc);
+            snprintf(t2, sizeof t2, "%s: predicted (peak factor x {/Symbol s}_{EL})", title);
+            gp_string(gp, t2);
+        }
+        sbuf_puts(gp, i + 1 == n ? "\n" : ", \\\n");
+    }
 }
 
 int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
@@ -209,6 +539,13 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
                                        "(24,4,4,4,4,4)"};
     static const int marker[] = {7, 5, 9, 13, 6, 4, 8, 12};
     const size_t every = p->npoints / 10 > 1 ? p->npoints / 10 : 1;
+    if (p->kind == FIGDEF_MONTECARLO || p->kind == FIGDEF_HISTORY || p->kind == FIGDEF_PEAKS) {
+        plot_lines_nonlinear(p, gp, colour, dash, marker);
+        sbuf_puts(gp, "set terminal pdfcairo size 7.5in,5in enhanced font \"DejaVu Sans,11\" "
+                      "linewidth 2\n");
+        sbuf_puts(gp, "set output out.\".pdf\"\nreplot\nunset output\n");
+        return sbuf_status(gp);
+    }
     sbuf_printf(gp, "plot \\\n");
     size_t col = 2;
     for (size_t ci = 0; ci < p->ncurves; ci++)

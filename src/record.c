@@ -259,3 +259,43 @@ int record_read(const char *path, record_format fmt, size_t column, double to_si
     *out = r;
     return RFBI_OK;
 }
+
+int record_path(const char *dir, const char *name, char *buf, size_t size)
+{
+    if (!dir || !name || !buf || size == 0)
+        return RFBI_EINVAL;
+    const int w = strchr(name, '/') ? snprintf(buf, size, "%s", name)
+                                    : snprintf(buf, size, "%s/%s", dir, name);
+    return (w < 0 || (size_t)w >= size) ? RFBI_EINVAL : RFBI_OK;
+}
+
+/* the time at which the cumulative intensity e (e[0] = 0, e[i] at i dt) reaches x */
+static double crossing_time(const double *e, size_t n, double dt, double x)
+{
+    size_t i = 1;
+    while (i < n - 1 && e[i] < x)
+        i++;
+    const double de = e[i] - e[i - 1];
+    const double f = de > 0.0 ? (x - e[i - 1]) / de : 0.0;
+    return ((double)(i - 1) + f) * dt;
+}
+
+int record_significant_duration(const record *r, double lo, double hi, double *out)
+{
+    if (!r || !out || r->n < 2 || !(lo >= 0.0) || !(hi > lo) || !(hi <= 1.0))
+        return RFBI_EINVAL;
+    double *e = malloc(r->n * sizeof *e);
+    if (!e)
+        return RFBI_ENOMEM;
+    e[0] = 0.0;
+    for (size_t i = 1; i < r->n; i++)
+        e[i] = e[i - 1] + 0.5 * r->dt * (r->acc[i - 1] * r->acc[i - 1] + r->acc[i] * r->acc[i]);
+    const double tot = e[r->n - 1];
+    int st = RFBI_OK;
+    if (!(tot > 0.0))
+        st = RFBI_EINVAL;
+    else
+        *out = crossing_time(e, r->n, r->dt, hi * tot) - crossing_time(e, r->n, r->dt, lo * tot);
+    free(e);
+    return st;
+}

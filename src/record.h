@@ -47,4 +47,18 @@ int record_read(const char *path, record_format fmt, size_t column, double to_si
 /* NULL-safe. */
 void record_free(record *r);
 
+/*
+ * The significant duration of a record: the time over which the Arias
+ * intensity int a^2 dt (trapezoidal) grows from the fraction lo to hi of its
+ * total (Trifunac & Brady 1975: lo = 0.05, hi = 0.95), interpolated
+ * linearly within a step.  Errors: RFBI_EINVAL (0 <= lo < hi <= 1 violated,
+ * or a record of zero intensity).
+ */
+int record_significant_duration(const record *r, double lo, double hi, double *out);
+
+/* The file of a record named `name`: name itself when it holds a '/', else
+   dir/name (the records folder, config key records).  Errors: RFBI_EINVAL
+   (the path does not fit in size bytes). */
+int record_path(const char *dir, const char *name, char *buf, size_t size);
+
 #endif

@@ -307,12 +307,14 @@ static int b_table2(gen *g, report_format f, sbuf *out, const void *arg)
         sbuf_puts(out, f == REPORT_TEX ? " & " : " | ");
         /* the varied parts: sweep key and range of the first panel, and the curves */
         const figdef_panel *p = &fd->panels[0];
-        if (p->kind == FIGDEF_SWEEP) {
+        if (p->kind == FIGDEF_PSD)
+            sbuf_printf(out, "f from %g to %g Hz; ", p->start, p->stop);
+        else if (p->kind == FIGDEF_HISTORY)
+            sbuf_printf(out, "t from %g to %g s; ", p->start, p->stop);
+        else {
             code(out, f, p->x);
             sbuf_printf(out, " from %g to %g, step %g; ", p->start, p->stop, p->step);
         }
-        else
-            sbuf_printf(out, "f from %g to %g Hz; ", p->start, p->stop);
         for (size_t c = 0; c < p->ncurves; c++) {
             if (c)
                 sbuf_puts(out, "; ");
@@ -672,7 +674,314 @@ static int b_drifts(gen *g, report_format f, sbuf *out, const void *arg)
 typedef struct {
     double sweep_ms;    /* time of the Figs. 5-6 sweep measured here */
     size_t sweep_n;
+    double sct_a5[2], sct_yb[2]; /* min, max of predicted / record peak (isolated, SCT) */
 } concl_arg;
+
+/* ---- the time-domain sections: read back from the panels' data files ---- */
+
+typedef struct {
+    size_t rows, cols;
+    double *v; /* [rows x cols] */
+} dat_table;
+
+/* Read dir/<id>.dat (rfbi figures' output): '#' lines skipped, numbers. */
+static int dat_read(gen *g, const char *dir, const char *id, dat_table *t)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s.dat", dir, id);
+    t->rows = t->cols = 0;
+    t->v = NULL;
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        snprintf(g->err, g->errlen, "cannot read %s (the report reads the panels rfbi figures "
+                                    "wrote there)", path);
+        return RFBI_EIO;
+    }
+    char line[65536];
+    size_t cap = 0;
+    int st = RFBI_OK;
+    while (st == RFBI_OK && fgets(line, sizeof line, fp)) {
+        if (line[0] == '#' || line[0] == '\n')
+            continue;
+        size_t n = 0;
+        double x[64];
+        char *q = line, *end;
+        for (;;) {
+            const double d = strtod(q, &end);
+            if (end == q || n == 64)
+                break;
+            x[n++] = d;
+            q = end;
+        }
+        if (t->cols == 0)
+            t->cols = n;
+        if (n != t->cols || n == 0) {
+            snprintf(g->err, g->errlen, "%s: a row of %zu numbers, not %zu", path, n, t->cols);
+            st = RFBI_EFORMAT;
+            break;
+        }
+        if (t->rows == cap) {
+            cap = cap ? 2 * cap : 64;
+            double *nv = realloc(t->v, cap * t->cols * sizeof *nv);
+            if (!nv) {
+                st = RFBI_ENOMEM;
+                break;
+            }
+            t->v = nv;
+        }
+        memcpy(t->v + t->rows * t->cols, x, n * sizeof *x);
+        t->rows++;
+    }
+    fclose(fp);
+    if (st == RFBI_OK && t->rows == 0) {
+        snprintf(g->err, g->errlen, "%s: no data rows", path);
+        st = RFBI_EFORMAT;
+    }
+    return st;
+}
+
+static double cell(const dat_table *t, size_t i, size_t j) { return t->v[i * t->cols + j]; }
+
+/* The EL-vs-MC table and paragraph of one montecarlo panel (columns x, then
+   el mc lo hi for yb, y5, a5). */
+static void mc_table(sbuf *out, report_format f, const dat_table *t, const char *xname)
+{
+    const int tex = f == REPORT_TEX;
+    static const char *const qn[3] = {"yb", "y5", "a5"};
+    static const double sc[3] = {1e3, 1e3, 1.0}; /* mm, mm, m/s^2 */
+    if (tex)
+        sbuf_printf(out, "\\begin{center}\\footnotesize\n\\begin{tabular}{r|rrr|rrr|rrr}\n"
+                         "\\toprule\n$%s$ & \\multicolumn{3}{c|}{$\\sigma_{yb}$ (mm)} & "
+                         "\\multicolumn{3}{c|}{$\\sigma_{y5}$ (mm)} & \\multicolumn{3}{c}"
+                         "{$\\sigma_{a5}$ (m/s$^2$)} \\\\\n & EL & MC $\\pm$ 95\\%% & diff & EL & "
+                         "MC $\\pm$ 95\\%% & diff & EL & MC $\\pm$ 95\\%% & diff \\\\\n\\midrule\n",
+                    xname);
+    else
+        sbuf_printf(out, "| %s | σ_yb EL (mm) | σ_yb MC ± 95 %% | diff | σ_y5 EL (mm) | "
+                         "σ_y5 MC ± 95 %% | diff | σ_a5 EL (m/s²) | σ_a5 MC ± 95 %% | diff |\n"
+                         "|---|---|---|---|---|---|---|---|---|---|\n",
+                    xname);
+    for (size_t i = 0; i < t->rows; i++) {
+        sbuf_printf(out, tex ? "%.3g" : "| %.3g", cell(t, i, 0));
+        for (size_t q = 0; q < 3; q++) {
+            const double el = cell(t, i, 1 + 4 * q), mc = cell(t, i, 2 + 4 * q);
+            const double half = 0.5 * (cell(t, i, 4 + 4 * q) - cell(t, i, 3 + 4 * q));
+            const char *sep = tex ? " & " : " | ";
+            sbuf_printf(out, "%s%.4g%s%.4g %s %.2g%s", sep, sc[q] * el, sep, sc[q] * mc,
+                        tex ? "$\\pm$" : "±", sc[q] * half, sep);
+            if (el > 0.0 && mc / el - 1.0 < 10.0)
+                sbuf_printf(out, "%+.0f%s", 100.0 * (mc / el - 1.0), pct(f));
+            else
+                sbuf_printf(out, tex ? "$\\times$%.0f" : "×%.0f", el > 0.0 ? mc / el : INFINITY);
+        }
+        sbuf_puts(out, tex ? " \\\\\n" : " |\n");
+    }
+    if (tex)
+        sbuf_puts(out, "\\bottomrule\n\\end{tabular}\n\\end{center}\n");
+    (void)qn;
+}
+
+/* diff of quantity q (0 yb, 1 y5, 2 a5) at row i */
+static double mc_rel(const dat_table *t, size_t i, size_t q)
+{
+    return cell(t, i, 2 + 4 * q) / cell(t, i, 1 + 4 * q) - 1.0;
+}
+
+static int b_validation(gen *g, report_format f, sbuf *out, const void *arg)
+{
+    const char *dir = arg;
+    dat_table a, b;
+    int st = dat_read(g, dir, "fig7a", &a);
+    if (st == RFBI_OK)
+        st = dat_read(g, dir, "fig8a", &b);
+    if (st == RFBI_OK && (a.cols != 13 || b.cols != 13)) {
+        snprintf(g->err, g->errlen, "fig7a/fig8a: expected 13 columns (x, then EL, MC, lo, hi "
+                                    "of yb, y5, a5)");
+        st = RFBI_EFORMAT;
+    }
+    if (st != RFBI_OK) {
+        free(a.v);
+        return st;
+    }
+    static const char *const qn[3] = {"$y_b$", "$y_5$", "$a_5$"};
+    /* mu' = 0: agreement within the interval */
+    int inside = 1;
+    double worst0 = 0.0;
+    for (size_t q = 0; q < 3; q++) {
+        const double el = cell(&a, 0, 1 + 4 * q);
+        inside = inside && cell(&a, 0, 3 + 4 * q) <= el && el <= cell(&a, 0, 4 + 4 * q);
+        worst0 = fmax(worst0, fabs(mc_rel(&a, 0, q)));
+    }
+    sbuf_printf(out, "Each point is `rfbi montecarlo`: 200 stationary samples of the M 7.3 "
+                     "spectrum, 20 s each after a transient of $\\ln(10^6)/(2\\rho)$ ($\\rho$ the slowest "
+                     "decay rate of the structure without friction), through the nonlinear stick–slip "
+                     "model; the interval is the 95 %s Student-t interval of the mean square, "
+                     "through the square root. Without friction ($\\mu'$ = 0) the ensemble "
+                     "agrees with the exact $\\sigma$ %s (largest difference %.1f %s), which is "
+                     "the check of the method itself.",
+                pct(f), inside ? "within its interval for all three quantities"
+                               : "outside its interval for at least one quantity",
+                100.0 * worst0, pct(f));
+    /* across mu': the last mu' up to which |diff| <= 10 % holds without a break */
+    sbuf_printf(out, " Across $\\mu'$ ($T_s$ = 0.5 s, Fig. 7):");
+    for (size_t q = 0; q < 3; q++) {
+        size_t last = 0;
+        while (last + 1 < a.rows && fabs(mc_rel(&a, last + 1, q)) <= 0.10)
+            last++;
+        const size_t n = a.rows - 1;
+        char upto[96];
+        if (last == 0)
+            snprintf(upto, sizeof upto, "only at $\\mu'$ = 0");
+        else
+            snprintf(upto, sizeof upto, "up to $\\mu'$ = %.3g", cell(&a, last, 0));
+        sbuf_printf(out, "%s %s is within 10 %s %s (%+.0f %s at the next $\\mu'$), and at "
+                         "$\\mu'$ = %.3g the nonlinear $\\sigma$ is %.2f times the linearized one",
+                    q ? ";" : "", qn[q], pct(f), upto,
+                    last + 1 < a.rows ? 100.0 * mc_rel(&a, last + 1, q) : 0.0, pct(f),
+                    cell(&a, n, 0), cell(&a, n, 2 + 4 * q) / cell(&a, n, 1 + 4 * q));
+    }
+    sbuf_printf(out, ". Across $T_s$ ($\\mu'$ = 0.05, Fig. 8):");
+    for (size_t q = 0; q < 3; q++) {
+        double lo = INFINITY, hi = -INFINITY, tlo = 0.0, thi = 0.0;
+        size_t good = 0;
+        for (size_t i = 0; i < b.rows; i++) {
+            const double r = mc_rel(&b, i, q);
+            if (r < lo) {
+                lo = r;
+                tlo = cell(&b, i, 0);
+            }
+            if (r > hi) {
+                hi = r;
+                thi = cell(&b, i, 0);
+            }
+            good += fabs(r) <= 0.10;
+        }
+        sbuf_printf(out, "%s %s differs by %+.0f %s (at %.1f s) to %+.0f %s (at %.1f s), within "
+                         "10 %s at %zu of %zu periods",
+                    q ? ";" : "", qn[q], 100.0 * lo, pct(f), tlo, 100.0 * hi, pct(f), thi,
+                    pct(f), good, b.rows);
+    }
+    sbuf_printf(out, ". So the linearization is good for the superstructure at small friction "
+                     "and in the flexible range; it underestimates the base displacement "
+                     "everywhere once the friction matters, and badly near the linearized "
+                     "locking threshold, where Eq. (7) has the base almost stuck while the "
+                     "stick–slip base keeps sliding.%s", f == REPORT_TEX ? "\n\n" : "\n\n");
+    mc_table(out, f, &a, f == REPORT_TEX ? "\\mu'" : "μ′");
+    sbuf_puts(out, f == REPORT_TEX ? "\n" : "\n");
+    mc_table(out, f, &b, f == REPORT_TEX ? "T_s" : "T_s (s)");
+    free(a.v);
+    free(b.v);
+    return RFBI_OK;
+}
+
+/* min and max over the rows of col a / col b */
+static void ratio_range(const dat_table *t, size_t a, size_t b, double *mm)
+{
+    mm[0] = INFINITY;
+    mm[1] = -INFINITY;
+    for (size_t i = 0; i < t->rows; i++) {
+        const double r = cell(t, i, a) / cell(t, i, b);
+        mm[0] = fmin(mm[0], r);
+        mm[1] = fmax(mm[1], r);
+    }
+}
+
+/* the largest value of column j */
+static double ratio_range_max(const dat_table *t, size_t j)
+{
+    double m = -INFINITY;
+    for (size_t i = 0; i < t->rows; i++)
+        m = fmax(m, cell(t, i, j));
+    return m;
+}
+
+/* the row whose x is nearest to x */
+static size_t row_at(const dat_table *t, double x)
+{
+    size_t best = 0;
+    for (size_t i = 1; i < t->rows; i++)
+        if (fabs(cell(t, i, 0) - x) < fabs(cell(t, best, 0) - x))
+            best = i;
+    return best;
+}
+
+typedef struct {
+    const char *dir;
+    concl_arg *ca;
+} records_arg;
+
+static int b_records(gen *g, report_format f, sbuf *out, const void *arg)
+{
+    const records_arg *ra = arg;
+    static const char *const ids[4] = {"fig10a", "fig10b", "fig10c", "fig10d"};
+    dat_table t[4] = {{0, 0, NULL}};
+    int st = RFBI_OK;
+    for (int i = 0; i < 4 && st == RFBI_OK; i++)
+        st = dat_read(g, ra->dir, ids[i], &t[i]);
+    if (st == RFBI_OK && (t[0].cols != 5 || t[1].cols != 3 || t[2].cols != 5 || t[3].cols != 3)) {
+        snprintf(g->err, g->errlen, "fig10: unexpected columns (x, then rec pred per curve)");
+        st = RFBI_EFORMAT;
+    }
+    if (st == RFBI_OK) {
+        const size_t e5 = row_at(&t[0], 0.5), s5 = row_at(&t[2], 0.5);
+        double pe[2], pi[2], ps[2], pyb[2], pyE[2];
+        ratio_range(&t[0], 2, 1, pe);  /* El Centro fixed: predicted / record */
+        ratio_range(&t[0], 4, 3, pi);  /* El Centro isolated */
+        ratio_range(&t[2], 4, 3, ps);  /* SCT isolated */
+        ratio_range(&t[3], 2, 1, pyb); /* SCT isolated base */
+        ratio_range(&t[1], 2, 1, pyE);
+        ra->ca->sct_a5[0] = ps[0];
+        ra->ca->sct_a5[1] = ps[1];
+        ra->ca->sct_yb[0] = pyb[0];
+        ra->ca->sct_yb[1] = pyb[1];
+        /* the linearized locking threshold under M 6.7 (T_s = 0.5 s) */
+        double lock67 = NAN, xie67 = NAN, yb67 = NAN;
+        config_default(g->c);
+        figdef_apply(g->c, "xi=A Ts=0.5 Tb=2.0 xi_b=0.10 input=M6.7 mu=0.05", "report", g->err,
+                     g->errlen);
+        config_finish(g->c, g->err, g->errlen);
+        st = engine_sigma(g->e, g->c, g->r);
+        if (st == RFBI_OK) {
+            lock67 = g->r->mu_lock;
+            xie67 = g->r->xi_e;
+            yb67 = g->r->sigma[5]; /* yb of N = 5 */
+        }
+        size_t amplified = 0;
+        for (size_t i = 0; i < t[2].rows; i++)
+            amplified += cell(&t[2], i, 3) > cell(&t[2], i, 1);
+        sbuf_printf(out,
+                    "Both records run through the nonlinear stick–slip model ($\\mu'$ = 0.05, "
+                    "$T_b$ = 2 s, $\\xi_b$ = 0.10, set A), read from `../shared/data/records` "
+                    "(never copied). Under El Centro 1940 N-S at $T_s$ = 0.5 s the isolated "
+                    "building's peak roof acceleration is %.2f m/s$^2$ against %.2f m/s$^2$ on a "
+                    "fixed base (%.0f %s less), with a peak base displacement of %.1f cm. Under "
+                    "the SCT 1985 E-W record, whose energy sits near 0.5 Hz, the isolator "
+                    "period of 2 s is close to the site period: at $T_s$ = 0.5 s the isolated "
+                    "roof peak is %.2f m/s$^2$ against %.2f m/s$^2$ fixed, and isolation "
+                    "amplifies the roof acceleration at %zu of the %zu periods of Fig. 10c; the "
+                    "base moves up to %.1f cm. The predicted peaks (Der Kiureghian's factor "
+                    "times the EL $\\sigma$, over each record's 5–95 %s Arias duration; M 6.7 "
+                    "for El Centro, M 7.3 for SCT) are %.2f–%.2f times the El Centro peaks on a "
+                    "fixed base and %.2f–%.2f isolated (base displacement %.2f–%.2f); for SCT "
+                    "%.2f–%.2f (roof acceleration, isolated) and %.2f–%.2f (base displacement). "
+                    "A record is one realization, not the stationary process the spectrum "
+                    "describes, so these ratios measure the spectrum's fit to the record as "
+                    "much as the method. The small base-displacement predictions have two "
+                    "causes: under M 6.7 at $\\mu'$ = 0.05 Eq. (7) gives $\\xi_e$ = %.2f "
+                    "($\\mu_{lock}$ = %.4f, $T_s$ = 0.5 s), so the linearized base barely moves "
+                    "($\\sigma_{yb}$ = %.2f mm), the underestimate Section 6 measures near "
+                    "locking; and the SCT record's narrow band near 0.5 Hz drives the 2 s "
+                    "isolator far harder than the broad M 7.3 spectrum does.\n",
+                    cell(&t[0], e5, 3), cell(&t[0], e5, 1),
+                    100.0 * (1.0 - cell(&t[0], e5, 3) / cell(&t[0], e5, 1)), pct(f),
+                    cell(&t[1], row_at(&t[1], 0.5), 1), cell(&t[2], s5, 3), cell(&t[2], s5, 1),
+                    amplified, t[2].rows, ratio_range_max(&t[3], 1), pct(f), pe[0], pe[1],
+                    pi[0], pi[1], pyE[0], pyE[1], ps[0], ps[1], pyb[0], pyb[1], xie67, lock67, 1e3 * yb67);
+    }
+    for (int i = 0; i < 4; i++)
+        free(t[i].v);
+    return st;
+}
 
 static void verdict(sbuf *out, report_format f, int holds, const char *word)
 {
@@ -887,13 +1196,20 @@ static int b_conclusions_raw(gen *g, report_format f, sbuf *out, const void *arg
         verdict(out, f, 0, w);
     }
     sbuf_puts(out, tex ? "\n" : "\n\n");
-    /* (7) */
+    /* (7): the SCT record's peaks against the peaks M 7.3 predicts (fig10c, fig10d) */
+    const concl_arg *ca7 = arg;
     sbuf_printf(out, "%s%s*The behaviour under the Clough–Penzien spectrum fits the time-domain "
-                     "results of Su et al. for the 1985 Mexico earthquake.* Evidence: this needs "
-                     "the nonlinear time-history analysis of the SCT record, which rfbi does not "
-                     "have yet (issue #5); nothing here supports or contradicts it.",
-                item, tex ? "" : "7. ");
-    verdict(out, f, 0, "not tested here");
+                     "results of Su et al. for the 1985 Mexico earthquake.* Evidence (Fig. 10c, "
+                     "10d; read as: the peak the M 7.3 spectrum predicts, Der Kiureghian's "
+                     "factor times the EL sigma, is within 25 %s of the peak of the nonlinear "
+                     "model under the SCT E-W record at every $T_s$): for the isolated building "
+                     "the predicted peak roof acceleration is %.2f to %.2f times the record's, "
+                     "and the predicted base displacement %.2f to %.2f times.",
+                item, tex ? "" : "7. ", pct(f), ca7->sct_a5[0], ca7->sct_a5[1], ca7->sct_yb[0],
+                ca7->sct_yb[1]);
+    const int fits = ca7->sct_a5[0] >= 0.75 && ca7->sct_a5[1] <= 1.25 && ca7->sct_yb[0] >= 0.75 &&
+                     ca7->sct_yb[1] <= 1.25;
+    verdict(out, f, fits, fits ? "holds" : "does not hold");
     sbuf_puts(out, tex ? "\n\\end{enumerate}\n" : "\n");
     return RFBI_OK;
 }
@@ -958,7 +1274,7 @@ int report_compute(const figdef_file *figs, size_t nfigs, const report_meta *met
         st = RFBI_ENOMEM;
 
     /* the sweep timing of conclusion (1): Figs. 5 and 6, Lyapunov only */
-    concl_arg ca = {0.0, 0};
+    concl_arg ca = {0.0, 0, {0.0, 0.0}, {0.0, 0.0}};
     if (st == RFBI_OK) {
         const double t0 = now_s();
         for (size_t i = 0; i <= 38 && st == RFBI_OK; i++) {
@@ -1016,6 +1332,11 @@ int report_compute(const figdef_file *figs, size_t nfigs, const report_meta *met
         {"fig6_text", b_fig6, NULL},          {"reduction_tables", b_reductions, NULL},
         {"drift_table", b_drifts, NULL},      {"conclusions", b_conclusions, &ca},
     };
+    records_arg rga = {meta->datadir, &ca};
+    if (st == RFBI_OK)
+        st = set_built(&g, v, "validation_text", b_validation, meta->datadir);
+    if (st == RFBI_OK)
+        st = set_built(&g, v, "records_text", b_records, &rga);
     for (size_t i = 0; i < sizeof parts / sizeof parts[0] && st == RFBI_OK; i++)
         st = set_built(&g, v, parts[i].name, parts[i].b, parts[i].arg);
 

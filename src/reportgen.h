@@ -18,6 +18,7 @@
 typedef struct {
     const char *command;       /* the command line that made the report */
     const char *figdir;        /* where the panel images are, relative to the report */
+    const char *datadir;       /* where the panel data files (<id>.dat) are read from */
     const char *gnuplot_version;
     double started;            /* monotonic seconds at the start of the run */
 } report_meta;

@@ -348,3 +348,60 @@ void timehist_energy(const timehist_workspace *w, const timehist_system *s, doub
     *kinetic = 0.5 * ke;
     *strain = 0.5 * se;
 }
+
+int timehist_advance(timehist_workspace *w, const timehist_system *s, double dt,
+                     size_t substeps, double ag0, double ag1)
+{
+    if (substeps < 1)
+        return RFBI_EINVAL;
+    const double h = dt / (double)substeps, d = ag1 - ag0;
+    int st = RFBI_OK;
+    for (size_t k = 0; k < substeps && st == RFBI_OK; k++) {
+        const double a0 = ag0 + d * (double)k / (double)substeps;
+        const double a1 = k + 1 == substeps ? ag1 : ag0 + d * (double)(k + 1) / (double)substeps;
+        st = timehist_step(w, s, h, a0, a1);
+    }
+    return st;
+}
+
+size_t timehist_model_substeps(const model *mdl, double dt, size_t substeps, double omega_h)
+{
+    double wmax = mdl->Om[mdl->n - 1];
+    if (mdl->base == MODEL_BASE_ISOLATED && mdl->omega[mdl->N - 1] > wmax)
+        wmax = mdl->omega[mdl->N - 1];
+    const double need = ceil(wmax * dt / omega_h);
+    return need > (double)substeps ? (size_t)need : substeps;
+}
+
+int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
+                       size_t substeps, double omega_h, double *out, int *stuck, double *F)
+{
+    if (!mdl || !ag || !out || npts < 1 || !(dt > 0.0) || substeps < 1 || !(omega_h > 0.0) ||
+        !(fmax >= 0.0) || (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED))
+        return RFBI_EINVAL;
+    const double need = ceil(mdl->Om[mdl->n - 1] * dt / omega_h);
+    if (!(need < 1e6))
+        return RFBI_EINVAL;
+    const size_t ns = timehist_model_substeps(mdl, dt, substeps, omega_h);
+    const timehist_system sys = {mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
+    timehist_workspace *w = NULL;
+    double *qdd = malloc(mdl->n * sizeof *qdd);
+    int st = qdd ? timehist_workspace_alloc(mdl->n, &w) : RFBI_ENOMEM;
+    if (st == RFBI_OK)
+        st = timehist_start(w, &sys, NULL, NULL, ag[0]);
+    for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
+        timehist_state s;
+        timehist_get(w, &s);
+        timehist_accel(w, &sys, ag[i], qdd);
+        model_state_outputs(mdl, s.q, s.v, qdd, ag[i], out + i * mdl->nq);
+        if (stuck)
+            stuck[i] = s.stuck;
+        if (F)
+            F[i] = s.F;
+        if (i + 1 < npts)
+            st = timehist_advance(w, &sys, dt, ns, ag[i], ag[i + 1]);
+    }
+    timehist_workspace_free(w);
+    free(qdd);
+    return st;
+}

@@ -24,6 +24,8 @@
 #ifndef TIMEHIST_H
 #define TIMEHIST_H
 
+#include "model.h"
+
 #include <stddef.h>
 
 typedef struct {
@@ -55,6 +57,14 @@ int timehist_start(timehist_workspace *w, const timehist_system *s, const double
 int timehist_step(timehist_workspace *w, const timehist_system *s, double h, double ag0,
                   double ag1);
 
+/*
+ * Advance by dt in `substeps` equal steps, yg'' linear from ag0 to ag1 across
+ * the whole dt (one record or sample interval).  Never allocates.  Errors:
+ * those of timehist_step.
+ */
+int timehist_advance(timehist_workspace *w, const timehist_system *s, double dt,
+                     size_t substeps, double ag0, double ag1);
+
 /* The current state (read-only views, valid until the next step). */
 typedef struct {
     double t;
@@ -75,5 +85,22 @@ void timehist_accel(timehist_workspace *w, const timehist_system *s, double ag, 
 /* kinetic 0.5 v'Mv and strain 0.5 q'Kq of the current state. */
 void timehist_energy(const timehist_workspace *w, const timehist_system *s, double *kinetic,
                      double *strain);
+
+/*
+ * The whole history of a built model (c_e = 0: the friction fmax = mu' M_t g
+ * itself on the isolated base; 0 for none) under the ground acceleration
+ * ag[0..npts-1] at step dt (linear between points), from rest, with
+ * `substeps` RK4 steps per dt, raised where needed to keep
+ * omega_max h <= omega_h (omega_max over the model and, isolated, its stuck
+ * fixed-base building).  out: [npts x nq] row-major, row i the outputs of
+ * model.h at t = i dt (model_state_outputs); stuck, F: [npts] or NULL, the
+ * stick state and the friction force.  Allocates its workspace.  Errors:
+ * RFBI_EINVAL, RFBI_ENOMEM, and those of timehist_start / timehist_step.
+ */
+int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
+                       size_t substeps, double omega_h, double *out, int *stuck, double *F);
+
+/* The substeps timehist_model_run uses: max(substeps, ceil(omega_max dt / omega_h)). */
+size_t timehist_model_substeps(const model *mdl, double dt, size_t substeps, double omega_h);
 
 #endif

@@ -175,7 +175,7 @@ static void test_without_friction_the_ensemble_sigma_is_the_exact_sigma(void **s
     assert_int_equal(engine_psd_prepare(e, &c, &rp), RFBI_OK);
     const size_t nq = m->nq;
     double *row = malloc((nq + 1) * sizeof *row), *lam = malloc(3 * nq * sizeof *lam);
-    assert_int_equal(montecarlo_moments(e, nq, &plan, o.dt, row, lam), RFBI_OK);
+    assert_int_equal(montecarlo_moments(e, nq, plan.m, o.dt, row, lam), RFBI_OK);
     const double conf = 1.0 - 0.05 / (double)nq;
     double worst = 0.0;
     for (size_t k = 0; k < nq; k++) {

@@ -116,11 +116,11 @@ static void test_every_figure_the_report_references_exists_and_nothing_is_left_u
 {
     (void)state;
     char *md = slurp("report/report.md"), *tex = slurp("report/report.tex");
-    /* Fig. 1, the 15 panels and the link to report.pdf */
-    assert_int_equal(check_refs(md, "](", ")"), 17);
+    /* Fig. 1, the 15 panels of Figs. 2-6, the 10 of Figs. 7-10 and the link to report.pdf */
+    assert_int_equal(check_refs(md, "](", ")"), 27);
     assert_int_equal(check_refs(tex, "\\includegraphics[width=0.55\\linewidth]{", "}") +
                          check_refs(tex, "\\includegraphics[width=\\linewidth]{", "}"),
-                     16);
+                     26);
     assert_null(strstr(md, "{{"));
     assert_null(strstr(tex, "{{"));
     free(md);

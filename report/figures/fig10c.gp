@@ -1,0 +1,24 @@
+# gnuplot script for panel fig10c of fig10, written by rfbi figures from figures/fig10.ini.
+# SCT 1985 E-W: peak roof acceleration
+# Plots fig10c.dat; writes out.png and out.pdf (out = "fig10c" unless set).
+if (!exists("out")) out = "fig10c"
+set encoding utf8
+set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
+set output out.".png"
+set title "SCT 1985 E-W: peak roof acceleration" font ",15"
+set xlabel "T_s (s)"
+set ylabel "max |a_5| (m/s^2)"
+set xrange [0.10000000000000001:2]
+set grid lw 0.5 lc rgb "#c0c0c0"
+set key outside right top Left reverse samplen 3 spacing 1.2 font ",14"
+set border lw 1
+set tics out nomirror
+plot \
+  "fig10c.dat" using 1:2 with linespoints lw 1.5 lc rgb "#0072B2" pt 7 ps 1.1 title "fixed base: under the record", \
+  "fig10c.dat" using 1:3 with lines lw 1.5 dt 2 lc rgb "#0072B2" title "fixed base: predicted (peak factor x {/Symbol s}_{EL})", \
+  "fig10c.dat" using 1:4 with linespoints lw 1.5 lc rgb "#D55E00" pt 5 ps 1.1 title "isolated, μ′ = 0.05: under the record", \
+  "fig10c.dat" using 1:5 with lines lw 1.5 dt 2 lc rgb "#D55E00" title "isolated, μ′ = 0.05: predicted (peak factor x {/Symbol s}_{EL})"
+set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
+set output out.".pdf"
+replot
+unset output

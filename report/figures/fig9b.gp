@@ -1,0 +1,21 @@
+# gnuplot script for panel fig9b of fig9, written by rfbi figures from figures/fig9.ini.
+# El Centro 1940 N-S: base displacement of the isolated building
+# Plots fig9b.dat; writes out.png and out.pdf (out = "fig9b" unless set).
+if (!exists("out")) out = "fig9b"
+set encoding utf8
+set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
+set output out.".png"
+set title "El Centro 1940 N-S: base displacement of the isolated building" font ",15"
+set xlabel "t (s)"
+set ylabel "y_b (cm)"
+set xrange [0:30]
+set grid lw 0.5 lc rgb "#c0c0c0"
+set key outside right top Left reverse samplen 3 spacing 1.2 font ",14"
+set border lw 1
+set tics out nomirror
+plot \
+  "fig9b.dat" using 1:2 with lines lw 0.9 dt 1 lc rgb "#0072B2" title "isolated, μ′ = 0.05"
+set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
+set output out.".pdf"
+replot
+unset output

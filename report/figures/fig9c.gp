@@ -1,0 +1,22 @@
+# gnuplot script for panel fig9c of fig9, written by rfbi figures from figures/fig9.ini.
+# SCT 1985 E-W: roof absolute acceleration
+# Plots fig9c.dat; writes out.png and out.pdf (out = "fig9c" unless set).
+if (!exists("out")) out = "fig9c"
+set encoding utf8
+set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
+set output out.".png"
+set title "SCT 1985 E-W: roof absolute acceleration" font ",15"
+set xlabel "t (s)"
+set ylabel "a_5 (m/s^2)"
+set xrange [0:120]
+set grid lw 0.5 lc rgb "#c0c0c0"
+set key outside right top Left reverse samplen 3 spacing 1.2 font ",14"
+set border lw 1
+set tics out nomirror
+plot \
+  "fig9c.dat" using 1:2 with lines lw 0.9 dt 1 lc rgb "#0072B2" title "fixed base", \
+  "fig9c.dat" using 1:3 with lines lw 1.2 dt 2 lc rgb "#D55E00" title "isolated, μ′ = 0.05"
+set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
+set output out.".pdf"
+replot
+unset output
