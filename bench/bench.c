@@ -192,12 +192,10 @@ static void bench_montecarlo(config *c)
     }
     const double tel = median(te, 101);
     const montecarlo_plan *pl = &r1.plan;
-    const double steps = (double)n1 * (double)(pl->n_transient + pl->n_window - 1) *
-                         (double)pl->substeps;
     printf("\nThe paper's claim in numbers: equivalent linearization against Monte Carlo for the\n"
            "sigma of every output (isolated, N = 5, set A, Ts = 0.5 s, Tb = 2 s, mu' = 0.05,\n"
            "M 7.3; samples of %g s after a %g s transient, h = %g s; one run of each):\n\n",
-           (double)pl->n_window * r1.opts.dt, pl->transient, pl->h);
+           pl->window, pl->transient, pl->h);
     printf("| measure | value |\n|---|---|\n");
     printf("| EL, every sigma (xi_e solved from mu', one core) | %.3g ms |\n", tel * 1e3);
     printf("| Monte Carlo, 95 %% interval within 5 %% of sigma for every output: %zu samples "
@@ -208,7 +206,7 @@ static void bench_montecarlo(config *c)
     printf("| ratio MC / EL, 5 %% | %.0f |\n| ratio MC / EL, 1 %% | %.0f |\n",
            r5.seconds_mc / tel, r1.seconds_mc / tel);
     printf("| integrator steps per second (RK4 with stick-slip, N = 5), both cores | %.3g |\n",
-           steps / r1.seconds_mc);
+           r1.steps / r1.seconds_mc);
     printf("| the 1 %% ensemble on one core | %.3g s |\n| speed-up from both cores | %.2f |\n",
            s1.seconds_mc, s1.seconds_mc / r1.seconds_mc);
     montecarlo_result_free(&pilot);

@@ -893,21 +893,19 @@ static int cmd_timehist(const config *c)
         dt = rec->dt;
     }
     /* the building, with the friction itself in place of xi_e */
-    model_params p = c->model;
-    p.xi_e = 0.0;
     model *mdl = NULL;
-    int st = model_alloc(p.n_stories, p.base, &mdl);
-    if (st == RFBI_OK)
-        st = model_build(mdl, &p);
+    double fmax;
+    int st = timehist_model_alloc(&c->model, c->have_mu, c->mu, &mdl, &fmax);
     if (st != RFBI_OK) {
         fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
         return EXIT_NUMERIC;
     }
-    const int iso = p.base == MODEL_BASE_ISOLATED;
+    const int iso = c->model.base == MODEL_BASE_ISOLATED;
     const size_t N = mdl->N, nq = mdl->nq;
-    const double fmax = iso && c->have_mu ? c->mu * mdl->M_t * RFBI_G : 0.0;
-    const double omega_h = 0.25;
-    const size_t substeps = timehist_model_substeps(mdl, dt, c->substeps, omega_h);
+    size_t substeps;
+    if (timehist_model_substeps(mdl, dt, c->substeps, TIMEHIST_OMEGA_H, &substeps) != RFBI_OK)
+        die_input("command line: the step %g s needs a million or more RK4 substeps for the "
+                  "building's highest frequency", dt);
     const size_t ncol = 1 + 3 * (iso ? N + 1 : N) + (iso ? 2 : 0); /* ag, y, v, a, stuck, F */
     double *x = malloc(npts * nq * sizeof *x), *F = malloc(npts * sizeof *F);
     int *stk = malloc(npts * sizeof *stk);
@@ -917,7 +915,7 @@ static int cmd_timehist(const config *c)
         fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(RFBI_ENOMEM));
         return EXIT_NUMERIC;
     }
-    st = timehist_model_run(mdl, fmax, ag, npts, dt, c->substeps, omega_h, x, stk, F);
+    st = timehist_model_run(mdl, fmax, ag, npts, dt, c->substeps, TIMEHIST_OMEGA_H, x, stk, F);
     if (st != RFBI_OK) {
         fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
         return EXIT_NUMERIC;
@@ -954,13 +952,13 @@ static int cmd_timehist(const config *c)
                 dt, substeps);
     sbuf_printf(&out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", peak[0], tpeak[0]);
     for (size_t k = 0; k < 3 * blk; k++) {
-        model_output_label(N, p.base, k, name, sizeof name, &unit);
+        model_output_label(N, c->model.base, k, name, sizeof name, &unit);
         sbuf_printf(&out, "# peak |%s| = %.6e %s at t = %.4f s\n", name, peak[1 + k], unit,
                     tpeak[1 + k]);
     }
     sbuf_puts(&out, "t,ag");
     for (size_t k = 0; k < 3 * blk; k++) {
-        model_output_label(N, p.base, k, name, sizeof name, NULL);
+        model_output_label(N, c->model.base, k, name, sizeof name, NULL);
         sbuf_printf(&out, ",%s", name);
     }
     if (iso)
@@ -1035,7 +1033,7 @@ static int cmd_montecarlo(const config *c, out_format fmt)
         die_input("command line: duration, transient and dt give more than 2^26 points a "
                   "sample, or a window of fewer than 2 points");
     if (st != RFBI_OK) {
-        if (res.ms && res.bad)
+        if (res.bad != SIZE_MAX)
             fprintf(stderr, "rfbi: montecarlo: sample %zu: %s\n", res.bad, rfbi_strerror(st));
         else
             fprintf(stderr, "rfbi: montecarlo: %s%s\n", rfbi_strerror(st),
@@ -1048,15 +1046,7 @@ static int cmd_montecarlo(const config *c, out_format fmt)
     const montecarlo_plan *plan = &res.plan;
     const engine_result *r = &res.el;
     const size_t nq = res.nq, N = c->model.n_stories;
-    const double T = (double)plan->n_window * o->dt;
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-    const size_t nth = o->threads ? o->threads : (ncpu < 1 ? 1 : (size_t)ncpu);
-    const double steps = (double)o->samples * (double)(plan->n_transient + plan->n_window - 1) *
-                         (double)plan->substeps;
-    fprintf(stderr,
-            "rfbi: montecarlo: %zu samples in %.2f s on %zu threads (%.3g steps/s); "
-            "equivalent linearization %.3g s\n",
-            o->samples, res.seconds_mc, nth, steps / res.seconds_mc, res.seconds_el);
+    const double T = plan->window;
 
     sbuf out;
     sbuf_init(&out);
@@ -1140,6 +1130,10 @@ static int cmd_montecarlo(const config *c, out_format fmt)
     }
     if (fmt == FMT_JSON)
         sbuf_puts(&out, "]}\n");
+    fprintf(stderr,
+            "rfbi: montecarlo: %zu samples in %.2f s on %zu threads (%.3g steps/s); "
+            "equivalent linearization %.3g s\n",
+            o->samples, res.seconds_mc, o->threads, res.steps / res.seconds_mc, res.seconds_el);
     const int rc = emit(&out, stdout);
     sbuf_free(&out);
     engine_free(e);

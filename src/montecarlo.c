@@ -13,6 +13,7 @@
 #include <lapacke.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -29,7 +30,7 @@ void montecarlo_opts_default(montecarlo_opts *o)
     o->transient = -1.0;
     o->dt = 0.01;
     o->substeps = 1;
-    o->omega_h = 0.25;
+    o->omega_h = TIMEHIST_OMEGA_H;
     o->decay = 1e-6;
     o->confidence = 0.95;
     o->threads = 0;
@@ -80,13 +81,13 @@ int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_
 {
     if (!mdl || !out || opts_check(o) != RFBI_OK)
         return RFBI_EINVAL;
-    double rho, wmax = mdl->Om[mdl->n - 1];
+    const double wmax = timehist_model_omega_max(mdl);
+    double rho;
     int st = slowest_decay(mdl->ns, mdl->A, &rho);
     if (st == RFBI_OK && stuck) {
         double r2;
         st = slowest_decay(stuck->ns, stuck->A, &r2);
         rho = fmin(rho, r2);
-        wmax = fmax(wmax, stuck->Om[stuck->n - 1]);
     }
     if (st != RFBI_OK)
         return st;
@@ -97,10 +98,8 @@ int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_
     montecarlo_plan p;
     p.omega_max = wmax;
     p.rho = rho;
-    const double need = ceil(wmax * o->dt / o->omega_h);
-    if (!(need < 1e6))
+    if (timehist_model_substeps(mdl, o->dt, o->substeps, o->omega_h, &p.substeps) != RFBI_OK)
         return RFBI_EINVAL;
-    p.substeps = need > (double)o->substeps ? (size_t)need : o->substeps;
     p.h = o->dt / (double)p.substeps;
     const double tr = o->transient < 0.0 ? lnd / (2.0 * rho) : o->transient;
     /* whole steps; a transient or window that is a whole number of dt to
@@ -112,6 +111,7 @@ int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_
     p.n_transient = (size_t)ntr;
     p.n_window = (size_t)nwin;
     p.transient = (double)p.n_transient * o->dt;
+    p.window = (double)p.n_window * o->dt;
     const double pmin = fmax((double)(p.n_transient + p.n_window) * o->dt, lnd / rho);
     size_t m = 16;
     while ((double)m * o->dt < pmin && m < POINTS_MAX)
@@ -125,6 +125,18 @@ int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_
 }
 
 /* ---- the run ------------------------------------------------------------ */
+
+size_t montecarlo_threads(const montecarlo_opts *o)
+{
+    size_t nt = o->threads;
+    if (nt == 0) {
+        const long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+        nt = ncpu < 1 ? 1 : (size_t)ncpu;
+    }
+    if (nt > THREADS_MAX)
+        nt = THREADS_MAX;
+    return nt > o->samples ? o->samples : nt;
+}
 
 typedef struct run_shared run_shared;
 
@@ -236,15 +248,7 @@ int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
         (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED) || plan->substeps < 1 ||
         plan->n_transient + plan->n_window > plan->m)
         return RFBI_EINVAL;
-    size_t nt = o->threads;
-    if (nt == 0) {
-        const long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-        nt = ncpu < 1 ? 1 : (size_t)ncpu;
-    }
-    if (nt > THREADS_MAX)
-        nt = THREADS_MAX;
-    if (nt > o->samples)
-        nt = o->samples;
+    const size_t nt = montecarlo_threads(o);
     run_shared sh = {mdl, {mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax}, o, plan, progress,
                      ctx, ms, peak, PTHREAD_MUTEX_INITIALIZER, 0, 0, o->samples, RFBI_OK};
     run_worker *wk = calloc(nt, sizeof *wk);
@@ -414,6 +418,7 @@ int montecarlo_config_run(engine *e, const config *c, montecarlo_progress progre
     if (!out)
         return RFBI_EINVAL;
     memset(out, 0, sizeof *out);
+    out->bad = SIZE_MAX;
     const int iso = c && c->model.base == MODEL_BASE_ISOLATED;
     if (!e || !c || (iso && !c->have_mu))
         return RFBI_EINVAL;
@@ -426,18 +431,16 @@ int montecarlo_config_run(engine *e, const config *c, montecarlo_progress progre
     o->dt = c->dt;
     o->substeps = config_key_set(c, "substeps") ? c->substeps : 1;
     o->threads = c->threads;
+    o->threads = montecarlo_threads(o); /* as run */
     /* the nonlinear model (the friction replaces c_e) and the stuck building */
-    model_params p = c->model;
-    p.xi_e = 0.0;
-    model_params pf = p;
-    pf.base = MODEL_BASE_FIXED;
     model *mdl = NULL, *stuck = NULL;
-    double *row = NULL;
-    int st = model_alloc(p.n_stories, p.base, &mdl);
-    if (st == RFBI_OK)
-        st = model_build(mdl, &p);
-    if (st == RFBI_OK && iso && c->mu > 0.0) {
-        st = model_alloc(p.n_stories, MODEL_BASE_FIXED, &stuck);
+    double *row = NULL, fmax;
+    int st = timehist_model_alloc(&c->model, c->have_mu, c->mu, &mdl, &fmax);
+    if (st == RFBI_OK && fmax > 0.0) {
+        model_params pf = c->model;
+        pf.base = MODEL_BASE_FIXED;
+        pf.xi_e = 0.0;
+        st = model_alloc(pf.n_stories, MODEL_BASE_FIXED, &stuck);
         if (st == RFBI_OK)
             st = model_build(stuck, &pf);
     }
@@ -463,11 +466,12 @@ int montecarlo_config_run(engine *e, const config *c, montecarlo_progress progre
     if (st == RFBI_OK)
         st = montecarlo_moments(e, out->nq, out->plan.m, o->dt, row, out->lambda);
     const double t1 = wall_now();
-    if (st == RFBI_OK) {
-        const double fmax = iso ? c->mu * mdl->M_t * RFBI_G : 0.0;
+    if (st == RFBI_OK)
         st = montecarlo_run(mdl, fmax, &c->spectrum, o, &out->plan, progress, ctx, out->ms,
                             out->peak, &out->bad);
-    }
+    const montecarlo_plan *pl = &out->plan;
+    out->steps = (double)o->samples * (double)(pl->n_transient + pl->n_window - 1) *
+                 (double)pl->substeps;
     out->seconds_mc = wall_now() - t1;
     free(row);
     model_free(mdl);
@@ -486,8 +490,7 @@ int montecarlo_result_stat(const montecarlo_result *r, size_t k, int bandwidth,
     *peak_el = 0.0;
     if (l[0] > 0.0) {
         double pf;
-        if (montecarlo_peak_factor(l[0], l[1], l[2], (double)r->plan.n_window * r->opts.dt,
-                                   bandwidth, &pf) != RFBI_OK)
+        if (montecarlo_peak_factor(l[0], l[1], l[2], r->plan.window, bandwidth, &pf) != RFBI_OK)
             return RFBI_EINVAL;
         *peak_el = pf * r->el.sigma[k];
     }

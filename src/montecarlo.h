@@ -51,6 +51,7 @@
 #include "engine.h"
 #include "model.h"
 #include "spectrum.h"
+#include "timehist.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -64,11 +65,15 @@ typedef struct {
     double transient;    /* discarded start, s; < 0: automatic (above) */
     double dt;           /* sample step, s */
     size_t substeps;     /* at least this many integration steps per dt */
-    double omega_h;      /* largest omega_max h (default 0.25) */
+    double omega_h;      /* largest omega_max h (default TIMEHIST_OMEGA_H, 0.25) */
     double decay;        /* automatic transient and period (default 1e-6) */
     double confidence;   /* of the intervals (default 0.95) */
     size_t threads;      /* 0: one per online processor */
 } montecarlo_opts;
+
+/* The threads a run of o uses: o->threads, or one per online processor
+   when 0, at most 64 and at most o->samples. */
+size_t montecarlo_threads(const montecarlo_opts *o);
 
 /* samples 200, seed 1, duration 20 s, transient automatic, dt 0.01 s,
    substeps 1, omega_h 0.25, decay 1e-6, confidence 0.95, threads 0. */
@@ -81,6 +86,7 @@ typedef struct {
     size_t substeps;     /* integration steps per dt */
     double h;            /* integration step, s */
     double transient;    /* s, a whole number of dt */
+    double window;       /* averaged seconds: n_window dt */
     size_t n_transient;  /* points discarded */
     size_t n_window;     /* points averaged */
     double omega_max;    /* rad/s */
@@ -162,14 +168,15 @@ int montecarlo_peak_factor(double l0, double l1, double l2, double T, int bandwi
 
 /* One configuration end to end (what rfbi montecarlo and the figures run). */
 typedef struct {
-    montecarlo_opts opts;      /* as run */
+    montecarlo_opts opts;      /* as run (threads resolved by montecarlo_threads) */
     montecarlo_plan plan;
     size_t nq;                 /* outputs (model.h order) */
     engine_result el;          /* the equivalent linearization of the same mu */
     double *ms, *peak;         /* [samples x nq], owned */
     double *lambda;            /* [3 nq] sampled-spectrum moments of the EL outputs */
     double seconds_el, seconds_mc; /* wall time of each */
-    size_t bad;                /* on a sample failure: the lowest failing sample */
+    double steps;              /* RK4 steps of the whole ensemble */
+    size_t bad;                /* the lowest failing sample; SIZE_MAX when none failed */
 } montecarlo_result;
 
 /*

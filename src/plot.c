@@ -42,6 +42,33 @@ static int curve_config(const figdef_file *f, const figdef_curve *cv, const char
     return RFBI_OK;
 }
 
+/* The data file's lines shared by every kind: the curves' configurations
+   (after the kind's own header lines) ... */
+static void dat_curves(sbuf *dat, const figdef_file *f, const figdef_panel *p, int with_ratio)
+{
+    if (p->scale != 1.0)
+        sbuf_printf(dat, "# every value is multiplied by %.17g\n", p->scale);
+    if (with_ratio && p->ratio[0])
+        sbuf_printf(dat, "# every value is divided by that of the same curve with %s\n", p->ratio);
+    sbuf_puts(dat, "# every curve: rfbi defaults (rfbi sigma --help), then the figure defaults, then its keys\n");
+    for (size_t ci = 0; ci < p->ncurves; ci++)
+        sbuf_printf(dat, "# curve %zu \"%s\": %s %s\n", ci + 1, p->curves[ci].legend,
+                    f->defaults, p->curves[ci].keys);
+}
+
+/* ... and the np rows of nc round-trip numbers (after the columns line). */
+static void dat_rows(sbuf *dat, const double *v, size_t np, size_t nc)
+{
+    for (size_t i = 0; i < np; i++) {
+        for (size_t k = 0; k < nc; k++) {
+            if (k)
+                sbuf_puts(dat, " ");
+            sbuf_double(dat, v[i * nc + k]);
+        }
+        sbuf_puts(dat, "\n");
+    }
+}
+
 static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat,
                           char *err, size_t errlen);
 
@@ -138,27 +165,13 @@ int plot_panel_data(engine *e, const figdef_file *f, const figdef_panel *p, sbuf
         for (size_t q = 1; q < p->nq; q++)
             sbuf_printf(dat, ", %s", p->q[q]);
         sbuf_puts(dat, " (SI units)\n");
-        if (p->scale != 1.0)
-            sbuf_printf(dat, "# every value is multiplied by %.17g\n", p->scale);
-        if (p->ratio[0])
-            sbuf_printf(dat, "# every value is divided by that of the same curve with %s\n", p->ratio);
-        sbuf_puts(dat, "# every curve: rfbi defaults (rfbi sigma --help), then the figure defaults, then its keys\n");
-        for (size_t ci = 0; ci < p->ncurves; ci++)
-            sbuf_printf(dat, "# curve %zu \"%s\": %s %s\n", ci + 1, p->curves[ci].legend,
-                        f->defaults, p->curves[ci].keys);
+        dat_curves(dat, f, p, 1);
         sbuf_printf(dat, "# columns: %s", p->kind == FIGDEF_PSD ? "f" : p->x);
         for (size_t ci = 0; ci < p->ncurves; ci++)
             for (size_t q = 0; q < p->nq; q++)
                 sbuf_printf(dat, " c%zu_%s", ci + 1, p->q[q]);
         sbuf_puts(dat, "\n");
-        for (size_t i = 0; i < np; i++) {
-            for (size_t k = 0; k < nc; k++) {
-                if (k)
-                    sbuf_puts(dat, " ");
-                sbuf_double(dat, v[i * nc + k]);
-            }
-            sbuf_puts(dat, "\n");
-        }
+        dat_rows(dat, v, np, nc);
         st = sbuf_status(dat);
     }
     free(v);
@@ -171,21 +184,6 @@ int plot_panel_data(engine *e, const figdef_file *f, const figdef_panel *p, sbuf
 }
 
 /* ---- the nonlinear kinds: montecarlo, history, peaks -------------------- */
-
-/* The nonlinear model of c (the friction itself in place of c_e) and the
-   friction capacity mu' M_t g (0 on a fixed base or without mu). */
-static int nonlinear_model(const config *c, model **out, double *fmax)
-{
-    model_params mp = c->model;
-    mp.xi_e = 0.0;
-    int st = model_alloc(mp.n_stories, mp.base, out);
-    if (st == RFBI_OK)
-        st = model_build(*out, &mp);
-    *fmax = (st == RFBI_OK && mp.base == MODEL_BASE_ISOLATED && c->have_mu)
-                ? c->mu * (*out)->M_t * RFBI_G
-                : 0.0;
-    return st;
-}
 
 static int load_record(const figdef_file *f, const figdef_curve *cv, const config *c,
                        record **rec, char *err, size_t errlen)
@@ -208,16 +206,17 @@ static int load_record(const figdef_file *f, const figdef_curve *cv, const confi
     return RFBI_OK;
 }
 
-/* Peak of |quantity k| under the record, and the peak predicted from the EL
-   sigma of c's input over the record's significant duration D_5-95 (Der
-   Kiureghian's factor). */
-static int record_peak(engine *e, const config *c, const record *rec, size_t k, double *peak,
-                       double *predicted)
+/* For the nq outputs idx[] of configuration c under the record: the peak
+   of |x| (cell[2 q]) and the peak predicted from the EL sigma of c's input
+   over the duration T (cell[2 q + 1]; Der Kiureghian's factor), each times
+   scale.  One history and one set of spectral moments serve every output. */
+static int record_peaks(engine *e, const config *c, const record *rec, double T,
+                        const long *idx, size_t nq, double scale, double *cell)
 {
     model *m = NULL;
     double fcap, *x = NULL, *row = NULL, *lam = NULL;
     engine_result *r = malloc(sizeof *r), rp;
-    int st = r ? nonlinear_model(c, &m, &fcap) : RFBI_ENOMEM;
+    int st = r ? timehist_model_alloc(&c->model, c->have_mu, c->mu, &m, &fcap) : RFBI_ENOMEM;
     if (st == RFBI_OK) {
         x = malloc(rec->n * m->nq * sizeof *x);
         row = malloc((m->nq + 1) * sizeof *row);
@@ -225,13 +224,8 @@ static int record_peak(engine *e, const config *c, const record *rec, size_t k, 
         st = x && row && lam ? RFBI_OK : RFBI_ENOMEM;
     }
     if (st == RFBI_OK)
-        st = timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, c->substeps, 0.25, x, NULL,
-                                NULL);
-    if (st == RFBI_OK) {
-        *peak = 0.0;
-        for (size_t i = 0; i < rec->n; i++)
-            *peak = fmax(*peak, fabs(x[i * m->nq + k]));
-    }
+        st = timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, c->substeps,
+                                TIMEHIST_OMEGA_H, x, NULL, NULL);
     /* the prediction: sigma, and the moments of the spectrum on a fine grid
        (16384 points at 0.01 s: f_j = j / 163.84 s up to 50 Hz) */
     if (st == RFBI_OK)
@@ -240,14 +234,16 @@ static int record_peak(engine *e, const config *c, const record *rec, size_t k, 
         st = engine_psd_prepare(e, c, &rp);
     if (st == RFBI_OK)
         st = montecarlo_moments(e, m->nq, 16384, 0.01, row, lam);
-    if (st == RFBI_OK) {
-        double pf = 0.0;
+    for (size_t q = 0; q < nq && st == RFBI_OK; q++) {
+        const size_t k = (size_t)idx[q];
+        double peak = 0.0, pf = 0.0;
+        for (size_t i = 0; i < rec->n; i++)
+            peak = fmax(peak, fabs(x[i * m->nq + k]));
         const double *l = lam + 3 * k;
-        double T = 0.0;
-        st = record_significant_duration(rec, 0.05, 0.95, &T);
-        if (st == RFBI_OK && l[0] > 0.0)
+        if (l[0] > 0.0)
             st = montecarlo_peak_factor(l[0], l[1], l[2], T, 1, &pf);
-        *predicted = pf * r->sigma[k];
+        cell[2 * q] = scale * peak;
+        cell[2 * q + 1] = scale * (pf * r->sigma[k]);
     }
     model_free(m);
     free(x);
@@ -263,19 +259,23 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
     const int mc = p->kind == FIGDEF_MONTECARLO, hist = p->kind == FIGDEF_HISTORY;
     const size_t per = mc ? 4 : hist ? 1 : 2; /* columns per curve and quantity */
     const size_t nc = 1 + p->ncurves * p->nq * per;
-    config *c = malloc(sizeof *c);
+    /* cc: each curve's keys applied (not finished: a sweep sets its key first) */
+    config *c = malloc(sizeof *c), *cc = malloc(p->ncurves * sizeof *cc);
     record **rec = calloc(p->ncurves, sizeof *rec);
     if (errlen)
         err[0] = '\0';
     size_t np = p->npoints, every = 1;
-    double t0 = 0.0, dt = 0.0;
-    int st = c && rec ? RFBI_OK : RFBI_ENOMEM;
-    /* the configurations, checked; the records of history and peak panels */
+    double t0 = 0.0, dt = 0.0, dur[FIGDEF_MAX_CURVES] = {0.0};
+    int st = c && cc && rec ? RFBI_OK : RFBI_ENOMEM;
+    /* the configurations, checked; the records of history and peak panels,
+       and for peaks each record's significant duration D_5-95 */
     long idx[FIGDEF_MAX_CURVES][FIGDEF_MAX_Q];
     for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
         const figdef_curve *cv = &p->curves[ci];
-        if ((st = curve_config(f, cv, NULL, c, err, errlen)) != RFBI_OK ||
-            (st = config_finish(c, err, errlen)) != RFBI_OK)
+        if ((st = curve_config(f, cv, NULL, &cc[ci], err, errlen)) != RFBI_OK)
+            break;
+        *c = cc[ci];
+        if ((st = config_finish(c, err, errlen)) != RFBI_OK)
             break;
         for (size_t q = 0; q < p->nq && st == RFBI_OK; q++)
             if ((idx[ci][q] = output_index(c->model.n_stories, c->model.base, p->q[q])) < 0) {
@@ -291,6 +291,8 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
         }
         if (st == RFBI_OK && !mc)
             st = load_record(f, cv, c, &rec[ci], err, errlen);
+        if (st == RFBI_OK && p->kind == FIGDEF_PEAKS)
+            st = record_significant_duration(rec[ci], 0.05, 0.95, &dur[ci]);
         if (st == RFBI_OK && hist) {
             if (ci == 0) {
                 dt = rec[0]->dt;
@@ -320,17 +322,17 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
     if (st == RFBI_OK && hist) {
         /* one history per curve, sampled at the plotted points */
         for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
-            curve_config(f, &p->curves[ci], NULL, c, err, errlen);
-            config_finish(c, err, errlen);
+            *c = cc[ci];
+            config_finish(c, err, errlen); /* checked above */
             model *m = NULL;
             double fcap;
             double *x = NULL;
-            st = nonlinear_model(c, &m, &fcap);
+            st = timehist_model_alloc(&c->model, c->have_mu, c->mu, &m, &fcap);
             if (st == RFBI_OK && !(x = malloc(rec[ci]->n * m->nq * sizeof *x)))
                 st = RFBI_ENOMEM;
             if (st == RFBI_OK)
-                st = timehist_model_run(m, fcap, rec[ci]->acc, rec[ci]->n, dt, c->substeps, 0.25,
-                                        x, NULL, NULL);
+                st = timehist_model_run(m, fcap, rec[ci]->acc, rec[ci]->n, dt, c->substeps,
+                                        TIMEHIST_OMEGA_H, x, NULL, NULL);
             size_t j = 0;
             for (size_t i = 0; st == RFBI_OK && i < rec[ci]->n; i += every) {
                 const double t = t0 + (double)i * dt;
@@ -350,8 +352,8 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
         snprintf(val, sizeof val, "%.15g", p->start + (double)i * p->step);
         v[i * nc] = strtod(val, NULL);
         for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
-            if ((st = curve_config(f, &p->curves[ci], NULL, c, err, errlen)) != RFBI_OK ||
-                (st = config_set(c, p->x, val, f->path, err, errlen)) != RFBI_OK ||
+            *c = cc[ci];
+            if ((st = config_set(c, p->x, val, f->path, err, errlen)) != RFBI_OK ||
                 (st = config_finish(c, err, errlen)) != RFBI_OK)
                 break;
             double *cell = v + i * nc + 1 + ci * p->nq * per;
@@ -370,12 +372,7 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
                 }
                 montecarlo_result_free(&res);
             } else {
-                for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
-                    double pk = 0.0, pr = 0.0;
-                    st = record_peak(e, c, rec[ci], (size_t)idx[ci][q], &pk, &pr);
-                    cell[q * 2] = p->scale * pk;
-                    cell[q * 2 + 1] = p->scale * pr;
-                }
+                st = record_peaks(e, c, rec[ci], dur[ci], idx[ci], p->nq, p->scale, cell);
             }
             if (st != RFBI_OK && !err[0])
                 snprintf(err, errlen, "%s:%d: at %s = %s", f->path, p->curves[ci].line, p->x,
@@ -394,13 +391,7 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
         for (size_t q = 1; q < p->nq; q++)
             sbuf_printf(dat, ", %s", p->q[q]);
         sbuf_puts(dat, " (SI units)\n");
-        if (p->scale != 1.0)
-            sbuf_printf(dat, "# every value is multiplied by %.17g\n", p->scale);
-        sbuf_puts(dat, "# every curve: rfbi defaults (rfbi sigma --help), then the figure "
-                       "defaults, then its keys\n");
-        for (size_t ci = 0; ci < p->ncurves; ci++)
-            sbuf_printf(dat, "# curve %zu \"%s\": %s %s\n", ci + 1, p->curves[ci].legend,
-                        f->defaults, p->curves[ci].keys);
+        dat_curves(dat, f, p, 0); /* the nonlinear kinds apply no ratio */
         static const char *const sfx[3][4] = {{"el", "mc", "lo", "hi"}, {""}, {"rec", "pred"}};
         sbuf_printf(dat, "# columns: %s", p->x);
         for (size_t ci = 0; ci < p->ncurves; ci++)
@@ -409,14 +400,7 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
                     sbuf_printf(dat, " c%zu_%s%s%s", ci + 1, p->q[q], hist ? "" : "_",
                                 sfx[mc ? 0 : hist ? 1 : 2][j]);
         sbuf_puts(dat, "\n");
-        for (size_t i = 0; i < np; i++) {
-            for (size_t k = 0; k < nc; k++) {
-                if (k)
-                    sbuf_puts(dat, " ");
-                sbuf_double(dat, v[i * nc + k]);
-            }
-            sbuf_puts(dat, "\n");
-        }
+        dat_rows(dat, v, np, nc);
         st = sbuf_status(dat);
     }
     for (size_t ci = 0; rec && ci < p->ncurves; ci++)
@@ -424,6 +408,7 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
     free(rec);
     free(v);
     free(c);
+    free(cc);
     return st;
 }
 

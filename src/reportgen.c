@@ -747,7 +747,6 @@ static double cell(const dat_table *t, size_t i, size_t j) { return t->v[i * t->
 static void mc_table(sbuf *out, report_format f, const dat_table *t, const char *xname)
 {
     const int tex = f == REPORT_TEX;
-    static const char *const qn[3] = {"yb", "y5", "a5"};
     static const double sc[3] = {1e3, 1e3, 1.0}; /* mm, mm, m/s^2 */
     if (tex)
         sbuf_printf(out, "\\begin{center}\\footnotesize\n\\begin{tabular}{r|rrr|rrr|rrr}\n"
@@ -778,7 +777,6 @@ static void mc_table(sbuf *out, report_format f, const dat_table *t, const char 
     }
     if (tex)
         sbuf_puts(out, "\\bottomrule\n\\end{tabular}\n\\end{center}\n");
-    (void)qn;
 }
 
 /* diff of quantity q (0 yb, 1 y5, 2 a5) at row i */
@@ -934,18 +932,9 @@ static int b_records(gen *g, report_format f, sbuf *out, const void *arg)
         ra->ca->sct_a5[1] = ps[1];
         ra->ca->sct_yb[0] = pyb[0];
         ra->ca->sct_yb[1] = pyb[1];
-        /* the linearized locking threshold under M 6.7 (T_s = 0.5 s) */
-        double lock67 = NAN, xie67 = NAN, yb67 = NAN;
-        config_default(g->c);
-        figdef_apply(g->c, "xi=A Ts=0.5 Tb=2.0 xi_b=0.10 input=M6.7 mu=0.05", "report", g->err,
-                     g->errlen);
-        config_finish(g->c, g->err, g->errlen);
-        st = engine_sigma(g->e, g->c, g->r);
-        if (st == RFBI_OK) {
-            lock67 = g->r->mu_lock;
-            xie67 = g->r->xi_e;
-            yb67 = g->r->sigma[5]; /* yb of N = 5 */
-        }
+        /* the linearization under M 6.7 at T_s = 0.5 s */
+        const double yb67 = sig(g, &st, "yb", "xi=A Ts=0.5 Tb=2.0 xi_b=0.10 input=M6.7 mu=0.05");
+        const double lock67 = g->r->mu_lock, xie67 = g->r->xi_e;
         size_t amplified = 0;
         for (size_t i = 0; i < t[2].rows; i++)
             amplified += cell(&t[2], i, 3) > cell(&t[2], i, 1);

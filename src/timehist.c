@@ -364,25 +364,55 @@ int timehist_advance(timehist_workspace *w, const timehist_system *s, double dt,
     return st;
 }
 
-size_t timehist_model_substeps(const model *mdl, double dt, size_t substeps, double omega_h)
+int timehist_model_alloc(const model_params *p, int have_mu, double mu, model **out,
+                         double *fmax)
+{
+    if (!p || !out || !fmax)
+        return RFBI_EINVAL;
+    model_params mp = *p;
+    mp.xi_e = 0.0;
+    *fmax = 0.0;
+    int st = model_alloc(mp.n_stories, mp.base, out);
+    if (st == RFBI_OK)
+        st = model_build(*out, &mp);
+    if (st != RFBI_OK) {
+        model_free(*out);
+        *out = NULL;
+        return st;
+    }
+    if (have_mu && mp.base == MODEL_BASE_ISOLATED)
+        *fmax = mu * (*out)->M_t * RFBI_G;
+    return RFBI_OK;
+}
+
+double timehist_model_omega_max(const model *mdl)
 {
     double wmax = mdl->Om[mdl->n - 1];
     if (mdl->base == MODEL_BASE_ISOLATED && mdl->omega[mdl->N - 1] > wmax)
         wmax = mdl->omega[mdl->N - 1];
-    const double need = ceil(wmax * dt / omega_h);
-    return need > (double)substeps ? (size_t)need : substeps;
+    return wmax;
+}
+
+int timehist_model_substeps(const model *mdl, double dt, size_t substeps, double omega_h,
+                            size_t *out)
+{
+    if (!mdl || !out || !(dt > 0.0) || substeps < 1 || !(omega_h > 0.0))
+        return RFBI_EINVAL;
+    const double need = ceil(timehist_model_omega_max(mdl) * dt / omega_h);
+    if (!(need < 1e6))
+        return RFBI_EINVAL;
+    *out = need > (double)substeps ? (size_t)need : substeps;
+    return RFBI_OK;
 }
 
 int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
                        size_t substeps, double omega_h, double *out, int *stuck, double *F)
 {
-    if (!mdl || !ag || !out || npts < 1 || !(dt > 0.0) || substeps < 1 || !(omega_h > 0.0) ||
-        !(fmax >= 0.0) || (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED))
+    size_t ns;
+    if (!mdl || !ag || !out || npts < 1 || !(fmax >= 0.0) ||
+        (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED) ||
+        timehist_model_substeps(mdl, dt, substeps, omega_h, &ns) != RFBI_OK)
         return RFBI_EINVAL;
-    const double need = ceil(mdl->Om[mdl->n - 1] * dt / omega_h);
-    if (!(need < 1e6))
-        return RFBI_EINVAL;
-    const size_t ns = timehist_model_substeps(mdl, dt, substeps, omega_h);
     const timehist_system sys = {mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
     timehist_workspace *w = NULL;
     double *qdd = malloc(mdl->n * sizeof *qdd);

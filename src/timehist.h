@@ -86,21 +86,42 @@ void timehist_accel(timehist_workspace *w, const timehist_system *s, double ag, 
 void timehist_energy(const timehist_workspace *w, const timehist_system *s, double *kinetic,
                      double *strain);
 
+/* The largest omega * h the model-level runs allow: RK4 then adds a
+   numerical damping ratio of about (omega h)^5 / 144 <= 7e-6. */
+#define TIMEHIST_OMEGA_H 0.25
+
+/*
+ * The nonlinear model of a configuration: p built with xi_e = 0 (the friction
+ * itself replaces the equivalent damper), and its friction capacity
+ * *fmax = mu' M_t g on the isolated base when have_mu (else 0).  *out is
+ * owned by the caller (model_free), NULL on failure.  Errors: those of
+ * model_alloc and model_build.
+ */
+int timehist_model_alloc(const model_params *p, int have_mu, double mu, model **out,
+                         double *fmax);
+
+/* The largest natural frequency the run can meet (rad/s): the model's and,
+   isolated, that of its stuck (fixed-base) building. */
+double timehist_model_omega_max(const model *mdl);
+
+/*
+ * The RK4 steps per dt the model-level runs use: max(substeps,
+ * ceil(omega_max dt / omega_h)).  Errors: RFBI_EINVAL (a million or more).
+ */
+int timehist_model_substeps(const model *mdl, double dt, size_t substeps, double omega_h,
+                            size_t *out);
+
 /*
  * The whole history of a built model (c_e = 0: the friction fmax = mu' M_t g
  * itself on the isolated base; 0 for none) under the ground acceleration
  * ag[0..npts-1] at step dt (linear between points), from rest, with
- * `substeps` RK4 steps per dt, raised where needed to keep
- * omega_max h <= omega_h (omega_max over the model and, isolated, its stuck
- * fixed-base building).  out: [npts x nq] row-major, row i the outputs of
- * model.h at t = i dt (model_state_outputs); stuck, F: [npts] or NULL, the
- * stick state and the friction force.  Allocates its workspace.  Errors:
- * RFBI_EINVAL, RFBI_ENOMEM, and those of timehist_start / timehist_step.
+ * timehist_model_substeps steps per dt.  out: [npts x nq] row-major, row i
+ * the outputs of model.h at t = i dt (model_state_outputs); stuck, F:
+ * [npts] or NULL, the stick state and the friction force.  Allocates its
+ * workspace.  Errors: RFBI_EINVAL, RFBI_ENOMEM, and those of timehist_start
+ * / timehist_step.
  */
 int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
                        size_t substeps, double omega_h, double *out, int *stuck, double *F);
-
-/* The substeps timehist_model_run uses: max(substeps, ceil(omega_max dt / omega_h)). */
-size_t timehist_model_substeps(const model *mdl, double dt, size_t substeps, double omega_h);
 
 #endif
