@@ -16,8 +16,12 @@
 PACKAGES := gcc make pkg-config liblapacke-dev liblapack-dev libblas-dev \
             libcmocka-dev libinih-dev libcairo2-dev gnuplot-nox fonts-dejavu-core \
             poppler-utils texlive-latex-base texlive-latex-recommended \
-            texlive-fonts-recommended lmodern libfftw3-dev
+            texlive-fonts-recommended lmodern libfftw3-dev pandoc
 PKGS     := lapacke lapack blas inih cairo fftw3
+# when every pkg-config module and every tool below is present, `deps`
+# answers at once without asking the package manager
+TOOLS    := cc make pkg-config gnuplot pdflatex pdfinfo pdftotext pandoc
+FONTS    := /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
 
 CC       ?= cc
 OPT      ?= -O2
@@ -40,13 +44,32 @@ all: deps
 	@$(MAKE) --no-print-directory build/rfbi
 
 deps:
-	@sh .ci/deps.sh $(PACKAGES)
+	@DEPS_PKGCONFIG="$(PKGS) cmocka" DEPS_TOOLS="$(TOOLS)" DEPS_FILES="$(FONTS)" sh .ci/deps.sh $(PACKAGES)
+
+# ---- provenance: rfbi's version and the date every output carries, both from
+# the last commit that touched the sources (not report/, which a report-only
+# commit updates), so that committing the report does not change them ----
+SRC_COMMIT := $(shell git log -1 --format=%H -- . ':(exclude)report' 2>/dev/null)
+SRC_DIRTY  := $(shell git status --porcelain -- . ':(exclude)report' ':(exclude)build' 2>/dev/null | head -1)
+RFBI_VERSION := $(shell git describe --always --tags $(SRC_COMMIT) 2>/dev/null || echo unknown)$(if $(SRC_DIRTY),-dirty)
+export SOURCE_DATE_EPOCH := $(or $(shell git log -1 --format=%ct -- . ':(exclude)report' 2>/dev/null),0)
+export FORCE_SOURCE_DATE := 1
+export TZ := UTC
+
+# the version header is rewritten (when the Makefile is read) only when the
+# version changes, so an unchanged tree stays up to date for make -q
+VERSION_H := $(shell mkdir -p build && printf '\043define RFBI_VERSION "%s"\n' '$(RFBI_VERSION)' \
+               > build/version.h.tmp && { cmp -s build/version.h.tmp build/version.h && \
+               rm -f build/version.h.tmp || mv build/version.h.tmp build/version.h; })
 
 # ---- plain build ----
 build/obj/%.o: src/%.c $(HDRS) | build/obj
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
+# only the CLI carries the version, so a new version recompiles main.o alone
+build/obj/main.o build/asan/obj/main.o: build/version.h
+build/obj/main.o build/asan/obj/main.o: CFLAGS += -include build/version.h
 build/rfbi: build/obj/main.o build/librfbi.a
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
 build/bin/figdiff: build/obj/figdiff_cli.o build/librfbi.a | build/bin
@@ -56,7 +79,7 @@ build/tests/%: tests/%.c tests/testutil.h build/librfbi.a build/rfbi build/bin/f
 
 # ---- sanitized build (same sources, separate objects) ----
 build/asan/obj/%.o: src/%.c $(HDRS) | build/asan/obj
-	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS) -c $< -o $@
+	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS) $(CFLAGS) -c $< -o $@
 build/asan/librfbi.a: $(patsubst src/%.c,build/asan/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 build/asan/rfbi: build/asan/obj/main.o build/asan/librfbi.a
@@ -95,7 +118,7 @@ figures: deps
 	@$(MAKE) --no-print-directory figures-build
 figures-build: $(FIGSTAMPS) report/figures/fig1.png
 build/figstamps/%.stamp: figures/%.ini build/rfbi | build/figstamps
-	@./build/rfbi figures --out report/figures $<
+	@./build/rfbi figures --out report/figures --cache build/cache $<
 	@touch $@
 report/figures/fig1.png: build/rfbi
 	@mkdir -p report/figures
@@ -103,23 +126,29 @@ report/figures/fig1.png: build/rfbi
 build/figstamps:
 	mkdir -p $@
 
-# ---- the report: Markdown and LaTeX from the templates, PDF by pdflatex in a
-# scratch folder; each output is renamed into place only when complete ----
+# ---- the report: rfbi evaluates the one template into pandoc Markdown
+# (build/report/report.md); pandoc renders it to report/report.md (for a
+# code host) and, through LaTeX, to report/report.pdf.  Each output is
+# written under a temporary name and renamed, so a failure (a template
+# error: exit 2 naming template:line:column) replaces nothing in report/ ----
+REPORT_SRC := templates/report.md.in
+LUA        := templates/rfbi.lua
+LATEX_TPL  := templates/report.latex
 report: deps
 	@$(MAKE) --no-print-directory report-build
-report-build: build/report.stamp report/report.pdf
-build/report.stamp: build/rfbi templates/report.md.in templates/report.tex.in $(FIGDEFS) \
-                    $(FIGSTAMPS) report/figures/fig1.png
-	@./build/rfbi report --templates templates --out report $(FIGDEFS)
-	@touch $@
-report/report.pdf: build/report.stamp
-	@rm -rf build/latex && mkdir -p build/latex
-	@cp report/report.tex build/latex/ && ln -s ../../report/figures build/latex/figures
+report-build: report/report.md report/report.pdf
+build/report/report.md: build/rfbi $(REPORT_SRC) $(FIGDEFS) $(FIGSTAMPS) report/figures/fig1.png
+	@./build/rfbi report --template $(REPORT_SRC) --cache build/cache --out $@ $(FIGDEFS)
+report/report.md: build/report/report.md $(LUA)
+	@pandoc $< -f markdown -t gfm+tex_math_dollars --lua-filter $(LUA) -o $@.tmp && mv $@.tmp $@
+report/report.pdf: build/report/report.md $(LUA) $(LATEX_TPL)
+	@rm -rf build/latex && mkdir -p build/latex && ln -s ../../report/figures build/latex/figures
+	@pandoc $< -f markdown -t latex --template $(LATEX_TPL) --lua-filter $(LUA) -o build/latex/report.tex
 	@cd build/latex && for pass in 1 2; do \
 	  pdflatex -interaction=nonstopmode -halt-on-error report.tex > pdflatex.log 2>&1 || \
 	  { tail -20 pdflatex.log; echo "pdflatex failed: build/latex/pdflatex.log"; exit 1; }; done
 	@mv build/latex/report.pdf report/report.pdf.tmp && mv report/report.pdf.tmp report/report.pdf
-	@echo "rfbi: report: report/report.pdf ($$(pdfinfo report/report.pdf | awk '/^Pages/ {print $$2}') pages)" >&2
+	@echo "rfbi: report: report/report.md, report/report.pdf ($$(pdfinfo report/report.pdf | awk '/^Pages/ {print $$2}') pages)" >&2
 
 # ---- figure-diff checks: every panel regenerated into build/figdiff/result and
 # compared, data and pixels, with the committed report/figures (git HEAD) ----

@@ -474,3 +474,22 @@ int config_finish(config *c, char *err, size_t errlen)
                     c->fmax, c->fmin);
     return RFBI_OK;
 }
+
+int config_canonical(const config *c, sbuf *out)
+{
+    const model_params *m = &c->model;
+    const spectrum_params *s = &c->spectrum;
+    sbuf_printf(out, "N=%zu Ts=%.17g Tb=%.17g xi=", m->n_stories, m->Ts, m->Tb);
+    for (size_t i = 0; i < m->n_stories && i < MODEL_N_MAX; i++)
+        sbuf_printf(out, "%s%.17g", i ? "," : "", m->xi[i]);
+    sbuf_printf(out, " xi_b=%.17g xi_e=%.17g alpha=%.17g damping=%d mref=%d base=%d",
+                m->xi_b, m->xi_e, m->alpha, (int)m->damping, (int)m->mref, (int)m->base);
+    sbuf_printf(out, " mu=%s%.17g spectrum=%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+                c->have_mu ? "" : "none:", c->have_mu ? c->mu : 0.0, (int)s->kind, s->S0, s->fc,
+                s->xi_c, s->fg, s->xi_g, s->fm, s->xi_m, s->G0);
+    sbuf_printf(out, " record=%s records=%s column=%zu units=%.17g seed=%zu duration=%.17g "
+                     "dt=%.17g substeps=%zu samples=%zu transient=%.17g",
+                c->record, c->records, c->column, c->units, c->seed, c->duration, c->dt,
+                c->substeps, c->samples, c->transient);
+    return sbuf_status(out);
+}

@@ -12,6 +12,7 @@
 #define CONFIG_H
 
 #include "model.h"
+#include "sbuf.h"
 #include "spectrum.h"
 
 #include <stddef.h>
@@ -87,6 +88,15 @@ char *config_line_read(char *str, int num, void *stream);
  * key at fault.  Errors: RFBI_EINVAL.
  */
 int config_finish(config *c, char *err, size_t errlen);
+
+/*
+ * The canonical text of a finished configuration (after config_finish): every
+ * field that bears on a result, in a fixed order, doubles as %.17g, so two
+ * configurations give the same text exactly when they compute the same thing
+ * (the locations in `where` and the thread count are left out).  The key of
+ * every cache (qcache.h).  Errors: those of the builder (RFBI_ENOMEM).
+ */
+int config_canonical(const config *c, sbuf *out);
 
 /* 1 if a sweep may range over key: the real-valued model and input keys
    (not N, whose change changes the outputs, nor the psd grid keys). */

@@ -5,7 +5,7 @@
  *   rfbi psd   [-c FILE.ini] [KEY=VALUE ...] [--format table|csv]
  *   rfbi figures [--out DIR] FIGURE.ini ...
  *   rfbi fig1    [--out DIR] [N=5]
- *   rfbi report  [--templates DIR] [--out DIR] FIGURE.ini ...
+ *   rfbi report  [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR] FIGURE.ini ...
  *   rfbi timehist [-c FILE.ini] [KEY=VALUE ...] record=FILE|sample
  *
  * Only this file prints and exits.  Exit status: 0 success; 1 numerical
@@ -14,13 +14,15 @@
  * builder and written only when complete, so no failure leaves a partial
  * result on stdout.
  */
+#define _GNU_SOURCE /* dladdr, RTLD_DEFAULT: the provenance names the libraries linked */
 #include "config.h"
 #include "engine.h"
 #include "figdef.h"
 #include "plot.h"
-#include "report.h"
+#include "qcache.h"
 #include "record.h"
-#include "reportgen.h"
+#include "rquery.h"
+#include "tmpl.h"
 #include "rfbi.h"
 #include "sample.h"
 #include "montecarlo.h"
@@ -28,7 +30,11 @@
 #include "sbuf.h"
 #include "schematic.h"
 
+#include <cairo.h>
+#include <dlfcn.h>
+#include <fftw3.h>
 #include <float.h>
+#include <lapacke.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
@@ -38,6 +44,10 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+#ifndef RFBI_VERSION
+#define RFBI_VERSION "unknown"
+#endif
 
 #define EXIT_NUMERIC 1
 #define EXIT_INPUT 2
@@ -85,8 +95,9 @@ static void usage_main(FILE *fp)
             "  timehist [KEY=VALUE ...] record=FILE|sample: nonlinear stick-slip history (csv)\n"
             "  montecarlo [KEY=VALUE ...] [--format FMT]: ensemble sigma of the nonlinear\n"
             "          model under samples of the input, beside equivalent linearization\n"
-            "  report  [--templates DIR] [--out DIR] FIGURE.ini ...: fill templates/report.md.in\n"
-            "          and report.tex.in into DIR/report.md and report.tex (default DIR report)\n\n"
+            "  report  [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR] FIGURE.ini ...:\n"
+            "          evaluate the template (default templates/report.md.in) into pandoc Markdown\n"
+            "          (default build/report/report.md); make report renders it with pandoc\n\n"
             "'rfbi <command> --help' shows a command's options.  Keys (config file and\n"
             "command line alike; the command line wins):\n%s",
             config_help());
@@ -639,15 +650,18 @@ static figdef_file *load_definitions(int argc, char **argv, size_t *n)
     return defs;
 }
 
-/* rfbi figures [--out DIR] FIGURE.ini ... */
+/* rfbi figures [--out DIR] [--cache DIR] FIGURE.ini ... */
 static int cmd_figures(int argc, char **argv)
 {
-    const char *out = "report/figures";
+    const char *out = "report/figures", *cachedir = NULL;
     for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--out") == 0) {
+        if (strcmp(argv[i], "--out") == 0 || strcmp(argv[i], "--cache") == 0) {
             if (i + 1 >= argc)
-                die_input("command line: option --out needs a folder");
-            out = argv[++i];
+                die_input("command line: option %s needs a folder", argv[i]);
+            if (argv[i][2] == 'o')
+                out = argv[++i];
+            else
+                cachedir = argv[++i];
         } else if (argv[i][0] == '-') {
             die_input("command line: unknown option '%s'", argv[i]);
         }
@@ -657,8 +671,13 @@ static int cmd_figures(int argc, char **argv)
     char err[2 * CONFIG_ERR_MAX];
     ensure_dir(out);
     engine *e = NULL;
+    qcache *qc = NULL;
     if (engine_alloc(&e) != RFBI_OK) {
         fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
+        return EXIT_NUMERIC;
+    }
+    if (qcache_alloc(cachedir, &qc) != RFBI_OK) {
+        fprintf(stderr, "rfbi: cannot open the cache folder %s\n", cachedir ? cachedir : "");
         return EXIT_NUMERIC;
     }
     int rc = 0;
@@ -671,7 +690,7 @@ static int cmd_figures(int argc, char **argv)
             sbuf_init(&dat);
             sbuf_init(&gp);
             char path[4096], tmpbase[128];
-            int st = plot_panel_data(e, f, p, &dat, err, sizeof err);
+            int st = plot_panel_data(e, qc, f, p, &dat, err, sizeof err);
             if (st != RFBI_OK) {
                 fprintf(stderr, "rfbi: %s: panel [%s]: %s%s%s\n", f->path, p->id, rfbi_strerror(st),
                         err[0] ? ": " : "", err);
@@ -716,6 +735,7 @@ static int cmd_figures(int argc, char **argv)
                     seconds_now() - t0);
     }
     engine_free(e);
+    qcache_free(qc);
     free(defs);
     return rc;
 }
@@ -742,81 +762,150 @@ static char *read_text(const char *path)
     return sb.text; /* owned by the caller */
 }
 
-/* rfbi report [--templates DIR] [--out DIR] FIGURE.ini ... */
+/* The first line a command prints, or "(not found)". */
+static void tool_version(const char *cmd, char *out, size_t size)
+{
+    snprintf(out, size, "(not found)");
+    FILE *pp = popen(cmd, "r");
+    if (!pp)
+        return;
+    char line[256];
+    if (fgets(line, sizeof line, pp)) {
+        line[strcspn(line, "\r\n")] = '\0';
+        snprintf(out, size, "%s", line);
+    }
+    pclose(pp);
+}
+
+/* The shared object that defines symbol sym, resolved through links. */
+static void library_of(void *sym, char *out, size_t size)
+{
+    Dl_info info;
+    snprintf(out, size, "(statically linked)");
+    if (sym && dladdr(sym, &info) && info.dli_fname) {
+        char real[4096];
+        if (realpath(info.dli_fname, real))
+            snprintf(out, size, "%s", real);
+        else
+            snprintf(out, size, "%s", info.dli_fname);
+    }
+}
+
+/* The report's provenance: what was linked and found now, never the clock. */
+static int report_meta(rquery *q)
+{
+    char buf[8192];
+    int st = rquery_set_meta(q, "version", RFBI_VERSION);
+    const char *sde = getenv("SOURCE_DATE_EPOCH");
+    time_t t = sde && *sde ? (time_t)strtoll(sde, NULL, 10) : 0;
+    struct tm tm;
+    if (gmtime_r(&t, &tm))
+        strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "commit_date", sde && *sde ? buf : "(SOURCE_DATE_EPOCH unset)");
+    int maj, min, pat;
+    LAPACKE_ilaver(&maj, &min, &pat);
+    char lib[4096];
+    library_of(dlsym(RTLD_DEFAULT, "dgeev_"), lib, sizeof lib);
+    snprintf(buf, sizeof buf, "LAPACK %d.%d.%d (%s)", maj, min, pat, lib);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "lapack", buf);
+    library_of(dlsym(RTLD_DEFAULT, "dgemm_"), lib, sizeof lib);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "blas", lib);
+    snprintf(buf, sizeof buf, "cairo %s", cairo_version_string());
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "cairo", buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "fftw", fftw_version);
+    tool_version("gnuplot --version 2>/dev/null", buf, sizeof buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "gnuplot", buf);
+    tool_version("pandoc --version 2>/dev/null", buf, sizeof buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "pandoc", buf);
+    tool_version("pdflatex --version 2>/dev/null", buf, sizeof buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "pdflatex", buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "cc", "gcc " __VERSION__);
+    return st;
+}
+
+/* rfbi report [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR] FIGURE.ini ... */
 static int cmd_report(int argc, char **argv)
 {
-    const double t0 = seconds_now();
-    const char *tdir = "templates", *out = "report";
+    const char *tmplpath = "templates/report.md.in", *out = "build/report/report.md";
+    const char *figdir = "figures", *cachedir = NULL;
     for (int i = 2; i < argc; i++) {
-        if ((strcmp(argv[i], "--templates") == 0 || strcmp(argv[i], "--out") == 0) && i + 1 < argc) {
-            if (argv[i][2] == 't')
-                tdir = argv[++i];
-            else
-                out = argv[++i];
-        } else if (argv[i][0] == '-') {
+        if (argv[i][0] != '-')
+            continue;
+        const char **dst = !strcmp(argv[i], "--template") ? &tmplpath
+                           : !strcmp(argv[i], "--out")    ? &out
+                           : !strcmp(argv[i], "--figdir") ? &figdir
+                           : !strcmp(argv[i], "--cache")  ? &cachedir
+                                                          : NULL;
+        if (!dst)
             die_input("command line: unknown option '%s'", argv[i]);
-        }
+        if (i + 1 >= argc)
+            die_input("command line: option %s needs a value", argv[i]);
+        *dst = argv[++i];
     }
     size_t nfiles;
     figdef_file *defs = load_definitions(argc, argv, &nfiles);
-    char err[2 * CONFIG_ERR_MAX];
-    static const char *const names[2] = {"report.md", "report.tex"};
-    char *tmpl[2];
-    char path[4096];
-    for (int f = 0; f < 2; f++) {
-        snprintf(path, sizeof path, "%s/%s.in", tdir, names[f]);
-        if (!(tmpl[f] = read_text(path)))
-            die_input("%s: cannot read the template", path);
-    }
-    /* provenance */
-    char gpv[128] = "gnuplot (version unknown)";
-    FILE *pp = popen("gnuplot --version 2>/dev/null", "r");
-    if (pp) {
-        if (fgets(gpv, sizeof gpv, pp))
-            gpv[strcspn(gpv, "\n")] = '\0';
-        pclose(pp);
-    }
-    sbuf cmd;
-    sbuf_init(&cmd);
-    sbuf_puts(&cmd, "rfbi");
-    for (int i = 1; i < argc; i++)
-        sbuf_printf(&cmd, " %s", argv[i]);
-    report_vars *vars = NULL;
-    int st = report_vars_alloc(&vars);
-    char datadir[4096];
-    snprintf(datadir, sizeof datadir, "%s/figures", out);
-    report_meta meta = {sbuf_text(&cmd), "figures", datadir, gpv, t0};
+    char *text = read_text(tmplpath);
+    if (!text)
+        die_input("%s: cannot read the template", tmplpath);
+    char err[4096] = "";
+    rquery *q = NULL;
+    sbuf doc;
+    sbuf_init(&doc);
+    int rc = 0;
+    const rquery_opts o = {cachedir, defs, nfiles, 0};
+    int st = rquery_alloc(&o, &q);
     if (st == RFBI_OK)
-        st = report_compute(defs, nfiles, &meta, vars, err, sizeof err);
+        st = report_meta(q);
     if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: report: %s%s%s\n", rfbi_strerror(st), err[0] ? ": " : "", err);
-        return EXIT_NUMERIC;
+        fprintf(stderr, "rfbi: report: %s\n", rfbi_strerror(st));
+        rc = EXIT_NUMERIC;
     }
-    /* fill both, and write only when both are good */
-    sbuf doc[2];
-    for (int f = 0; f < 2; f++) {
-        sbuf_init(&doc[f]);
-        snprintf(path, sizeof path, "%s/%s.in", tdir, names[f]);
-        st = report_fill(vars, tmpl[f], path, f ? REPORT_TEX : REPORT_MD, &doc[f], err, sizeof err);
-        if (st != RFBI_OK)
-            die_input("%s", err);
+    /* every point of every sweep panel by both routes, first (in parallel) */
+    if (rc == 0 && (st = rquery_verify_panels(q, err, sizeof err)) != RFBI_OK) {
+        fprintf(stderr, "rfbi: report: verification: %s\n", err);
+        rc = st == RFBI_EINVAL ? EXIT_INPUT : EXIT_NUMERIC;
     }
-    ensure_dir(out);
-    for (int f = 0; f < 2; f++) {
-        snprintf(path, sizeof path, "%s/%s", out, names[f]);
-        if (plot_write_atomic(path, sbuf_text(&doc[f]), doc[f].len) != RFBI_OK) {
-            fprintf(stderr, "rfbi: cannot write %s\n", path);
-            return EXIT_NUMERIC;
+    if (rc == 0 &&
+        (st = tmpl_render(q, text, tmplpath, defs, nfiles, figdir, &doc, err, sizeof err)) !=
+            RFBI_OK) {
+        fprintf(stderr, "rfbi: %s\n", err);
+        rc = st == RFBI_EFORMAT || st == RFBI_EINVAL ? EXIT_INPUT : EXIT_NUMERIC;
+    }
+    /* the folder of the output, then the output under a temporary name */
+    if (rc == 0) {
+        char dir[4096];
+        snprintf(dir, sizeof dir, "%s", out);
+        char *slash = strrchr(dir, '/');
+        if (slash) {
+            *slash = '\0';
+            ensure_dir(dir);
         }
-        sbuf_free(&doc[f]);
-        free(tmpl[f]);
+        if (plot_write_atomic(out, sbuf_text(&doc), doc.len) != RFBI_OK) {
+            fprintf(stderr, "rfbi: cannot write %s\n", out);
+            rc = EXIT_NUMERIC;
+        }
     }
-    fprintf(stderr, "rfbi: report: %s/report.md and %s/report.tex in %.1f s\n", out, out,
-            seconds_now() - t0);
-    report_vars_free(vars);
-    sbuf_free(&cmd);
+    if (rc == 0) {
+        size_t computed, served;
+        rquery_counts(q, &computed, &served);
+        fprintf(stderr, "rfbi: report: %s (%zu configurations computed by both routes, %zu "
+                        "answers from the cache)\n",
+                out, computed, served);
+    }
+    rquery_free(q);
+    sbuf_free(&doc);
+    free(text);
     free(defs);
-    return 0;
+    return rc;
 }
 
 /* rfbi fig1 [--out DIR] [N=5] */

@@ -5,6 +5,7 @@
 #include "config.h"
 #include "model.h"
 #include "montecarlo.h"
+#include "nlstats.h"
 #include "record.h"
 #include "rfbi.h"
 #include "timehist.h"
@@ -16,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 /* Output index of name in a configuration of N stories on base b; -1 if none. */
@@ -69,16 +71,22 @@ static void dat_rows(sbuf *dat, const double *v, size_t np, size_t nc)
     }
 }
 
-static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat,
-                          char *err, size_t errlen);
+static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const figdef_panel *p,
+                          sbuf *dat, char *err, size_t errlen);
 
-int plot_panel_data(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat, char *err,
-                    size_t errlen)
+int plot_panel_data(engine *e, qcache *qc, const figdef_file *f, const figdef_panel *p, sbuf *dat,
+                    char *err, size_t errlen)
 {
     if (!e || !f || !p || !dat)
         return RFBI_EINVAL;
-    if (p->kind == FIGDEF_MONTECARLO || p->kind == FIGDEF_HISTORY || p->kind == FIGDEF_PEAKS)
-        return data_nonlinear(e, f, p, dat, err, errlen);
+    if (p->kind == FIGDEF_MONTECARLO || p->kind == FIGDEF_HISTORY || p->kind == FIGDEF_PEAKS) {
+        qcache *own = NULL;
+        if (!qc && qcache_alloc(NULL, &own) != RFBI_OK)
+            return RFBI_ENOMEM;
+        const int st = data_nonlinear(e, qc ? qc : own, f, p, dat, err, errlen);
+        qcache_free(own);
+        return st;
+    }
     const size_t nc = p->ncurves * p->nq + 1, np = p->npoints;
     double *v = malloc(np * nc * sizeof(double));
     config *c = malloc(sizeof *c), *cr = malloc(sizeof *cr);
@@ -206,55 +214,8 @@ static int load_record(const figdef_file *f, const figdef_curve *cv, const confi
     return RFBI_OK;
 }
 
-/* For the nq outputs idx[] of configuration c under the record: the peak
-   of |x| (cell[2 q]) and the peak predicted from the EL sigma of c's input
-   over the duration T (cell[2 q + 1]; Der Kiureghian's factor), each times
-   scale.  One history and one set of spectral moments serve every output. */
-static int record_peaks(engine *e, const config *c, const record *rec, double T,
-                        const long *idx, size_t nq, double scale, double *cell)
-{
-    model *m = NULL;
-    double fcap, *x = NULL, *row = NULL, *lam = NULL;
-    engine_result *r = malloc(sizeof *r), rp;
-    int st = r ? timehist_model_alloc(&c->model, c->have_mu, c->mu, &m, &fcap) : RFBI_ENOMEM;
-    if (st == RFBI_OK) {
-        x = malloc(rec->n * m->nq * sizeof *x);
-        row = malloc((m->nq + 1) * sizeof *row);
-        lam = malloc(3 * m->nq * sizeof *lam);
-        st = x && row && lam ? RFBI_OK : RFBI_ENOMEM;
-    }
-    if (st == RFBI_OK)
-        st = timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, c->substeps,
-                                TIMEHIST_OMEGA_H, x, NULL, NULL);
-    /* the prediction: sigma, and the moments of the spectrum on a fine grid
-       (16384 points at 0.01 s: f_j = j / 163.84 s up to 50 Hz) */
-    if (st == RFBI_OK)
-        st = engine_sigma(e, c, r);
-    if (st == RFBI_OK)
-        st = engine_psd_prepare(e, c, &rp);
-    if (st == RFBI_OK)
-        st = montecarlo_moments(e, m->nq, 16384, 0.01, row, lam);
-    for (size_t q = 0; q < nq && st == RFBI_OK; q++) {
-        const size_t k = (size_t)idx[q];
-        double peak = 0.0, pf = 0.0;
-        for (size_t i = 0; i < rec->n; i++)
-            peak = fmax(peak, fabs(x[i * m->nq + k]));
-        const double *l = lam + 3 * k;
-        if (l[0] > 0.0)
-            st = montecarlo_peak_factor(l[0], l[1], l[2], T, 1, &pf);
-        cell[2 * q] = scale * peak;
-        cell[2 * q + 1] = scale * (pf * r->sigma[k]);
-    }
-    model_free(m);
-    free(x);
-    free(row);
-    free(lam);
-    free(r);
-    return st;
-}
-
-static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p, sbuf *dat,
-                          char *err, size_t errlen)
+static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const figdef_panel *p,
+                          sbuf *dat, char *err, size_t errlen)
 {
     const int mc = p->kind == FIGDEF_MONTECARLO, hist = p->kind == FIGDEF_HISTORY;
     const size_t per = mc ? 4 : hist ? 1 : 2; /* columns per curve and quantity */
@@ -265,7 +226,7 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
     if (errlen)
         err[0] = '\0';
     size_t np = p->npoints, every = 1;
-    double t0 = 0.0, dt = 0.0, dur[FIGDEF_MAX_CURVES] = {0.0};
+    double t0 = 0.0, dt = 0.0;
     int st = c && cc && rec ? RFBI_OK : RFBI_ENOMEM;
     /* the configurations, checked; the records of history and peak panels,
        and for peaks each record's significant duration D_5-95 */
@@ -291,8 +252,6 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
         }
         if (st == RFBI_OK && !mc)
             st = load_record(f, cv, c, &rec[ci], err, errlen);
-        if (st == RFBI_OK && p->kind == FIGDEF_PEAKS)
-            st = record_significant_duration(rec[ci], 0.05, 0.95, &dur[ci]);
         if (st == RFBI_OK && hist) {
             if (ci == 0) {
                 dt = rec[0]->dt;
@@ -357,22 +316,24 @@ static int data_nonlinear(engine *e, const figdef_file *f, const figdef_panel *p
                 (st = config_finish(c, err, errlen)) != RFBI_OK)
                 break;
             double *cell = v + i * nc + 1 + ci * p->nq * per;
-            if (mc) {
-                montecarlo_result res;
-                st = montecarlo_config_run(e, c, NULL, NULL, &res);
-                for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
-                    montecarlo_stat sm;
-                    double pe;
-                    st = montecarlo_result_stat(&res, (size_t)idx[ci][q], 1, &sm, &pe);
-                    const double el = res.el.sigma[idx[ci][q]];
-                    cell[q * 4] = p->scale * el;
-                    cell[q * 4 + 1] = p->scale * sm.sigma;
-                    cell[q * 4 + 2] = p->scale * sm.sigma_lo;
-                    cell[q * 4 + 3] = p->scale * sm.sigma_hi;
+            const double *sv = NULL;
+            size_t nq = 0;
+            if (mc)
+                st = nlstats_mc(e, c, qc, &sv, &nq);
+            else
+                st = nlstats_record(e, c, qc, &sv, &nq, err, errlen);
+            for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
+                const size_t k = (size_t)idx[ci][q];
+                if (mc) {
+                    const double *o = sv + NLSTATS_MC_PER * k;
+                    cell[q * 4] = p->scale * o[NLSTATS_MC_EL];
+                    cell[q * 4 + 1] = p->scale * o[NLSTATS_MC_SIGMA];
+                    cell[q * 4 + 2] = p->scale * o[NLSTATS_MC_LO];
+                    cell[q * 4 + 3] = p->scale * o[NLSTATS_MC_HI];
+                } else {
+                    cell[2 * q] = p->scale * sv[NLSTATS_REC_PER * k + NLSTATS_REC_PEAK];
+                    cell[2 * q + 1] = p->scale * sv[NLSTATS_REC_PER * k + NLSTATS_REC_PRED];
                 }
-                montecarlo_result_free(&res);
-            } else {
-                st = record_peaks(e, c, rec[ci], dur[ci], idx[ci], p->nq, p->scale, cell);
             }
             if (st != RFBI_OK && !err[0])
                 snprintf(err, errlen, "%s:%d: at %s = %s", f->path, p->curves[ci].line, p->x,
@@ -595,6 +556,7 @@ int plot_gnuplot_run(const char *dir, const char *script, const char *outbase, c
             dup2(devnull, 1);
         if (chdir(dir) != 0)
             _exit(126);
+        setenv("TZ", "UTC", 1); /* a fixed length for cairo's /CreationDate */
         execlp("gnuplot", "gnuplot", "-e", expr, script, (char *)NULL);
         _exit(127);
     }
@@ -622,5 +584,59 @@ int plot_gnuplot_run(const char *dir, const char *script, const char *outbase, c
                      len ? msg : "no message");
         return RFBI_EIO;
     }
+    char pdf[4096];
+    snprintf(pdf, sizeof pdf, "%s/%s.pdf", dir, outbase);
+    if (plot_pdf_date(pdf) != RFBI_OK) {
+        snprintf(err, errlen, "%s: cannot set its /CreationDate from SOURCE_DATE_EPOCH", pdf);
+        return RFBI_EIO;
+    }
     return RFBI_OK;
+}
+
+int plot_pdf_date(const char *path)
+{
+    const char *sde = getenv("SOURCE_DATE_EPOCH");
+    if (!sde || !*sde)
+        return RFBI_OK;
+    char *end;
+    errno = 0;
+    const long long v = strtoll(sde, &end, 10);
+    if (errno || *end || v < 0)
+        return RFBI_EINVAL;
+    const time_t t = (time_t)v;
+    struct tm tm;
+    char date[32];
+    if (!gmtime_r(&t, &tm) || !strftime(date, sizeof date, "D:%Y%m%d%H%M%S", &tm))
+        return RFBI_EINVAL;
+    FILE *fp = fopen(path, "r+b");
+    if (!fp)
+        return RFBI_EIO;
+    /* the Info dictionary is near the end: read the file, find the key */
+    sbuf sb;
+    sbuf_init(&sb);
+    char buf[65536];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
+        sbuf_append(&sb, buf, n);
+    int st = sbuf_status(&sb);
+    const char key[] = "/CreationDate (";
+    const char *text = sbuf_text(&sb), *hit = NULL;
+    for (size_t i = 0; st == RFBI_OK && i + sizeof key - 1 <= sb.len; i++)
+        if (memcmp(text + i, key, sizeof key - 1) == 0)
+            hit = text + i + sizeof key - 1;
+    const char *close = hit ? memchr(hit, ')', sb.len - (size_t)(hit - text)) : NULL;
+    const size_t len = close ? (size_t)(close - hit) : 0;
+    /* the same length keeps every xref offset valid: D:YYYYMMDDHHMMSS then Z
+       (TZ=UTC) or +00'00 */
+    if (st == RFBI_OK && close && (len == 17 || len == 22)) {
+        strcat(date, len == 17 ? "Z" : "+00'00");
+        if (fseek(fp, (long)(hit - text), SEEK_SET) != 0 || fwrite(date, 1, len, fp) != len)
+            st = RFBI_EIO;
+    } else if (st == RFBI_OK && close) {
+        st = RFBI_EFORMAT;
+    }
+    if (fclose(fp) != 0 && st == RFBI_OK)
+        st = RFBI_EIO;
+    sbuf_free(&sb);
+    return st;
 }

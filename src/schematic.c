@@ -7,9 +7,12 @@
 
 #include <cairo-pdf.h>
 #include <cairo.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 /* Text with subscripts: "m_1", "k_b" and "M_t" are drawn with the part after
    each '_' (up to a space or comma) smaller and lowered. */
@@ -212,6 +215,28 @@ static int render_png(size_t N, const char *path)
     return RFBI_OK;
 }
 
+/* The PDF's CreationDate from SOURCE_DATE_EPOCH (seconds since 1970, UTC), so
+   that two runs give the same bytes.  Unset, empty or malformed: cairo's
+   default, the current time.  (cairo 1.16 writes the date without the "D:"
+   prefix; readers such as poppler accept it.) */
+static void set_create_date(cairo_surface_t *s)
+{
+    const char *sde = getenv("SOURCE_DATE_EPOCH");
+    if (!sde || !*sde)
+        return;
+    char *end;
+    errno = 0;
+    const long long v = strtoll(sde, &end, 10);
+    if (errno != 0 || *end != '\0' || v < 0)
+        return;
+    const time_t t = (time_t)v;
+    struct tm tm;
+    char iso[32];
+    if (!gmtime_r(&t, &tm) || strftime(iso, sizeof iso, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0)
+        return;
+    cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, iso);
+}
+
 static int render_pdf(size_t N, const char *path)
 {
     char tmp[4096];
@@ -219,6 +244,7 @@ static int render_pdf(size_t N, const char *path)
     /* 1 px = 0.6 pt: a 7.5 x 9.2 inch page */
     const double k = 0.6;
     cairo_surface_t *s = cairo_pdf_surface_create(tmp, SCHEMATIC_WIDTH * k, SCHEMATIC_HEIGHT * k);
+    set_create_date(s);
     cairo_t *cr = cairo_create(s);
     cairo_scale(cr, k, k);
     draw(cr, N);

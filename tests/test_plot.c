@@ -84,7 +84,7 @@ static void test_panel_data_equal_the_engine_for_the_same_configuration(void **s
     sbuf dat;
     /* sweep: row 1 is Ts = 0.6; columns x, c1_y5, c1_ab, c2_y5, c2_ab */
     sbuf_init(&dat);
-    assert_int_equal(plot_panel_data(e, f, &f->panels[0], &dat, err, sizeof err), RFBI_OK);
+    assert_int_equal(plot_panel_data(e, NULL, f, &f->panels[0], &dat, err, sizeof err), RFBI_OK);
     assert_non_null(strstr(sbuf_text(&dat), "# curve 2 \"two\": xi=A Tb=2.0 xi_b=0.2 xi_e=0.05"));
     assert_true(data_at(sbuf_text(&dat), 1, 0) == 0.6);
     assert_true(data_at(sbuf_text(&dat), 1, 3) ==
@@ -94,14 +94,14 @@ static void test_panel_data_equal_the_engine_for_the_same_configuration(void **s
     sbuf_free(&dat);
     /* ratio: row 2 is xi_b = 0.3 */
     sbuf_init(&dat);
-    assert_int_equal(plot_panel_data(e, f, &f->panels[1], &dat, err, sizeof err), RFBI_OK);
+    assert_int_equal(plot_panel_data(e, NULL, f, &f->panels[1], &dat, err, sizeof err), RFBI_OK);
     const double iso = sigma_of(e, "xi=A Tb=2.0 Ts=0.7 xi_b=0.3", "a5");
     const double fix = sigma_of(e, "xi=A Tb=2.0 Ts=0.7 xi_b=0.3 base=fixed", "a5");
     assert_true(data_at(sbuf_text(&dat), 2, 1) == iso / fix);
     sbuf_free(&dat);
     /* psd: row 3 is f = 2 Hz; columns f, S_y5, Phi_g */
     sbuf_init(&dat);
-    assert_int_equal(plot_panel_data(e, f, &f->panels[2], &dat, err, sizeof err), RFBI_OK);
+    assert_int_equal(plot_panel_data(e, NULL, f, &f->panels[2], &dat, err, sizeof err), RFBI_OK);
     config c;
     config_default(&c);
     figdef_apply(&c, "xi=A Tb=2.0 Ts=0.5", "test", err, sizeof err);

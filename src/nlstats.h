@@ -1,0 +1,61 @@
+/*
+ * nlstats.h — the statistics of the nonlinear stick-slip model that the
+ * figures and the report quote, for every output at once, through the keyed
+ * cache (qcache.h): a Monte Carlo ensemble beside its equivalent
+ * linearization, and the peaks under a recorded motion beside the peaks
+ * predicted from the linearized sigma.  The figures (plot.c) and the
+ * report's queries (query.c) read the same vectors, so a report value is
+ * the figure's value, and a configuration run for a figure is not run again
+ * for the report when both share a cache folder.
+ */
+#ifndef NLSTATS_H
+#define NLSTATS_H
+
+#include "config.h"
+#include "engine.h"
+#include "qcache.h"
+
+#include <stddef.h>
+
+/* Per output k of a Monte Carlo vector v, v[NLSTATS_MC_PER * k + j]: */
+enum {
+    NLSTATS_MC_EL = 0,    /* sigma of the equivalent linearization of the same mu */
+    NLSTATS_MC_SIGMA,     /* sigma_mc */
+    NLSTATS_MC_LO,        /* its 95 % interval */
+    NLSTATS_MC_HI,
+    NLSTATS_MC_PEAK,      /* mean peak |x| over the window */
+    NLSTATS_MC_PRED,      /* predicted mean peak: Der Kiureghian's factor x sigma_el */
+    NLSTATS_MC_PRED_DAV,  /* the same with Davenport's factor */
+    NLSTATS_MC_PER
+};
+
+/* Per output k of a record vector v, v[NLSTATS_REC_PER * k + j], and after
+   the nq outputs two more values: */
+enum {
+    NLSTATS_REC_PEAK = 0, /* max |x| of the nonlinear response to the record */
+    NLSTATS_REC_PRED,     /* Der Kiureghian's factor over D_5-95 x the EL sigma of c's input */
+    NLSTATS_REC_PER
+};
+#define NLSTATS_REC_DURATION(nq) (NLSTATS_REC_PER * (nq))     /* D_5-95, s */
+#define NLSTATS_REC_PGA(nq) (NLSTATS_REC_PER * (nq) + 1)      /* max |ag|, m/s^2 */
+
+/*
+ * The Monte Carlo vector of configuration c (finished; montecarlo.h's keys),
+ * computed on a miss with e for the linearized side.  *v points into the
+ * cache (valid until qcache_free); *nq receives the outputs (model.h order).
+ * Errors: those of montecarlo_config_run and montecarlo_result_stat, and
+ * RFBI_ENOMEM.
+ */
+int nlstats_mc(engine *e, const config *c, qcache *qc, const double **v, size_t *nq);
+
+/*
+ * The record vector of configuration c (finished; record=, column=, units=,
+ * records=): the record is read, integrated through the stick-slip model and
+ * its peaks taken; the prediction uses c's input spectrum.  err receives a
+ * message naming the record on a record error.  Errors: RFBI_EINVAL (no
+ * record, or a bad record file), and those of timehist and engine.
+ */
+int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, size_t *nq,
+                   char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,663 @@
+/*
+ * rquery.c — the report's queries, cached by configuration; see rquery.h.
+ *
+ * A sigma entry holds, for one canonical configuration, the outcome of the
+ * linearization (xi_e, iterations, locked, mu_lock), the RMS ground
+ * acceleration and every sigma by both exact routes:
+ *     [nq, xi_e, iterations, locked, mu_lock, sigma_g, lyapunov[nq], quadrature[nq]].
+ * The Lyapunov values are the ones reported (what `rfbi sigma` prints); the
+ * quadrature values are the verification.
+ */
+#include "rquery.h"
+#include "config.h"
+#include "engine.h"
+#include "model.h"
+#include "nlstats.h"
+#include "qcache.h"
+#include "rfbi.h"
+#include "sbuf.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define RQ_HEAD 6
+#define RQ_KEYS_MAX 8192
+#define RQ_META_MAX 16
+#define RQ_THREADS_MAX 16
+
+struct rquery {
+    engine *e;
+    qcache *mem;     /* sigma, psd and eq8 entries: this process only */
+    qcache *nl;      /* Monte Carlo and record entries: persisted when a folder is given */
+    config *c;
+    rquery_opts o;
+    size_t computed, served;
+    double worst;
+    char worst_where[RQ_KEYS_MAX];
+    char text[RQ_KEYS_MAX];
+    char meta_name[RQ_META_MAX][32];
+    char *meta_value[RQ_META_MAX];
+    size_t nmeta;
+};
+
+static const rquery_function functions[] = {
+    {"sigma", 1, 1, 0, "sigma QUANTITY KEYS: the sigma `rfbi sigma KEYS` prints (SI)"},
+    {"xi_e", 0, 1, 0, "xi_e KEYS: the xi_e used (solved from Eq. 7 when mu= is given)"},
+    {"mu_lock", 0, 1, 0, "mu_lock KEYS: the friction coefficient at which the linearized isolator locks"},
+    {"iterations", 0, 1, 0, "iterations KEYS: sigma evaluations of the xi_e solve"},
+    {"locked", 0, 1, 0, "locked KEYS: 1 when the linearized isolator locks"},
+    {"rms_ag", 0, 1, 0, "rms_ag KEYS: RMS ground acceleration of the input, m/s^2"},
+    {"cp", 1, 1, 0, "cp PARAM KEYS: a parameter of the input (S0 in cm^2/s^3, fc fg fm in Hz, xi_c xi_g xi_m)"},
+    {"psd_fpeak", 1, 1, 0, "psd_fpeak QUANTITY KEYS: where the PSD (input: Phi_g) peaks on 0.01-10 Hz"},
+    {"psd_peak", 1, 1, 0, "psd_peak QUANTITY KEYS: its peak value (SI per Hz)"},
+    {"mc", 2, 1, 0, "mc STAT QUANTITY KEYS: Monte Carlo (sigma lo hi el rel peak pred pred_dav)"},
+    {"rec", 2, 1, 0, "rec STAT QUANTITY KEYS: under record= (peak pred ratio)"},
+    {"rec_duration", 0, 1, 0, "rec_duration KEYS: the record's D5-95 significant duration, s"},
+    {"rec_pga", 0, 1, 0, "rec_pga KEYS: the record's peak ground acceleration, m/s^2"},
+    {"eq8", 0, 1, 0, "eq8 KEYS: relative difference of sigma_vb from Eq. (8)'s closed form (white input)"},
+    {"val", 1, 1, 0, "val KEY KEYS: the value of a numeric key in KEYS (or its default)"},
+    {"checked", 0, 0, 0, "checked: configurations computed by both routes so far"},
+    {"worst_diff", 0, 0, 0, "worst_diff: their largest relative difference in any sigma"},
+    {"worst_where", 0, 0, 1, "worst_where: the keys of that configuration"},
+    {"meta", 1, 0, 1, "meta NAME: provenance (version, commit_date, lapack, blas, cairo, gnuplot, pandoc, cc)"},
+    {NULL, 0, 0, 0, NULL},
+};
+
+const rquery_function *rquery_functions(void) { return functions; }
+
+const rquery_function *rquery_find(const char *name)
+{
+    for (const rquery_function *f = functions; f->name; f++)
+        if (strcmp(f->name, name) == 0)
+            return f;
+    return NULL;
+}
+
+int rquery_alloc(const rquery_opts *o, rquery **out)
+{
+    *out = NULL;
+    rquery *q = calloc(1, sizeof *q);
+    if (!q)
+        return RFBI_ENOMEM;
+    q->o = *o;
+    int st = engine_alloc(&q->e);
+    if (st == RFBI_OK)
+        st = qcache_alloc(NULL, &q->mem);
+    if (st == RFBI_OK)
+        st = qcache_alloc(o->cachedir, &q->nl);
+    if (st == RFBI_OK && !(q->c = malloc(sizeof *q->c)))
+        st = RFBI_ENOMEM;
+    if (st != RFBI_OK) {
+        rquery_free(q);
+        return st;
+    }
+    *out = q;
+    return RFBI_OK;
+}
+
+void rquery_free(rquery *q)
+{
+    if (!q)
+        return;
+    engine_free(q->e);
+    qcache_free(q->mem);
+    qcache_free(q->nl);
+    free(q->c);
+    for (size_t i = 0; i < q->nmeta; i++)
+        free(q->meta_value[i]);
+    free(q);
+}
+
+int rquery_set_meta(rquery *q, const char *name, const char *value)
+{
+    size_t i = 0;
+    while (i < q->nmeta && strcmp(q->meta_name[i], name) != 0)
+        i++;
+    if (i == RQ_META_MAX || strlen(name) >= sizeof q->meta_name[0])
+        return RFBI_EINVAL;
+    char *v = malloc(strlen(value) + 1);
+    if (!v)
+        return RFBI_ENOMEM;
+    strcpy(v, value);
+    if (i == q->nmeta) {
+        snprintf(q->meta_name[i], sizeof q->meta_name[i], "%s", name);
+        q->meta_value[i] = NULL;
+        q->nmeta++;
+    }
+    free(q->meta_value[i]);
+    q->meta_value[i] = v;
+    return RFBI_OK;
+}
+
+/* keys over rfbi's defaults, finished: what `rfbi sigma KEYS` would run. */
+static int make_config(config *c, const char *keys, char *err, size_t errlen)
+{
+    config_default(c);
+    char buf[RQ_KEYS_MAX];
+    if (strlen(keys) >= sizeof buf) {
+        snprintf(err, errlen, "the keys are longer than %zu characters", sizeof buf - 1);
+        return RFBI_EINVAL;
+    }
+    snprintf(buf, sizeof buf, "%s", keys);
+    char *save = NULL;
+    for (char *t = strtok_r(buf, " \t\n", &save); t; t = strtok_r(NULL, " \t\n", &save)) {
+        char *eq = strchr(t, '=');
+        if (!eq || eq == t) {
+            snprintf(err, errlen, "'%s' is not KEY=VALUE", t);
+            return RFBI_EINVAL;
+        }
+        *eq = '\0';
+        int st = config_set(c, t, eq + 1, "template", err, errlen);
+        if (st != RFBI_OK)
+            return st;
+    }
+    return config_finish(c, err, errlen);
+}
+
+static long output_index(const config *c, const char *name)
+{
+    const size_t N = c->model.n_stories;
+    const size_t nq = c->model.base == MODEL_BASE_FIXED ? 4 * N : 4 * N + 3;
+    for (size_t k = 0; k < nq; k++) {
+        char nm[16];
+        model_output_label(N, c->model.base, k, nm, sizeof nm, NULL);
+        if (strcmp(nm, name) == 0)
+            return (long)k;
+    }
+    return -1;
+}
+
+/* Both routes for c into v (RQ_HEAD + 2 nq values). */
+static int sigma_compute(engine *e, const config *c, engine_result *r, double *v, size_t *n)
+{
+    config cq = *c;
+    cq.method = CONFIG_QUADRATURE;
+    int st = engine_sigma(e, &cq, r);
+    if (st != RFBI_OK)
+        return st;
+    const size_t nq = r->nq;
+    for (size_t k = 0; k < nq; k++)
+        v[RQ_HEAD + nq + k] = r->sigma[k];
+    cq.method = CONFIG_LYAPUNOV;
+    if ((st = engine_sigma(e, &cq, r)) != RFBI_OK)
+        return st;
+    v[0] = (double)nq;
+    v[1] = r->xi_e;
+    v[2] = (double)r->iterations;
+    v[3] = r->locked;
+    v[4] = r->mu_lock;
+    v[5] = r->sigma_g;
+    for (size_t k = 0; k < nq; k++)
+        v[RQ_HEAD + k] = r->sigma[k];
+    *n = RQ_HEAD + 2 * nq;
+    return RFBI_OK;
+}
+
+/* Account a computed entry in the verification. */
+static void verify(rquery *q, const double *v, const char *keys)
+{
+    const size_t nq = (size_t)v[0];
+    for (size_t k = 0; k < nq; k++) {
+        const double a = v[RQ_HEAD + k], b = v[RQ_HEAD + nq + k];
+        const double d = b > 0.0 ? fabs(a - b) / b : fabs(a - b);
+        if (d > q->worst) {
+            q->worst = d;
+            snprintf(q->worst_where, sizeof q->worst_where, "%s", keys);
+        }
+    }
+    q->computed++;
+}
+
+static int key_of(const char *kind, const config *c, sbuf *key)
+{
+    sbuf_init(key);
+    sbuf_printf(key, "%s ", kind);
+    return config_canonical(c, key);
+}
+
+/* The sigma entry of keys (computed on a miss). */
+static int sigma_entry(rquery *q, const char *keys, const double **v, char *err, size_t errlen)
+{
+    int st = make_config(q->c, keys, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    sbuf key;
+    st = key_of("sigma", q->c, &key);
+    size_t n = 0;
+    *v = st == RFBI_OK ? qcache_get(q->mem, sbuf_text(&key), &n) : NULL;
+    if (*v) {
+        q->served++;
+        sbuf_free(&key);
+        return RFBI_OK;
+    }
+    double *buf = malloc((RQ_HEAD + 2 * (4 * MODEL_N_MAX + 3)) * sizeof *buf);
+    engine_result *r = malloc(sizeof *r);
+    if (st == RFBI_OK && (!buf || !r))
+        st = RFBI_ENOMEM;
+    if (st == RFBI_OK && (st = sigma_compute(q->e, q->c, r, buf, &n)) != RFBI_OK)
+        snprintf(err, errlen, "%s", rfbi_strerror(st));
+    if (st == RFBI_OK) {
+        verify(q, buf, keys);
+        st = qcache_put(q->mem, sbuf_text(&key), buf, n);
+    }
+    if (st == RFBI_OK)
+        *v = qcache_get(q->mem, sbuf_text(&key), &n);
+    free(buf);
+    free(r);
+    sbuf_free(&key);
+    return st;
+}
+
+/* Where the PSD of output name (or "input") of keys peaks on 0.01..10 Hz
+   (step 0.002 Hz): v[0] the frequency, v[1] the value. */
+static int psd_entry(rquery *q, const char *name, const char *keys, const double **v, char *err,
+                     size_t errlen)
+{
+    int st = make_config(q->c, keys, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    long idx = -1;
+    if (strcmp(name, "input") != 0 && (idx = output_index(q->c, name)) < 0) {
+        snprintf(err, errlen, "no output '%s' (or 'input')", name);
+        return RFBI_EINVAL;
+    }
+    sbuf key;
+    sbuf_init(&key);
+    sbuf_printf(&key, "psdpeak %s ", name);
+    st = config_canonical(q->c, &key);
+    size_t n = 0;
+    *v = st == RFBI_OK ? qcache_get(q->mem, sbuf_text(&key), &n) : NULL;
+    if (*v) {
+        q->served++;
+        sbuf_free(&key);
+        return RFBI_OK;
+    }
+    engine_result *r = malloc(sizeof *r);
+    double *row = malloc((4 * MODEL_N_MAX + 4) * sizeof *row);
+    double best[2] = {NAN, -1.0};
+    if (st == RFBI_OK && (!r || !row))
+        st = RFBI_ENOMEM;
+    if (st == RFBI_OK)
+        st = engine_psd_prepare(q->e, q->c, r);
+    for (size_t i = 0; i <= 4995 && st == RFBI_OK; i++) {
+        const double f = 0.01 + 0.002 * (double)i;
+        if ((st = engine_psd_row(q->e, f, row)) != RFBI_OK)
+            break;
+        const double x = row[idx < 0 ? 0 : 1 + idx];
+        if (x > best[1]) {
+            best[0] = f;
+            best[1] = x;
+        }
+    }
+    if (st == RFBI_OK)
+        st = qcache_put(q->mem, sbuf_text(&key), best, 2);
+    if (st == RFBI_OK)
+        *v = qcache_get(q->mem, sbuf_text(&key), &n);
+    else if (!err[0])
+        snprintf(err, errlen, "%s", rfbi_strerror(st));
+    free(r);
+    free(row);
+    sbuf_free(&key);
+    return st;
+}
+
+/* Eq. (8) (MODEL.md): with a white input of two-sided intensity G0 the
+   linearized base velocity has the closed form
+     sigma_vb = (sqrt((2/pi) b^2 mu^2 g^2 + 8 xi_b w_b pi b G0) - sqrt(2/pi) b mu g) / (4 xi_b w_b),
+   b = M_t / m_ref; the relative difference of the general solver's (Lyapunov)
+   sigma_vb from it. */
+static int eq8(rquery *q, const char *keys, double *out, char *err, size_t errlen)
+{
+    int st = make_config(q->c, keys, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    const config *c = q->c;
+    if (c->spectrum.kind != SPECTRUM_WHITE || !c->have_mu || c->model.base != MODEL_BASE_ISOLATED) {
+        snprintf(err, errlen, "needs input=white, mu= and the isolated base");
+        return RFBI_EINVAL;
+    }
+    engine_result *r = malloc(sizeof *r);
+    if (!r)
+        return RFBI_ENOMEM;
+    if ((st = engine_sigma(q->e, c, r)) == RFBI_OK) {
+        const long k = output_index(c, "vb");
+        const double mb = 1.0 / c->model.alpha, Mt = mb + (double)c->model.n_stories;
+        const double b = c->model.mref == MODEL_MREF_TOTAL ? 1.0 : Mt / mb;
+        const double wb = 2.0 * M_PI / c->model.Tb, mu = c->mu, g = RFBI_G, xb = c->model.xi_b;
+        const double want =
+            (sqrt(2.0 / M_PI * b * b * mu * mu * g * g + 8.0 * xb * wb * M_PI * b * c->spectrum.G0) -
+             sqrt(2.0 / M_PI) * b * mu * g) /
+            (4.0 * xb * wb);
+        *out = fabs(r->sigma[k] - want) / want;
+    } else {
+        snprintf(err, errlen, "%s", rfbi_strerror(st));
+    }
+    free(r);
+    return st;
+}
+
+static int val_of(rquery *q, const char *key, const char *keys, double *out, char *err,
+                  size_t errlen)
+{
+    int st = make_config(q->c, keys, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    const config *c = q->c;
+    const struct {
+        const char *k;
+        double v;
+    } t[] = {{"N", (double)c->model.n_stories},
+             {"Ts", c->model.Ts},
+             {"Tb", c->model.Tb},
+             {"xi_b", c->model.xi_b},
+             {"xi_e", c->model.xi_e},
+             {"mu", c->have_mu ? c->mu : NAN},
+             {"alpha", c->model.alpha},
+             {"G0", c->G0},
+             {"samples", (double)c->samples},
+             {"duration", c->duration},
+             {"seed", (double)c->seed}};
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
+        if (strcmp(t[i].k, key) == 0) {
+            if (isnan(t[i].v)) {
+                snprintf(err, errlen, "key '%s' is not set", key);
+                return RFBI_EINVAL;
+            }
+            *out = t[i].v;
+            return RFBI_OK;
+        }
+    snprintf(err, errlen, "val knows N, Ts, Tb, xi_b, xi_e, mu, alpha, G0, samples, duration, "
+                          "seed, not '%s'",
+             key);
+    return RFBI_EINVAL;
+}
+
+int rquery_number(rquery *q, const char *fn, const char *const *w, const char *keys, double *out,
+                  char *err, size_t errlen)
+{
+    err[0] = '\0';
+    const double *v = NULL;
+    int st;
+    if (!strcmp(fn, "sigma") || !strcmp(fn, "xi_e") || !strcmp(fn, "mu_lock") ||
+        !strcmp(fn, "iterations") || !strcmp(fn, "locked") || !strcmp(fn, "rms_ag")) {
+        if ((st = sigma_entry(q, keys, &v, err, errlen)) != RFBI_OK)
+            return st;
+        if (fn[0] == 's') {
+            const long k = output_index(q->c, w[0]);
+            if (k < 0) {
+                snprintf(err, errlen, "no output '%s' for these keys", w[0]);
+                return RFBI_EINVAL;
+            }
+            *out = v[RQ_HEAD + k];
+        } else if (!strcmp(fn, "xi_e")) {
+            *out = v[1];
+        } else if (!strcmp(fn, "iterations")) {
+            *out = v[2];
+        } else if (!strcmp(fn, "locked")) {
+            *out = v[3];
+        } else if (!strcmp(fn, "mu_lock")) {
+            *out = v[4];
+        } else {
+            *out = v[5];
+        }
+        return RFBI_OK;
+    }
+    if (!strcmp(fn, "cp")) {
+        if ((st = make_config(q->c, keys, err, errlen)) != RFBI_OK)
+            return st;
+        const spectrum_params *s = &q->c->spectrum;
+        const struct {
+            const char *k;
+            double v;
+        } t[] = {{"S0", s->S0 * 1e4}, {"fc", s->fc}, {"xi_c", s->xi_c}, {"fg", s->fg},
+                 {"xi_g", s->xi_g},   {"fm", s->fm}, {"xi_m", s->xi_m}};
+        for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
+            if (!strcmp(t[i].k, w[0])) {
+                *out = t[i].v;
+                return RFBI_OK;
+            }
+        snprintf(err, errlen, "no parameter '%s' (S0 fc xi_c fg xi_g fm xi_m)", w[0]);
+        return RFBI_EINVAL;
+    }
+    if (!strcmp(fn, "psd_fpeak") || !strcmp(fn, "psd_peak")) {
+        if ((st = psd_entry(q, w[0], keys, &v, err, errlen)) != RFBI_OK)
+            return st;
+        *out = v[fn[4] == 'f' ? 0 : 1];
+        return RFBI_OK;
+    }
+    if (!strcmp(fn, "mc")) {
+        static const char *const stats[] = {"el", "sigma", "lo", "hi", "peak", "pred", "pred_dav"};
+        size_t j = 0;
+        while (j < 7 && strcmp(stats[j], w[0]) != 0)
+            j++;
+        if (j == 7 && strcmp(w[0], "rel") != 0) {
+            snprintf(err, errlen, "no statistic '%s' (sigma lo hi el rel peak pred pred_dav)", w[0]);
+            return RFBI_EINVAL;
+        }
+        if ((st = make_config(q->c, keys, err, errlen)) != RFBI_OK)
+            return st;
+        const long k = output_index(q->c, w[1]);
+        if (k < 0) {
+            snprintf(err, errlen, "no output '%s' for these keys", w[1]);
+            return RFBI_EINVAL;
+        }
+        size_t nq;
+        if ((st = nlstats_mc(q->e, q->c, q->nl, &v, &nq)) != RFBI_OK) {
+            snprintf(err, errlen, "%s", rfbi_strerror(st));
+            return st;
+        }
+        const double *o = v + NLSTATS_MC_PER * (size_t)k;
+        *out = j < 7 ? o[j] : o[NLSTATS_MC_SIGMA] / o[NLSTATS_MC_EL] - 1.0;
+        return RFBI_OK;
+    }
+    if (!strcmp(fn, "rec") || !strcmp(fn, "rec_duration") || !strcmp(fn, "rec_pga")) {
+        if ((st = make_config(q->c, keys, err, errlen)) != RFBI_OK)
+            return st;
+        long k = 0;
+        if (fn[3] == '\0') {
+            if (strcmp(w[0], "peak") && strcmp(w[0], "pred") && strcmp(w[0], "ratio")) {
+                snprintf(err, errlen, "no statistic '%s' (peak pred ratio)", w[0]);
+                return RFBI_EINVAL;
+            }
+            if ((k = output_index(q->c, w[1])) < 0) {
+                snprintf(err, errlen, "no output '%s' for these keys", w[1]);
+                return RFBI_EINVAL;
+            }
+        }
+        size_t nq;
+        if ((st = nlstats_record(q->e, q->c, q->nl, &v, &nq, err, errlen)) != RFBI_OK) {
+            if (!err[0])
+                snprintf(err, errlen, "%s", rfbi_strerror(st));
+            return st;
+        }
+        const double *o = v + NLSTATS_REC_PER * (size_t)k;
+        if (!strcmp(fn, "rec_duration"))
+            *out = v[NLSTATS_REC_DURATION(nq)];
+        else if (!strcmp(fn, "rec_pga"))
+            *out = v[NLSTATS_REC_PGA(nq)];
+        else if (!strcmp(w[0], "peak"))
+            *out = o[NLSTATS_REC_PEAK];
+        else if (!strcmp(w[0], "pred"))
+            *out = o[NLSTATS_REC_PRED];
+        else
+            *out = o[NLSTATS_REC_PRED] / o[NLSTATS_REC_PEAK];
+        return RFBI_OK;
+    }
+    if (!strcmp(fn, "eq8"))
+        return eq8(q, keys, out, err, errlen);
+    if (!strcmp(fn, "val"))
+        return val_of(q, w[0], keys, out, err, errlen);
+    if (!strcmp(fn, "checked")) {
+        *out = (double)q->computed;
+        return RFBI_OK;
+    }
+    if (!strcmp(fn, "worst_diff")) {
+        *out = q->worst;
+        return RFBI_OK;
+    }
+    snprintf(err, errlen, "'%s' is not a numeric function", fn);
+    return RFBI_EINVAL;
+}
+
+int rquery_text(rquery *q, const char *fn, const char *const *w, const char *keys,
+                const char **out, char *err, size_t errlen)
+{
+    (void)keys;
+    err[0] = '\0';
+    if (!strcmp(fn, "worst_where")) {
+        *out = q->worst_where;
+        return RFBI_OK;
+    }
+    if (!strcmp(fn, "meta")) {
+        for (size_t i = 0; i < q->nmeta; i++)
+            if (!strcmp(q->meta_name[i], w[0])) {
+                *out = q->meta_value[i];
+                return RFBI_OK;
+            }
+        snprintf(err, errlen, "no provenance item '%s'", w[0]);
+        return RFBI_EINVAL;
+    }
+    snprintf(err, errlen, "'%s' is not a text function", fn);
+    return RFBI_EINVAL;
+}
+
+/* ---- every sweep-panel point, in parallel --------------------------------- */
+
+typedef struct {
+    config *c;        /* [n] finished configurations */
+    double *v;        /* [n x stride] results */
+    int *st;          /* [n] */
+    size_t n, stride, next;
+    pthread_mutex_t lock;
+} job;
+
+static void *worker(void *arg)
+{
+    job *j = arg;
+    engine *e = NULL;
+    engine_result *r = malloc(sizeof *r);
+    const int ok = engine_alloc(&e) == RFBI_OK && r;
+    for (;;) {
+        pthread_mutex_lock(&j->lock);
+        const size_t i = j->next++;
+        pthread_mutex_unlock(&j->lock);
+        if (i >= j->n)
+            break;
+        size_t n;
+        j->st[i] = ok ? sigma_compute(e, &j->c[i], r, j->v + i * j->stride, &n) : RFBI_ENOMEM;
+    }
+    engine_free(e);
+    free(r);
+    return NULL;
+}
+
+int rquery_verify_panels(rquery *q, char *err, size_t errlen)
+{
+    err[0] = '\0';
+    /* the distinct configurations not yet in the cache */
+    size_t cap = 1024, n = 0;
+    config *cs = malloc(cap * sizeof *cs);
+    char **keys = malloc(cap * sizeof *keys);
+    qcache *seen = NULL;
+    int st = cs && keys ? qcache_alloc(NULL, &seen) : RFBI_ENOMEM;
+    for (size_t f = 0; f < q->o.nfigs && st == RFBI_OK; f++)
+        for (size_t p = 0; p < q->o.figs[f].npanels && st == RFBI_OK; p++) {
+            const figdef_file *fd = &q->o.figs[f];
+            const figdef_panel *pn = &fd->panels[p];
+            if (pn->kind != FIGDEF_SWEEP)
+                continue;
+            for (size_t c = 0; c < pn->ncurves && st == RFBI_OK; c++)
+                for (size_t k = 0; k < pn->npoints && st == RFBI_OK; k++)
+                    for (int ratio = 0; ratio < 1 + (pn->ratio[0] != '\0') && st == RFBI_OK;
+                         ratio++) {
+                        char kv[RQ_KEYS_MAX];
+                        snprintf(kv, sizeof kv, "%s %s %s=%.15g%s%s", fd->defaults,
+                                 pn->curves[c].keys, pn->x, pn->start + (double)k * pn->step,
+                                 ratio ? " " : "", ratio ? pn->ratio : "");
+                        if (n == cap) {
+                            cap *= 2;
+                            config *nc = realloc(cs, cap * sizeof *nc);
+                            char **nk = nc ? realloc(keys, cap * sizeof *nk) : NULL;
+                            if (nc)
+                                cs = nc;
+                            if (nk)
+                                keys = nk;
+                            if (!nc || !nk) {
+                                st = RFBI_ENOMEM;
+                                break;
+                            }
+                        }
+                        if ((st = make_config(&cs[n], kv, err, errlen)) != RFBI_OK)
+                            break;
+                        sbuf key;
+                        size_t m;
+                        st = key_of("sigma", &cs[n], &key);
+                        if (st == RFBI_OK && !qcache_get(q->mem, sbuf_text(&key), &m) &&
+                            !qcache_get(seen, sbuf_text(&key), &m)) {
+                            st = qcache_put(seen, sbuf_text(&key), NULL, 0);
+                            keys[n] = malloc(strlen(kv) + 1);
+                            if (!keys[n])
+                                st = RFBI_ENOMEM;
+                            else
+                                strcpy(keys[n++], kv);
+                        }
+                        sbuf_free(&key);
+                    }
+        }
+    qcache_free(seen);
+    /* compute them on the threads; account them in order */
+    job j = {cs, NULL, NULL, n, RQ_HEAD + 2 * (4 * MODEL_N_MAX + 3), 0, PTHREAD_MUTEX_INITIALIZER};
+    if (st == RFBI_OK && n) {
+        j.v = malloc(n * j.stride * sizeof *j.v);
+        j.st = calloc(n, sizeof *j.st);
+        if (!j.v || !j.st)
+            st = RFBI_ENOMEM;
+    }
+    if (st == RFBI_OK && n) {
+        long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+        size_t nt = q->o.threads ? q->o.threads : (ncpu > 0 ? (size_t)ncpu : 1);
+        if (nt > RQ_THREADS_MAX)
+            nt = RQ_THREADS_MAX;
+        if (nt > n)
+            nt = n;
+        pthread_t th[RQ_THREADS_MAX];
+        size_t started = 0;
+        for (; started < nt; started++)
+            if (pthread_create(&th[started], NULL, worker, &j) != 0)
+                break;
+        if (started == 0)
+            worker(&j);
+        for (size_t t = 0; t < started; t++)
+            pthread_join(th[t], NULL);
+        for (size_t i = 0; i < n && st == RFBI_OK; i++) {
+            if ((st = j.st[i]) != RFBI_OK) {
+                snprintf(err, errlen, "%s: %s", keys[i], rfbi_strerror(st));
+                break;
+            }
+            const double *v = j.v + i * j.stride;
+            verify(q, v, keys[i]);
+            sbuf key;
+            st = key_of("sigma", &cs[i], &key);
+            if (st == RFBI_OK)
+                st = qcache_put(q->mem, sbuf_text(&key), v, RQ_HEAD + 2 * (size_t)v[0]);
+            sbuf_free(&key);
+        }
+    }
+    for (size_t i = 0; i < n; i++)
+        free(keys[i]);
+    free(keys);
+    free(cs);
+    free(j.v);
+    free(j.st);
+    return st;
+}
+
+void rquery_counts(const rquery *q, size_t *computed, size_t *served)
+{
+    *computed = q->computed;
+    *served = q->served;
+}

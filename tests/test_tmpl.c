@@ -1,0 +1,422 @@
+/*
+ * test_tmpl.c — the report's template language (tmpl.h), through `rfbi
+ * report` on scratch templates: every example of the README's reference
+ * table, evaluated and compared with what the CLI prints for the same keys
+ * (rfbi sigma, montecarlo, timehist); each kind of template error (exit 2,
+ * one line naming template:line:column, the output left as it was); the
+ * cache (a configuration asked for by several placeholders is computed
+ * once, and a different configuration is never served the cached value);
+ * and a new paragraph with a new number reaching the Markdown and the PDF's
+ * text with no change to C, twice, byte for byte.
+ */
+#include "spectrum.h"
+#include "testutil.h"
+
+#include <sys/stat.h>
+
+static char *slurp(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    fseek(fp, 0, SEEK_END);
+    const long n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    const size_t got = fread(s, 1, (size_t)n, fp);
+    s[got] = '\0';
+    fclose(fp);
+    return s;
+}
+
+static void spit(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+}
+
+/* Evaluate template text with rfbi report (figures: fig2.ini, a psd figure,
+   so the panel verification adds no configuration); the result's text in
+   *out (caller frees) and the run. */
+static run_result render(const char *text, const char *outpath, char **out)
+{
+    char tpath[] = "/tmp/rfbi-tmpl-XXXXXX";
+    const int fd = mkstemp(tpath);
+    close(fd);
+    spit(tpath, text);
+    run_result r = run_rfbi((const char *[]){"report", "--template", tpath, "--out", outpath,
+                                             "figures/fig2.ini", NULL});
+    if (out)
+        *out = slurp(outpath);
+    unlink(tpath);
+    return r;
+}
+
+/* The value of output name in CLI csv text ("name,value" rows, or a sweep's
+   header and rows: column of name in row `row`). */
+static double csv_value(const char *csv, const char *name)
+{
+    char key[64];
+    snprintf(key, sizeof key, "\n%s,", name);
+    const char *p = strstr(csv, key);
+    if (!p)
+        fail_msg("no %s in the CLI's output", name);
+    return strtod(p + strlen(key), NULL);
+}
+
+static double cli_sigma(const char *name, const char *const *keys)
+{
+    const char *args[32] = {"sigma"};
+    size_t n = 1;
+    while (*keys)
+        args[n++] = *keys++;
+    args[n++] = "--format";
+    args[n++] = "csv";
+    args[n] = NULL;
+    run_result r = run_rfbi(args);
+    assert_int_equal(r.status, 0);
+    const double v = csv_value(r.out, name);
+    run_free(&r);
+    return v;
+}
+
+/* The text after "EXn: " up to the end of its line. */
+static double ex_num(const char *doc, int n)
+{
+    char tag[16];
+    snprintf(tag, sizeof tag, "EX%d: ", n);
+    const char *p = strstr(doc, tag);
+    if (!p)
+        fail_msg("no %s in the rendered template", tag);
+    p += strlen(tag);
+    /* a true minus sign prints as U+2212 */
+    double sign = 1.0;
+    if (!strncmp(p, "\xe2\x88\x92", 3)) {
+        sign = -1.0;
+        p += 3;
+    }
+    return sign * strtod(p, NULL);
+}
+
+static void ex_text(const char *doc, int n, char *buf, size_t size)
+{
+    char tag[16];
+    snprintf(tag, sizeof tag, "EX%d: ", n);
+    const char *p = strstr(doc, tag);
+    if (!p)
+        fail_msg("no %s in the rendered template", tag);
+    p += strlen(tag);
+    const size_t len = strcspn(p, "\n");
+    snprintf(buf, size, "%.*s", (int)len, p);
+}
+
+/* The README's reference table must hold each example exactly as tested. */
+static void readme_has(const char *readme, const char *example)
+{
+    char esc[1024];
+    size_t o = 0;
+    for (const char *s = example; *s && o + 3 < sizeof esc; s++) {
+        if (*s == '|')
+            esc[o++] = '\\';
+        esc[o++] = *s;
+    }
+    esc[o] = '\0';
+    char code[1100];
+    snprintf(code, sizeof code, "`%s`", esc);
+    if (!strstr(readme, code))
+        fail_msg("the README's template table has no example %s", code);
+}
+
+static const char *const examples[] = {
+    "{{sigma y5 Ts=0.5 | %.6e}}",                                                   /* 1 */
+    "{{sigma a5 Ts=0.5}}",                                                          /* 2 */
+    "{{sigma yb Ts=0.5 xi_b=0.10 | mm | %.2f}}",                                    /* 3 */
+    "{{sigma y5 Ts=0.5 / sigma y5 Ts=0.5 base=fixed | %.4f}}",                      /* 4 */
+    "{{1 - sigma a5 Ts=0.5 / sigma a5 Ts=0.5 base=fixed | pct | %.1f}}",            /* 5 */
+    "{{min Ts=0.1:2.0:0.1 (sigma y5 / sigma y5 base=fixed) | %.4f}}",               /* 6 */
+    "{{argmin Ts=0.1:2.0:0.1 (sigma y5 / sigma y5 base=fixed) | %.1f}}",            /* 7 */
+    "{{count Ts=0.1:2.0:0.1 (sigma y5 > 0.01)}}",                                   /* 8 */
+    "{{xi_e mu=0.05 | %.6f}}",                                                      /* 9 */
+    "{{rms_ag input=M6.7 | %.4f}}",                                                 /* 10 */
+    "{{mc sigma yb mu=0.05 samples=20 | %.6e}}",                                    /* 11 */
+    "{{rec peak yb record=elcentro-1940-NS.AT2 mu=0.05 | %.6e}}",                   /* 12 */
+    "{{let r = sigma y5 Ts=0.5 | mm | %.2f | \" mm\"}}",                            /* 13 */
+    "{{r}}",                                                                        /* 14 */
+    "{{keys iso = Ts=0.5 xi_b=0.10 xi_e=0.10}}",                                    /* 15 */
+    "{{sigma y5 @iso}}",                                                            /* 16 */
+    "{{verdict r > 2}}",                                                            /* 17 */
+    "{{sigma y5 Ts=0.5 > 0.01 ? \"above\" : \"below\"}}",                           /* 18 */
+    "{{figure fig2}}",                                                              /* 19 */
+    "{{meta version}}",                                                             /* 20 */
+    "{{# …}}",                                                                      /* 21 */
+};
+
+static void test_every_readme_example_gives_what_the_cli_prints(void **state)
+{
+    (void)state;
+    char *readme = slurp("README.md");
+    assert_non_null(readme);
+    size_t n = sizeof examples / sizeof examples[0];
+    char tmpl[8192] = "";
+    for (size_t i = 0; i < n; i++) {
+        readme_has(readme, examples[i]);
+        snprintf(tmpl + strlen(tmpl), sizeof tmpl - strlen(tmpl), "EX%zu: %s\n", i + 1,
+                 examples[i]);
+    }
+    /* the table example, as the README writes it across its cells */
+    readme_has(readme, "rows Ts=0.5,1.0 | %.1f :: xi=A");
+    readme_has(readme, "col σ_y5 (mm) :: sigma y5 | mm | %.3f");
+    strcat(tmpl, "\n{{table\nlabel T_s (s)\nrows Ts=0.5,1.0 | %.1f :: xi=A\n"
+                 "col σ_y5 (mm) :: sigma y5 | mm | %.3f\ncaption A table.\n}}\n");
+    char *doc = NULL;
+    run_result r = render(tmpl, "/tmp/rfbi-tmpl-out.md", &doc);
+    if (r.status != 0)
+        fail_msg("rfbi report failed: %s", r.err);
+    assert_non_null(doc);
+
+    const double y5 = cli_sigma("y5", (const char *[]){"Ts=0.5", NULL});
+    const double y5f = cli_sigma("y5", (const char *[]){"Ts=0.5", "base=fixed", NULL});
+    const double a5 = cli_sigma("a5", (const char *[]){"Ts=0.5", NULL});
+    const double a5f = cli_sigma("a5", (const char *[]){"Ts=0.5", "base=fixed", NULL});
+    /* each value within half a unit of its printed last digit (the CLI's own
+       %.10e rounding is far below that) */
+    assert_rel(ex_num(doc, 1), y5, 5e-7, "EX1 sigma y5");
+    assert_rel(ex_num(doc, 2), a5, 5e-4, "EX2 default format");
+    assert_true(fabs(ex_num(doc, 3) -
+                     1e3 * cli_sigma("yb", (const char *[]){"Ts=0.5", "xi_b=0.10", NULL})) <=
+                0.005 + 1e-12);
+    assert_true(fabs(ex_num(doc, 4) - y5 / y5f) <= 5e-5 + 1e-12);
+    assert_true(fabs(ex_num(doc, 5) - 100.0 * (1.0 - a5 / a5f)) <= 0.05 + 1e-12);
+
+    /* the sweep forms against rfbi sigma's own sweep */
+    run_result si = run_rfbi((const char *[]){"sigma", "Ts=0.1:2.0:0.1", "--format", "csv", NULL});
+    run_result sf = run_rfbi(
+        (const char *[]){"sigma", "Ts=0.1:2.0:0.1", "base=fixed", "--format", "csv", NULL});
+    assert_int_equal(si.status, 0);
+    assert_int_equal(sf.status, 0);
+    double best = INFINITY, arg = NAN;
+    int above = 0;
+    const char *pi = strchr(si.out, '\n') + 1, *pf = strchr(sf.out, '\n') + 1;
+    for (int row = 0; row < 20; row++) {
+        char *end;
+        const double ts = strtod(pi, &end);
+        double vi = 0.0, vf = 0.0;
+        /* y5 is the 5th output column */
+        const char *qi = pi, *qf = pf;
+        for (int c = 0; c < 5; c++) {
+            qi = strchr(qi, ',') + 1;
+            qf = strchr(qf, ',') + 1;
+        }
+        vi = strtod(qi, NULL);
+        vf = strtod(qf, NULL);
+        if (vi / vf < best) {
+            best = vi / vf;
+            arg = ts;
+        }
+        above += vi > 0.01;
+        pi = strchr(pi, '\n') + 1;
+        pf = strchr(pf, '\n') + 1;
+    }
+    run_free(&si);
+    run_free(&sf);
+    assert_true(fabs(ex_num(doc, 6) - best) <= 5e-5 + 1e-12);
+    assert_true(fabs(ex_num(doc, 7) - arg) <= 1e-9);
+    assert_true(ex_num(doc, 8) == (double)above);
+    assert_true(fabs(ex_num(doc, 9) - cli_sigma("xi_e", (const char *[]){"mu=0.05", NULL})) <=
+                5e-7 + 1e-12);
+    /* the RMS ground acceleration from the spectrum module itself */
+    spectrum_params sp;
+    spectrum_filter fl;
+    assert_int_equal(spectrum_table1("M6.7", &sp), 0);
+    assert_int_equal(spectrum_filter_init(&sp, &fl), 0);
+    assert_true(fabs(ex_num(doc, 10) - sqrt(fl.var_g)) <= 5e-5 + 1e-12);
+
+    /* Monte Carlo and the record against their commands */
+    run_result mc = run_rfbi(
+        (const char *[]){"montecarlo", "mu=0.05", "samples=20", "--format", "csv", NULL});
+    assert_int_equal(mc.status, 0);
+    assert_rel(ex_num(doc, 11), csv_value(mc.out, "yb"), 5e-7, "EX11 mc sigma yb");
+    run_free(&mc);
+    run_result th = run_rfbi(
+        (const char *[]){"timehist", "record=elcentro-1940-NS.AT2", "mu=0.05", NULL});
+    assert_int_equal(th.status, 0);
+    const char *pk = strstr(th.out, "# peak |yb| = ");
+    assert_non_null(pk);
+    assert_rel(ex_num(doc, 12), strtod(pk + 14, NULL), 1e-6, "EX12 record peak yb");
+    run_free(&th);
+
+    /* let, keys, verdict, chosen text, figure, meta, comment */
+    char t[512];
+    ex_text(doc, 13, t, sizeof t);
+    assert_string_equal(t, "");
+    ex_text(doc, 14, t, sizeof t);
+    char want[64];
+    snprintf(want, sizeof want, "%.2f mm", 1e3 * y5);
+    assert_string_equal(t, want);
+    ex_text(doc, 15, t, sizeof t);
+    assert_string_equal(t, "");
+    assert_rel(ex_num(doc, 16),
+               cli_sigma("y5", (const char *[]){"Ts=0.5", "xi_b=0.10", "xi_e=0.10", NULL}),
+               5e-4, "EX16 key set");
+    ex_text(doc, 17, t, sizeof t);
+    snprintf(want, sizeof want, "%s (%.2f mm > 2)", 1e3 * y5 > 2 ? "holds" : "does not hold",
+             1e3 * y5);
+    assert_string_equal(t, want);
+    ex_text(doc, 18, t, sizeof t);
+    assert_string_equal(t, y5 > 0.01 ? "above" : "below");
+    assert_non_null(strstr(doc, "EX19: ::: {#fig2 .rfbi-figure number=\"2\" cols=\"1\"}"));
+    assert_non_null(strstr(doc, "](figures/fig2){#fig2}"));
+    ex_text(doc, 20, t, sizeof t);
+    assert_true(strlen(t) > 0);
+    ex_text(doc, 21, t, sizeof t);
+    assert_string_equal(t, "");
+    /* the table: a row per point, the value rfbi sigma prints */
+    char row[128];
+    snprintf(row, sizeof row, "| 1.0 | %.3f |",
+             1e3 * cli_sigma("y5", (const char *[]){"Ts=1.0", "xi=A", NULL}));
+    assert_non_null(strstr(doc, row));
+    assert_non_null(strstr(doc, "| T_s (s) | σ_y5 (mm) |\n|:--|--:|\n| 0.5 |"));
+    assert_non_null(strstr(doc, "Table: A table."));
+    run_free(&r);
+    free(doc);
+    free(readme);
+}
+
+/* One bad template: exit 2, one line "NAME:LINE:COL: ...what...", and the
+   output file as it was. */
+static void bad(const char *text, int line, int col, const char *what)
+{
+    const char *out = "/tmp/rfbi-tmpl-bad.md";
+    spit(out, "SENTINEL\n");
+    char *doc = NULL;
+    run_result r = render(text, out, &doc);
+    if (r.status != 2)
+        fail_msg("template %s: exit %d, want 2 (%s)", text, r.status, r.err);
+    char where[64];
+    snprintf(where, sizeof where, ":%d:%d: ", line, col);
+    if (!strstr(r.err, where) || !strstr(r.err, what) || count_lines(r.err) != 1)
+        fail_msg("template %s: message '%s' should name %s and '%s' on one line", text, r.err,
+                 where, what);
+    assert_string_equal(doc, "SENTINEL\n");
+    run_free(&r);
+    free(doc);
+}
+
+static void test_each_template_error_names_line_and_column_and_writes_nothing(void **state)
+{
+    (void)state;
+    bad("text\nand {{nosuch y5}}\n", 2, 7, "unknown function or name 'nosuch'");
+    bad("{{sigma y5 Ts=abc}}", 1, 12, "key 'Ts'");
+    bad("{{sigma y5 nokey=1}}", 1, 12, "unknown key 'nokey'");
+    bad("a\nb {{sigma y5 Ts=0.5 | %.3q}}", 2, 23, "bad format '%.3q'");
+    bad("ok\n\n  {{sigma y5 Ts=0.5", 3, 3, "unterminated placeholder");
+    bad("{{sigma nosuch Ts=0.5}}", 1, 3, "no output 'nosuch'");
+    bad("{{sigma y5 Ts=0.5 | furlongs}}", 1, 21, "unknown filter 'furlongs'");
+    bad("{{1 +}}", 1, 6, "expected a value");
+    bad("{{min Ts=0.1:2:0.1 sigma y5}}", 1, 20, "expected '('");
+    bad("{{sigma y5 @nothere}}", 1, 12, "unknown key set '@nothere'");
+}
+
+/* "(N configurations computed by both routes" in rfbi report's stderr */
+static long computed(const run_result *r)
+{
+    const char *p = strstr(r->err, "(");
+    return p ? strtol(p + 1, NULL, 10) : -1;
+}
+
+static void test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale(void **state)
+{
+    (void)state;
+    char *doc = NULL;
+    /* xi=A is the default: the same configuration, written three ways */
+    run_result r = render("EX1: {{sigma y5 Ts=0.77 | %.10e}}\nEX2: {{sigma a5 Ts=0.77 | %.10e}}\n"
+                          "EX3: {{sigma y5 xi=A Ts=0.77 Tb=2.0 | %.10e}}\n"
+                          "EX4: {{sigma y5 Ts=0.78 | %.10e}}\n",
+                          "/tmp/rfbi-tmpl-cache.md", &doc);
+    assert_int_equal(r.status, 0);
+    assert_int_equal(computed(&r), 2);
+    const double y77 = cli_sigma("y5", (const char *[]){"Ts=0.77", NULL});
+    const double y78 = cli_sigma("y5", (const char *[]){"Ts=0.78", NULL});
+    assert_rel(ex_num(doc, 1), y77, 1e-10, "Ts=0.77");
+    assert_rel(ex_num(doc, 3), y77, 1e-10, "Ts=0.77 again");
+    assert_rel(ex_num(doc, 2), cli_sigma("a5", (const char *[]){"Ts=0.77", NULL}), 1e-10, "a5");
+    /* the cached neighbour is not served for a different period */
+    assert_rel(ex_num(doc, 4), y78, 1e-10, "Ts=0.78");
+    assert_true(fabs(y77 - y78) > 1e-6 * y77);
+    run_free(&r);
+    free(doc);
+}
+
+/* Render template text to Markdown and PDF in dir with pandoc and pdflatex,
+   as make report does; returns the PDF's text (pdftotext). */
+static char *pipeline(const char *tmpl, const char *dir)
+{
+    char cmd[4096], path[1024];
+    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s && ln -s %s/report/figures %s/figures",
+             dir, dir, getenv("PWD") ? getenv("PWD") : ".", dir);
+    assert_int_equal(system(cmd), 0);
+    snprintf(path, sizeof path, "%s/eval.md", dir);
+    char tpath[1024];
+    snprintf(tpath, sizeof tpath, "%s/t.md.in", dir);
+    spit(tpath, tmpl);
+    run_result r = run_rfbi((const char *[]){"report", "--template", tpath, "--cache",
+                                             "build/cache", "--out", path, "figures/fig2.ini",
+                                             "figures/fig3.ini", NULL});
+    if (r.status != 0)
+        fail_msg("rfbi report: %s", r.err);
+    run_free(&r);
+    snprintf(cmd, sizeof cmd,
+             "pandoc %s/eval.md -f markdown -t gfm+tex_math_dollars --lua-filter "
+             "templates/rfbi.lua -o %s/report.md && pandoc %s/eval.md -f markdown -t latex "
+             "--template templates/report.latex --lua-filter templates/rfbi.lua -o "
+             "%s/report.tex && cd %s && SOURCE_DATE_EPOCH=1700000000 FORCE_SOURCE_DATE=1 "
+             "TZ=UTC pdflatex -interaction=nonstopmode -halt-on-error report.tex > log 2>&1 && "
+             "SOURCE_DATE_EPOCH=1700000000 FORCE_SOURCE_DATE=1 TZ=UTC pdflatex "
+             "-interaction=nonstopmode -halt-on-error report.tex > log 2>&1 && pdftotext "
+             "report.pdf report.txt",
+             dir, dir, dir, dir, dir);
+    if (system(cmd) != 0)
+        fail_msg("the pandoc/pdflatex pipeline failed in %s", dir);
+    snprintf(path, sizeof path, "%s/report.txt", dir);
+    return slurp(path);
+}
+
+static void test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike(void **state)
+{
+    (void)state;
+    const char *tmpl = "---\ntitle: Scratch\n---\n## A section\n\n"
+                       "A new paragraph with a new number: {{sigma y3 Ts=0.73 | %.6e}} m.\n\n"
+                       "{{figure fig3}}\n\n{{table\nlabel $T_s$ (s)\nrows Ts=0.5,0.73 | %.2f :: xi=A\n"
+                       "col $\\sigma_{y3}$ (mm) :: sigma y3 | mm | %.4f\n}}\n";
+    char *a = pipeline(tmpl, "/tmp/rfbi-tmpl-pipe-a");
+    char *b = pipeline(tmpl, "/tmp/rfbi-tmpl-pipe-b");
+    char want[64];
+    snprintf(want, sizeof want, "%.6e", cli_sigma("y3", (const char *[]){"Ts=0.73", NULL}));
+    char *md = slurp("/tmp/rfbi-tmpl-pipe-a/report.md");
+    if (!strstr(md, want))
+        fail_msg("report.md lacks the new number %s", want);
+    if (!strstr(a, want))
+        fail_msg("the PDF's text lacks the new number %s", want);
+    /* the same sources, the same bytes: Markdown, LaTeX and PDF */
+    assert_int_equal(system("cmp -s /tmp/rfbi-tmpl-pipe-a/report.md /tmp/rfbi-tmpl-pipe-b/report.md"
+                            " && cmp -s /tmp/rfbi-tmpl-pipe-a/report.tex "
+                            "/tmp/rfbi-tmpl-pipe-b/report.tex && cmp -s "
+                            "/tmp/rfbi-tmpl-pipe-a/report.pdf /tmp/rfbi-tmpl-pipe-b/report.pdf"),
+                     0);
+    free(md);
+    free(a);
+    free(b);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_readme_example_gives_what_the_cli_prints),
+        cmocka_unit_test(test_each_template_error_names_line_and_column_and_writes_nothing),
+        cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),
+        cmocka_unit_test(test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike),
+    };
+    return cmocka_run_group_tests_name("tmpl", tests, NULL, NULL);
+}
