@@ -1332,11 +1332,14 @@ static int form_table(ev *e, size_t a, size_t b, sbuf *out)
     return st;
 }
 
+/* The commands behind every value so far, numbered, each with the template
+   lines that use it: a div the Lua filter sets in two columns. */
 static int form_provenance(ev *e, sbuf *out)
 {
-    sbuf_puts(out, "| # | command | template lines |\n|--:|:--|:--|\n");
+    sbuf_puts(out, "::: {.rfbi-provenance}\n");
     for (size_t i = 0; i < e->ncmds; i++)
-        sbuf_printf(out, "| %zu | `%s` | %s |\n", i + 1, e->cmds[i].cmd, e->cmds[i].lines);
+        sbuf_printf(out, "%zu. `%s` (%s)\n", i + 1, e->cmds[i].cmd, e->cmds[i].lines);
+    sbuf_puts(out, ":::");
     return sbuf_status(out);
 }
 

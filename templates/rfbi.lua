@@ -598,8 +598,19 @@ local scan = {
 
 local main = {}
 
+-- The provenance list ({{provenance}}: a div of class rfbi-provenance): in
+-- LaTeX two columns of small type, so that a hundred commands take a page.
+local function provenance_div(div)
+  if not div.classes:includes('rfbi-provenance') then return nil end
+  if not is_latex() then return div.content end
+  local out = { rawblock('\\begin{multicols}{2}\\scriptsize\\raggedright') }
+  for _, b in ipairs(div.content) do out[#out + 1] = b end
+  out[#out + 1] = rawblock('\\end{multicols}')
+  return out
+end
+
 function main.Div(div)
-  return figure_div(div)
+  return figure_div(div) or provenance_div(div)
 end
 
 function main.Image(img)
@@ -700,7 +711,9 @@ function main.Header(h)
   h.attributes['rfbi-before-table'] = nil
   local out = { rawblock(string.format('\\Needspace{%d\\baselineskip}', need)),
     header_with_math(h) or h }
-  if h.level == 1 then
+  if h.level <= 2 then
+    -- floats stay in their section and subsection: a figure placed after the
+    -- paragraph that cites it does not drift past the next heading
     table.insert(out, 1, rawblock('\\FloatBarrier'))
   end
   return out
