@@ -17,7 +17,7 @@ enum {
     K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
     K_INPUT, K_G0, K_S0, K_FC, K_XI_C, K_FG, K_XI_G, K_FM, K_XI_M, K_METHOD, K_FMIN,
     K_FMAX, K_POINTS, K_RECORD, K_RECORDS, K_COLUMN, K_UNITS, K_SEED, K_DURATION, K_DT,
-    K_SUBSTEPS, K_SAMPLES, K_TRANSIENT, K_THREADS, K_COUNT
+    K_SUBSTEPS, K_SAMPLES, K_TRANSIENT, K_THREADS, K_H, K_COUNT
 };
 
 _Static_assert(K_COUNT <= CONFIG_KEYS_MAX, "config.h: raise CONFIG_KEYS_MAX");
@@ -67,6 +67,8 @@ static const struct {
     [K_TRANSIENT] = {"transient", 0, "montecarlo: discarded start, s, or auto (default auto: "
                                      "ln(1e6) / (2 x slowest decay rate))"},
     [K_THREADS] = {"threads", 0, "montecarlo: threads, 0 = one per processor (default 0)"},
+    [K_H] = {"h", 1, "story height, m, for drift ratios d_i / h (default 3.0; no other "
+                     "output depends on it)"},
 };
 
 static int key_index(const char *key)
@@ -124,6 +126,7 @@ void config_default(config *c)
     c->units = RFBI_G;
     c->seed = 1;
     c->duration = 20.0;
+    c->story_h = 3.0;
     c->dt = 0.01;
     c->substeps = 4;
     c->samples = 200;
@@ -327,6 +330,7 @@ int config_set(config *c, const char *key, const char *value, const char *where,
             st = num(key, value, NONNEG, &c->transient, err, errlen);
         break;
     case K_THREADS: st = integer(key, value, 0, 64, &c->threads, err, errlen); break;
+    case K_H: st = num(key, value, POS, &c->story_h, err, errlen); break;
     default: st = fail(err, errlen, "unknown key '%s'", key); break;
     }
     if (st == RFBI_OK)

@@ -48,6 +48,7 @@ typedef struct {
     size_t samples;            /* montecarlo: ensemble size */
     double transient;          /* montecarlo: discarded start, s (< 0: automatic) */
     size_t threads;            /* montecarlo: 0 = one per processor */
+    double story_h;            /* story height, m: drift ratios d_i / h (key h, default 3) */
     /* where each key was last set ("" = default), for cross-key messages */
     char where[CONFIG_KEYS_MAX][CONFIG_WHERE_MAX];
 } config;

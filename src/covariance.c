@@ -894,6 +894,30 @@ int covariance_lyapunov_modal(covariance_workspace *w, const model *mdl,
         const double hPh = h0 * h0 * P[0] + 2.0 * h0 * h1 * P[ns] + h1 * h1 * P[1 + ns];
         var[fa + N] = hPh - 2.0 * (h0 * Pv0 + h1 * Pv1) + vPv;
     }
+    /* The combined outputs (model.h).  V = sum_i m a_i = -sum_j gamma_j s_j,
+       s_j = w_j^2 eta_j + 2 xi_j w_j eta_j' (gamma_j = sum_i m phi_ij), so
+       var V = gamma' Pss gamma.  Vb = -(k_b y_b + (c_b + c_e) y_b'), from the
+       base block.  yt = y_b + sum_j phi_Nj eta_j. */
+    const size_t fx = model_output_first(mdl, 'x');
+    double vV = 0.0;
+    for (size_t k = 0; k < N; k++)
+        for (size_t j = 0; j < N; j++)
+            vV += mdl->gamma[j] * Pss[j + k * N] * mdl->gamma[k];
+    var[fx] = vV;
+    double yt = 0.0;
+    for (size_t k = 0; k < N; k++)
+        for (size_t j = 0; j < N; j++)
+            yt += mdl->phi[(N - 1) + j * N] * Pyy[j + k * N] * mdl->phi[(N - 1) + k * N];
+    if (iso) {
+        const double kb = mdl->k_b, cb = mdl->c_b + mdl->c_e;
+        var[fx + 1] = kb * kb * P[0] + 2.0 * kb * cb * P[ns] + cb * cb * P[1 + ns];
+        yt += P[0];
+        for (size_t j = 0; j < N; j++)
+            yt += 2.0 * mdl->phi[(N - 1) + j * N] * P[0 + 2 * (o + j) * ns];
+        var[fx + 2] = yt;
+    } else {
+        var[fx + 1] = yt;
+    }
     for (size_t k = 0; k < mdl->nq; k++) {
         if (!isfinite(var[k]))
             return RFBI_ESING;

@@ -27,6 +27,7 @@ struct engine {
     const model *psd_model;   /* the model PSD rows use */
     int psd_locked;
     size_t psd_nq;
+    double psd_mb;       /* base mass of a locked isolator's PSD rows */
 };
 
 int engine_alloc(engine **out)
@@ -70,12 +71,12 @@ static int engine_size(engine *e, size_t N)
     if (st == RFBI_OK)
         st = model_alloc(N, MODEL_BASE_FIXED, &e->fixed);
     if (st == RFBI_OK)
-        st = covariance_workspace_alloc(N + 1, 4 * N + 3, 0, &e->cw);
+        st = covariance_workspace_alloc(N + 1, MODEL_NQ(N, MODEL_BASE_ISOLATED), 0, &e->cw);
     if (st == RFBI_OK)
-        st = frf_workspace_alloc(N + 1, 4 * N + 3, &e->fw);
+        st = frf_workspace_alloc(N + 1, MODEL_NQ(N, MODEL_BASE_ISOLATED), &e->fw);
     if (st == RFBI_OK) {
-        e->H = malloc((4 * N + 3) * sizeof *e->H);
-        e->var = malloc((4 * N + 3) * sizeof *e->var);
+        e->H = malloc(MODEL_NQ(N, MODEL_BASE_ISOLATED) * sizeof *e->H);
+        e->var = malloc(MODEL_NQ(N, MODEL_BASE_ISOLATED) * sizeof *e->var);
         if (!e->H || !e->var)
             st = RFBI_ENOMEM;
     }
@@ -168,6 +169,7 @@ static int engine_setup(engine *e, const config *c, engine_result *r, double *va
         return st;
     e->psd_model = e->fixed;
     e->psd_locked = 1;
+    e->psd_mb = 1.0 / p->alpha;
     if (!var)
         return RFBI_OK;
     if ((st = variances(e, c, e->fixed, e->var)) != RFBI_OK)
@@ -180,6 +182,14 @@ static int engine_setup(engine *e, const config *c, engine_result *r, double *va
         if (g < 3)
             var[ii + N] = g == 2 ? e->filt.var_g : 0.0;
     }
+    /* V and yt as on the fixed base; Vb, the shear through the locked
+       isolator, is the force that holds it: m_b yg'' + V, whose RMS the
+       locking threshold was found from, mu_lock = sigma_F sqrt(pi/2) / (M_t g) */
+    const double Mt = 1.0 / p->alpha + (double)N;
+    const double sF = lr.mu_lock * Mt * RFBI_G / sqrt(M_PI / 2.0);
+    var[4 * N + 3] = e->var[4 * N];
+    var[4 * N + 4] = sF * sF;
+    var[4 * N + 5] = e->var[4 * N + 1];
     return RFBI_OK;
 }
 
@@ -230,6 +240,12 @@ int engine_psd_row(engine *e, double f, double *row)
         if (g < 3)
             row[1 + ii + N] = g == 2 ? phi : 0.0;
     }
+    /* V, Vb = V + m_b yg'' (the ground's transfer is 1), yt */
+    const double complex hv = e->H[4 * N], hb = hv + e->psd_mb;
+    row[1 + 4 * N + 3] = (creal(hv) * creal(hv) + cimag(hv) * cimag(hv)) * phi;
+    row[1 + 4 * N + 4] = (creal(hb) * creal(hb) + cimag(hb) * cimag(hb)) * phi;
+    row[1 + 4 * N + 5] =
+        (creal(e->H[4 * N + 1]) * creal(e->H[4 * N + 1]) + cimag(e->H[4 * N + 1]) * cimag(e->H[4 * N + 1])) * phi;
     return RFBI_OK;
 }
 

@@ -18,7 +18,7 @@ typedef struct engine engine;
 
 typedef struct {
     size_t nq;                 /* outputs (model.h order; fixed base: no yb/vb/ab) */
-    double sigma[4 * MODEL_N_MAX + 3]; /* standard deviations, SI */
+    double sigma[MODEL_NQ_MAX]; /* standard deviations, SI */
     int have_mu;               /* xi_e was solved from mu */
     double xi_e;               /* the xi_e used (INFINITY when locked) */
     unsigned iterations;       /* sigma evaluations of the xi_e solve */

@@ -130,6 +130,8 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         return copy_text(x, p->xlabel, sizeof p->xlabel, name, value);
     if (strcmp(name, "ylabel") == 0)
         return copy_text(x, p->ylabel, sizeof p->ylabel, name, value);
+    if (strcmp(name, "over") == 0)
+        return copy_text(x, p->over, sizeof p->over, name, value);
     if (strcmp(name, "ratio") == 0) {
         config c;
         config_default(&c);
@@ -191,6 +193,12 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         if (strcmp(value, "0") && strcmp(value, "1"))
             return figdef_fail(x, RFBI_EFORMAT, "key 'normalize': '%s' is not 0 or 1", value);
         p->normalize = value[0] == '1';
+        return 1;
+    }
+    if (strcmp(name, "xlog") == 0) {
+        if (strcmp(value, "0") != 0 && strcmp(value, "1") != 0)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'xlog': '%s' is not 0 or 1", value);
+        p->xlog = value[0] == '1';
         return 1;
     }
     if (strcmp(name, "ylog") == 0) {

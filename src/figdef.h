@@ -16,10 +16,13 @@
  *   range    = 0.1:2.0:0.05                  ; start:stop:step (psd: in Hz)
  *   quantity = y5 yb                         ; outputs (psd: PSD of it; 'input' = Phi_g)
  *   ratio    = base=fixed                    ; optional: divide by the same curve with these keys
+ *   over     = yb                            ; optional (sweep): divide by this output of the
+ *                                            ; same configuration (y5 over yb: 5th floor to isolator)
  *   scale    = 1                             ; multiply every value (e.g. 1e4: m^2 -> cm^2)
  *   xlabel   = T_s (s)
  *   ylabel   = {/Symbol s}_{y5} (m)          ; gnuplot enhanced text
  *   ylog     = 0                             ; 1: logarithmic y axis
+ *   xlog     = 0                             ; 1: logarithmic x axis
  *   curve    = xi_b=0.05 xi_e=0.05 | {/Symbol x}_b = {/Symbol x}_e = 0.05
  *   curve    = base=fixed | fixed base       ; one line per curve: keys | legend
  *
@@ -72,9 +75,11 @@ typedef struct {
     size_t nq;
     char q[FIGDEF_MAX_Q][16];
     char ratio[FIGDEF_TEXT];   /* "" = none */
+    char over[16];             /* sweep: divide by this output of the same configuration ("" = none) */
     double scale;
     char xlabel[FIGDEF_TEXT], ylabel[FIGDEF_TEXT];
     int ylog;
+    int xlog;                  /* 1: logarithmic x axis (a psd panel's range must start above 0) */
     int normalize;             /* montecarlo: plot sigma_mc / sigma_el */
     size_t ncurves;
     figdef_curve curves[FIGDEF_MAX_CURVES];

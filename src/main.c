@@ -417,7 +417,7 @@ static int cmd_sigma(const config *base, const sweep *sw, size_t nsw, out_format
     if (npoints > SWEEP_MAX_POINTS)
         die_input("command line: a sweep grid of more than %d points", SWEEP_MAX_POINTS);
     const size_t N = base->model.n_stories;
-    const size_t nq = base->model.base == MODEL_BASE_FIXED ? 4 * N : 4 * N + 3;
+    const size_t nq = MODEL_NQ(N, base->model.base);
     size_t stride = nsw + nq;
     double *values = malloc(npoints * stride * sizeof(double));
     point_info *res = malloc(npoints * sizeof *res);
@@ -547,7 +547,7 @@ static int cmd_psd(const config *c, out_format fmt)
         die_input("command line: --format json: rfbi psd writes table or csv");
     engine *e = NULL;
     engine_result *r = malloc(sizeof *r);
-    double *row = malloc((4 * MODEL_N_MAX + 4) * sizeof(double));
+    double *row = malloc((MODEL_NQ_MAX + 1) * sizeof(double));
     if (!r || !row || engine_alloc(&e) != RFBI_OK) {
         fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
         return EXIT_NUMERIC;

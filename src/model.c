@@ -83,7 +83,7 @@ int model_alloc(size_t N, model_base base, model **out)
     m->base = base;
     m->n = base == MODEL_BASE_ISOLATED ? N + 1 : N;
     m->ns = 2 * m->n;
-    m->nq = base == MODEL_BASE_ISOLATED ? 4 * N + 3 : 4 * N;
+    m->nq = MODEL_NQ(N, base);
     size_t n = m->n, ns = m->ns;
     m->omega = calloc(N, sizeof(double));
     m->phi = calloc(N * N, sizeof(double));
@@ -202,6 +202,26 @@ static void chain_add(double *X, size_t n, size_t o, size_t s, double c)
     }
 }
 
+/* The rows of the combined outputs (V, Vb, yt: model.h) of an output matrix
+   X (nq x ns, L or Lz) from its acceleration and displacement rows. */
+static void model_combination_rows(const model *mdl, double *X)
+{
+    const size_t N = mdl->N, nq = mdl->nq, ns = mdl->ns;
+    const int iso = mdl->base == MODEL_BASE_ISOLATED;
+    const size_t fa = model_output_first(mdl, 'a'), fy = model_output_first(mdl, 'y');
+    const size_t fx = model_output_first(mdl, 'x');
+    for (size_t j = 0; j < ns; j++) {
+        double v = 0.0;
+        for (size_t i = 0; i < N; i++)
+            v += mdl->m * X[(fa + i) + j * nq];
+        X[fx + j * nq] = v;
+        if (iso)
+            X[(fx + 1) + j * nq] = v + mdl->m_b * X[(fa + N) + j * nq];
+        X[(fx + (iso ? 2 : 1)) + j * nq] =
+            X[(fy + N - 1) + j * nq] + (iso ? X[(fy + N) + j * nq] : 0.0);
+    }
+}
+
 /* The balanced state-space form of model.h from Ms, Cs, Ks, r, L. */
 static int model_balance(model *mdl)
 {
@@ -286,6 +306,7 @@ static int model_balance(model *mdl)
             mdl->Lz[k + j * nq] = -s;
         }
     }
+    model_combination_rows(mdl, mdl->Lz);
     /* Force holding a locked base (fixed base only): -(1'K y + 1'C y')
        = -1'M Psi (Om z1 + Ct z2). */
     memset(mdl->lock_z, 0, ns * sizeof(double));
@@ -416,6 +437,7 @@ int model_build(model *mdl, const model_params *p)
         if (s > 0)
             mdl->L[(fd + s) + (o + s - 1) * nq] = -1.0;
     }
+    model_combination_rows(mdl, mdl->L);
 
     return model_balance(mdl);
 }
@@ -427,6 +449,7 @@ size_t model_output_first(const model *mdl, char kind)
     case 'y': return 0;
     case 'v': return blk;
     case 'a': return 2 * blk;
+    case 'x': return 3 * blk + mdl->N; /* the combined outputs */
     default: return 3 * blk; /* 'd' */
     }
 }
@@ -435,11 +458,22 @@ int model_output_label(size_t N, model_base base, size_t k, char *name, size_t s
                        const char **unit)
 {
     const size_t blk = base == MODEL_BASE_ISOLATED ? N + 1 : N;
-    if (!name || size == 0 || N < 1 || k >= 3 * blk + N)
+    if (!name || size == 0 || N < 1 || k >= (size_t)MODEL_NQ(N, base))
         return RFBI_EINVAL;
     static const char kinds[4] = {'y', 'v', 'a', 'd'};
     static const char *const units[4] = {"m", "m/s", "m/s^2", "m"};
-    const size_t g = k / blk, i = k % blk; /* g <= 3 since k < 4 blk */
+    if (k >= 3 * blk + N) {
+        /* the combined outputs: V, Vb (isolated), yt */
+        static const char *const iso_names[3] = {"V", "Vb", "yt"}, *const fix_names[2] = {"V", "yt"};
+        const size_t x = k - (3 * blk + N);
+        const char *nm = base == MODEL_BASE_ISOLATED ? iso_names[x] : fix_names[x];
+        if (snprintf(name, size, "%s", nm) >= (int)size)
+            return RFBI_EINVAL;
+        if (unit)
+            *unit = nm[0] == 'V' ? "N" : "m";
+        return RFBI_OK;
+    }
+    const size_t g = k / blk, i = k % blk; /* g <= 3 since k < 3 blk + N */
     int w;
     if (g < 3 && i == N)
         w = snprintf(name, size, "%cb", kinds[g]);
@@ -470,6 +504,15 @@ void model_state_outputs(const model *mdl, const double *q, const double *v, con
         out[blk + N] = v[0];
         out[2 * blk + N] = ab;
     }
+    /* V, Vb, yt (model.h) */
+    const size_t fx = 3 * blk + N;
+    double V = 0.0;
+    for (size_t i = 0; i < N; i++)
+        V += mdl->m * out[2 * blk + i];
+    out[fx] = V;
+    if (iso)
+        out[fx + 1] = V + mdl->m_b * ab;
+    out[fx + (iso ? 2 : 1)] = q[o + N - 1] + (iso ? q[0] : 0.0);
 }
 
 int model_output_name(const model *mdl, size_t k, char *name, size_t size,

@@ -33,7 +33,14 @@
  *   v1..vN, vb        relative velocities (m/s)             [fixed: no vb]
  *   a1..aN, ab        absolute accelerations (m/s^2)        [fixed: no ab]
  *   d1..dN            inter-story drifts y_i - y_{i-1}, y_0 = 0 (m)
- * Absolute accelerations are pure state functions, -T Ms^-1 (Ks q + Cs q'),
+ *   V                 base shear of the superstructure, the first story's
+ *                     shear: the floors' inertia sum_i m a_i (N, per the unit
+ *                     floor mass m = 1 kg: V / (N m g) is the coefficient V/W)
+ *   Vb                shear through the isolator, sum_i m a_i + m_b a_b
+ *                     = -(k_b y_b + (c_b + c_e) y_b') (N)      [fixed: no Vb]
+ *   yt                the roof relative to the ground, y_b + y_N (m)
+ * (the last ones are combinations of the rows above, so their sigma comes
+ * from the covariance, never from a sum of sigmas).  Absolute accelerations are pure state functions, -T Ms^-1 (Ks q + Cs q'),
  * with T the map to absolute coordinates (Eqs. 12-13): the ground
  * acceleration cancels exactly, so L has no feed-through term.
  */
@@ -43,6 +50,9 @@
 #include <stddef.h>
 
 #define MODEL_N_MAX 500          /* largest number of stories accepted */
+/* outputs of N stories: 4N + 2 fixed, 4N + 6 isolated (see OUTPUTS) */
+#define MODEL_NQ(N, base) ((base) == MODEL_BASE_ISOLATED ? 4 * (N) + 6 : 4 * (N) + 2)
+#define MODEL_NQ_MAX (4 * MODEL_N_MAX + 6)
 
 typedef enum { MODEL_DAMPING_MODAL = 0, MODEL_DAMPING_STORY } model_damping;
 typedef enum { MODEL_MREF_TOTAL = 0, MODEL_MREF_BASE } model_mref;
@@ -68,7 +78,7 @@ typedef struct {
     size_t N;          /* stories */
     size_t n;          /* degrees of freedom: N + 1 isolated, N fixed */
     size_t ns;         /* states: 2 n */
-    size_t nq;         /* outputs: 4N + 3 isolated, 4N fixed */
+    size_t nq;         /* outputs: MODEL_NQ(N, base) */
     model_base base;
     double m;          /* floor mass (1: responses do not depend on it) */
     double m_b;        /* base mass m / alpha */
@@ -146,7 +156,7 @@ void model_state_outputs(const model *mdl, const double *q, const double *v, con
                          double ag, double *out);
 
 /* Index of the first output of each kind in the output order above. */
-size_t model_output_first(const model *mdl, char kind /* 'y','v','a','d' */);
+size_t model_output_first(const model *mdl, char kind /* 'y','v','a','d'; 'x': V, Vb, yt */);
 
 /* Fill p with MODEL.md's figure defaults (N = 5, set A, Ts = 0.5 s,
    Tb = 2 s, xi_b = xi_e = 0.10, alpha = 1, modal, total, isolated). */

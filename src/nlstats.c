@@ -9,6 +9,7 @@
 #include "sbuf.h"
 #include "timehist.h"
 
+#include <fftw3.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -117,6 +118,59 @@ static int record_compute(engine *e, const config *c, const record *rec, double 
     return st;
 }
 
+/* The record's Arias intensity and predominant frequency (nlstats.h). */
+static int record_measures(const record *rec, double *arias, double *fpeak)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < rec->n; i++)
+        s += rec->acc[i] * rec->acc[i];
+    *arias = M_PI / (2.0 * RFBI_G) * s * rec->dt;
+    size_t m = 1;
+    while (m < 2 * rec->n)
+        m *= 2;
+    double *x = fftw_malloc(m * sizeof *x);
+    fftw_complex *X = fftw_malloc((m / 2 + 1) * sizeof *X);
+    double *amp = malloc((m / 2 + 1) * sizeof *amp);
+    int st = x && X && amp ? RFBI_OK : RFBI_ENOMEM;
+    fftw_plan plan = NULL;
+    if (st == RFBI_OK) {
+        plan = fftw_plan_dft_r2c_1d((int)m, x, X, FFTW_ESTIMATE);
+        if (!plan)
+            st = RFBI_ENOMEM;
+    }
+    if (st == RFBI_OK) {
+        memset(x, 0, m * sizeof *x);
+        memcpy(x, rec->acc, rec->n * sizeof *x);
+        fftw_execute(plan);
+        for (size_t j = 0; j <= m / 2; j++)
+            amp[j] = hypot(X[j][0], X[j][1]) * rec->dt;
+        const double df = 1.0 / ((double)m * rec->dt);
+        const size_t half = (size_t)floor(0.1 / df + 0.5); /* +-0.1 Hz */
+        double best = -1.0;
+        *fpeak = NAN;
+        for (size_t j = 0; j <= m / 2; j++) {
+            const double f = (double)j * df;
+            if (f < 0.1 || f > 10.0)
+                continue;
+            double a = 0.0;
+            size_t c = 0;
+            for (size_t l = j > half ? j - half : 0; l <= j + half && l <= m / 2; l++, c++)
+                a += amp[l];
+            a /= (double)c;
+            if (a > best) {
+                best = a;
+                *fpeak = f;
+            }
+        }
+    }
+    if (plan)
+        fftw_destroy_plan(plan);
+    fftw_free(x);
+    fftw_free(X);
+    free(amp);
+    return st;
+}
+
 int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, size_t *nq,
                    char *err, size_t errlen)
 {
@@ -132,14 +186,14 @@ int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, siz
     const double *hit = st == RFBI_OK ? qcache_get(qc, sbuf_text(&key), &n) : NULL;
     if (hit) {
         *v = hit;
-        *nq = (n - 2) / NLSTATS_REC_PER;
+        *nq = (n - NLSTATS_REC_EXTRA) / NLSTATS_REC_PER;
         sbuf_free(&key);
         return RFBI_OK;
     }
     char path[1100], e2[CONFIG_ERR_MAX];
     int line = 0;
     record *rec = NULL;
-    double T = 0.0, *out = malloc((NLSTATS_REC_PER * (4 * MODEL_N_MAX + 3) + 2) * sizeof *out);
+    double T = 0.0, *out = malloc((NLSTATS_REC_PER * MODEL_NQ_MAX + NLSTATS_REC_EXTRA) * sizeof *out);
     if (st == RFBI_OK && !out)
         st = RFBI_ENOMEM;
     if (st == RFBI_OK && (record_path(c->records, c->record, path, sizeof path) != RFBI_OK ||
@@ -154,7 +208,9 @@ int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, siz
     if (st == RFBI_OK)
         st = record_compute(e, c, rec, T, out, &q);
     if (st == RFBI_OK)
-        st = qcache_put(qc, sbuf_text(&key), out, NLSTATS_REC_PER * q + 2);
+        st = record_measures(rec, &out[NLSTATS_REC_ARIAS(q)], &out[NLSTATS_REC_FPEAK(q)]);
+    if (st == RFBI_OK)
+        st = qcache_put(qc, sbuf_text(&key), out, NLSTATS_REC_PER * q + NLSTATS_REC_EXTRA);
     if (st == RFBI_OK) {
         *v = qcache_get(qc, sbuf_text(&key), &n);
         *nq = q;

@@ -30,7 +30,7 @@ enum {
 };
 
 /* Per output k of a record vector v, v[NLSTATS_REC_PER * k + j], and after
-   the nq outputs two more values: */
+   the nq outputs NLSTATS_REC_EXTRA values of the record itself: */
 enum {
     NLSTATS_REC_PEAK = 0, /* max |x| of the nonlinear response to the record */
     NLSTATS_REC_PRED,     /* Der Kiureghian's factor over D_5-95 x the EL sigma of c's input */
@@ -38,6 +38,10 @@ enum {
 };
 #define NLSTATS_REC_DURATION(nq) (NLSTATS_REC_PER * (nq))     /* D_5-95, s */
 #define NLSTATS_REC_PGA(nq) (NLSTATS_REC_PER * (nq) + 1)      /* max |ag|, m/s^2 */
+#define NLSTATS_REC_ARIAS(nq) (NLSTATS_REC_PER * (nq) + 2)    /* pi / (2 g) int ag^2 dt, m/s */
+#define NLSTATS_REC_FPEAK(nq) (NLSTATS_REC_PER * (nq) + 3)    /* predominant frequency, Hz:
+    where the Fourier amplitude spectrum, averaged over a 0.2 Hz band, peaks on 0.1-10 Hz */
+#define NLSTATS_REC_EXTRA 4
 
 /*
  * The Monte Carlo vector of configuration c (finished; montecarlo.h's keys),

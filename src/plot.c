@@ -23,7 +23,7 @@
 /* Output index of name in a configuration of N stories on base b; -1 if none. */
 static long output_index(size_t N, model_base b, const char *name)
 {
-    const size_t nq = b == MODEL_BASE_FIXED ? 4 * N : 4 * N + 3;
+    const size_t nq = MODEL_NQ(N, b);
     char buf[32];
     for (size_t k = 0; k < nq; k++)
         if (model_output_label(N, b, k, buf, sizeof buf, NULL) == RFBI_OK && strcmp(buf, name) == 0)
@@ -91,7 +91,7 @@ int plot_panel_data(engine *e, qcache *qc, const figdef_file *f, const figdef_pa
     double *v = malloc(np * nc * sizeof(double));
     config *c = malloc(sizeof *c), *cr = malloc(sizeof *cr);
     engine_result *r = malloc(sizeof *r), *rr = malloc(sizeof *rr);
-    double *row = malloc((4 * MODEL_N_MAX + 4) * sizeof(double));
+    double *row = malloc((MODEL_NQ_MAX + 1) * sizeof(double));
     int st = (!v || !c || !cr || !r || !rr || !row) ? RFBI_ENOMEM : RFBI_OK;
     for (size_t i = 0; i < np && st == RFBI_OK; i++)
         v[i * nc] = p->start + (double)i * p->step;
@@ -160,6 +160,16 @@ int plot_panel_data(engine *e, qcache *qc, const figdef_file *f, const figdef_pa
                     }
                     y /= rr->sigma[kr];
                 }
+                if (p->over[0]) {
+                    const long ko = output_index(pc.model.n_stories, pc.model.base, p->over);
+                    if (ko < 0) {
+                        snprintf(err, errlen, "panel [%s]: key 'over': '%s' is not an output of "
+                                              "this configuration", p->id, p->over);
+                        st = RFBI_EINVAL;
+                        break;
+                    }
+                    y /= r->sigma[ko];
+                }
                 v[i * nc + 1 + ci * p->nq + q] = p->scale * y;
             }
         }
@@ -172,6 +182,8 @@ int plot_panel_data(engine *e, qcache *qc, const figdef_file *f, const figdef_pa
                     p->q[0]);
         for (size_t q = 1; q < p->nq; q++)
             sbuf_printf(dat, ", %s", p->q[q]);
+        if (p->over[0])
+            sbuf_printf(dat, ", each divided by the standard deviation of %s", p->over);
         sbuf_puts(dat, " (SI units)\n");
         dat_curves(dat, f, p, 1);
         sbuf_printf(dat, "# columns: %s", p->kind == FIGDEF_PSD ? "f" : p->x);
@@ -395,8 +407,6 @@ static void plot_lines_nonlinear(const figdef_panel *p, sbuf *gp, const char *co
 {
     const size_t per = p->kind == FIGDEF_MONTECARLO ? 4 : p->kind == FIGDEF_HISTORY ? 1 : 2;
     const size_t n = p->ncurves * p->nq;
-    if (p->kind == FIGDEF_MONTECARLO)
-        sbuf_puts(gp, "set offsets graph 0.02, graph 0.02, 0, 0\nset autoscale x\n");
     sbuf_puts(gp, "plot \\\n");
     if (p->kind == FIGDEF_MONTECARLO && p->normalize)
         sbuf_puts(gp, "  1 with lines lw 1.5 lc rgb \"#000000\" title \"equivalent linearization\", \\\n");
@@ -473,11 +483,29 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
     sbuf_puts(gp, "\nset ylabel ");
     gp_string(gp, p->ylabel);
     sbuf_puts(gp, "\n");
-    sbuf_printf(gp, "set xrange [%.17g:%.17g]\n", p->start, p->stop);
+    /* the range, with a margin so that no marker sits on an axis line; tics
+       from the range's start (no tic below it), about eight of them */
+    if (p->xlog) {
+        sbuf_printf(gp, "set logscale x\nset xrange [%.17g:%.17g]\n", p->start, p->stop);
+    } else if (p->kind != FIGDEF_HISTORY) {
+        const double span = p->stop - p->start;
+        sbuf_printf(gp, "set xrange [%.17g:%.17g]\n", p->start - 0.02 * span,
+                    p->stop + 0.02 * span);
+        if (p->kind != FIGDEF_PSD && p->npoints > 1) {
+            size_t k = 1;
+            while ((p->npoints - 1) / k > 8)
+                k = k == 1 ? 2 : k == 2 ? 5 : k == 5 ? 10 : k == 10 ? 20 : k == 20 ? 50 : 10 * k;
+            sbuf_printf(gp, "set xtics %.17g, %.17g\n", p->start, p->step * (double)k);
+        }
+    } else {
+        sbuf_printf(gp, "set xrange [%.17g:%.17g]\n", p->start, p->stop);
+    }
     if (p->ylog)
         sbuf_puts(gp, "set logscale y\nset format y \"10^{%L}\"\n");
     sbuf_puts(gp, "set grid lw 0.5 lc rgb \"#c0c0c0\"\n");
-    sbuf_puts(gp, "set key outside right top Left reverse samplen 3 spacing 1.2 font \",14\"\n");
+    /* the legend below the plot, so the plot keeps the panel's width */
+    sbuf_puts(gp, "set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 "
+                  "maxcols 3 font \",13\"\n");
     sbuf_puts(gp, "set border lw 1\nset tics out nomirror\n");
     /* ... and a marker per curve every tenth of the range, so that even
        same-dash curves (several quantities per curve) differ in grey */
@@ -489,6 +517,7 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
         plot_lines_nonlinear(p, gp, colour, dash, marker);
         sbuf_puts(gp, "set terminal pdfcairo size 7.5in,5in enhanced font \"DejaVu Sans,11\" "
                       "linewidth 2\n");
+        sbuf_puts(gp, "set title font \",10\"\nset key font \",9\"\n");
         sbuf_puts(gp, "set output out.\".pdf\"\nreplot\nunset output\n");
         return sbuf_status(gp);
     }
@@ -499,17 +528,20 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
             const char *dt = p->nq > 1 ? dash[q % 8] : dash[ci % 8];
             sbuf_printf(gp,
                         "  \"%s.dat\" using 1:%zu with linespoints lw 1.5 dt %s lc rgb \"%s\" "
-                        "pt %d ps 1.1 pi %zu title ",
+                        "pt %d ps 1.1 pi %zu ",
                         p->id, col, dt, colour[ci % 8], marker[ci % 8], every);
-            char title[2 * FIGDEF_TEXT];
-            if (p->nq > 1)
-                snprintf(title, sizeof title, "%s, %s", p->curves[ci].legend, p->q[q]);
-            else
-                snprintf(title, sizeof title, "%s", p->curves[ci].legend);
-            gp_string(gp, title);
+            /* several quantities per curve: one legend entry per curve (the
+               panel's title says which dash is which quantity) */
+            if (q > 0) {
+                sbuf_puts(gp, "notitle");
+            } else {
+                sbuf_puts(gp, "title ");
+                gp_string(gp, p->curves[ci].legend);
+            }
             sbuf_puts(gp, (ci + 1 == p->ncurves && q + 1 == p->nq) ? "\n" : ", \\\n");
         }
     sbuf_puts(gp, "set terminal pdfcairo size 7.5in,5in enhanced font \"DejaVu Sans,11\" linewidth 2\n");
+    sbuf_puts(gp, "set title font \",10\"\nset key font \",9\"\n");
     sbuf_puts(gp, "set output out.\".pdf\"\nreplot\nunset output\n");
     return sbuf_status(gp);
 }

@@ -12,11 +12,13 @@
 #include "config.h"
 #include "engine.h"
 #include "model.h"
+#include "montecarlo.h"
 #include "nlstats.h"
 #include "qcache.h"
 #include "rfbi.h"
 #include "sbuf.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -58,6 +60,17 @@ static const rquery_function functions[] = {
     {"rec", 2, 1, 0, "rec STAT QUANTITY KEYS: under record= (peak pred ratio)"},
     {"rec_duration", 0, 1, 0, "rec_duration KEYS: the record's D5-95 significant duration, s"},
     {"rec_pga", 0, 1, 0, "rec_pga KEYS: the record's peak ground acceleration, m/s^2"},
+    {"rec_arias", 0, 1, 0, "rec_arias KEYS: the record's Arias intensity, m/s"},
+    {"rec_fpeak", 0, 1, 0, "rec_fpeak KEYS: the record's predominant frequency (smoothed Fourier peak), Hz"},
+    {"rec_pred_pga", 0, 1, 0, "rec_pred_pga KEYS: the PGA the input spectrum predicts over the record's D5-95 (Der Kiureghian), m/s^2"},
+    {"rec_pred_arias", 0, 1, 0, "rec_pred_arias KEYS: the input spectrum's Arias intensity over the record's D5-95, pi sigma_g^2 T / (2 g), m/s"},
+    {"mu_for", 0, 1, 0, "mu_for KEYS: the friction coefficient whose linearization (Eq. 7) gives the xi_e of KEYS"},
+    {"psd_at", 2, 1, 0, "psd_at QUANTITY F KEYS: the PSD at F Hz (input: Phi_g), SI per Hz"},
+    {"pfactor", 2, 1, 0, "pfactor QUANTITY T KEYS: Der Kiureghian's peak factor over T s"},
+    {"epeak", 2, 1, 0, "epeak QUANTITY T KEYS: the expected peak over T s, pfactor x sigma"},
+    {"param", 1, 1, 0, "param NAME KEYS: k (story stiffness), kb, cb, ce, Mt, mref, wb of the model (SI, unit floor mass)"},
+    {"period", 1, 1, 0, "period J KEYS: the J-th natural period of the undamped building, s"},
+    {"mdamp", 1, 1, 0, "mdamp J KEYS: the damping ratio of its J-th complex mode"},
     {"eq8", 0, 1, 0, "eq8 KEYS: relative difference of sigma_vb from Eq. (8)'s closed form (white input)"},
     {"val", 1, 1, 0, "val KEY KEYS: the value of a numeric key in KEYS (or its default)"},
     {"checked", 0, 0, 0, "checked: configurations computed by both routes so far"},
@@ -161,7 +174,7 @@ static int make_config(config *c, const char *keys, char *err, size_t errlen)
 static long output_index(const config *c, const char *name)
 {
     const size_t N = c->model.n_stories;
-    const size_t nq = c->model.base == MODEL_BASE_FIXED ? 4 * N : 4 * N + 3;
+    const size_t nq = MODEL_NQ(N, c->model.base);
     for (size_t k = 0; k < nq; k++) {
         char nm[16];
         model_output_label(N, c->model.base, k, nm, sizeof nm, NULL);
@@ -234,7 +247,7 @@ static int sigma_entry(rquery *q, const char *keys, const double **v, char *err,
         sbuf_free(&key);
         return RFBI_OK;
     }
-    double *buf = malloc((RQ_HEAD + 2 * (4 * MODEL_N_MAX + 3)) * sizeof *buf);
+    double *buf = malloc((RQ_HEAD + 2 * MODEL_NQ_MAX) * sizeof *buf);
     engine_result *r = malloc(sizeof *r);
     if (st == RFBI_OK && (!buf || !r))
         st = RFBI_ENOMEM;
@@ -277,7 +290,7 @@ static int psd_entry(rquery *q, const char *name, const char *keys, const double
         return RFBI_OK;
     }
     engine_result *r = malloc(sizeof *r);
-    double *row = malloc((4 * MODEL_N_MAX + 4) * sizeof *row);
+    double *row = malloc((MODEL_NQ_MAX + 1) * sizeof *row);
     double best[2] = {NAN, -1.0};
     if (st == RFBI_OK && (!r || !row))
         st = RFBI_ENOMEM;
@@ -360,7 +373,8 @@ static int val_of(rquery *q, const char *key, const char *keys, double *out, cha
              {"G0", c->G0},
              {"samples", (double)c->samples},
              {"duration", c->duration},
-             {"seed", (double)c->seed}};
+             {"seed", (double)c->seed},
+             {"h", c->story_h}};
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
         if (strcmp(t[i].k, key) == 0) {
             if (isnan(t[i].v)) {
@@ -371,9 +385,227 @@ static int val_of(rquery *q, const char *key, const char *keys, double *out, cha
             return RFBI_OK;
         }
     snprintf(err, errlen, "val knows N, Ts, Tb, xi_b, xi_e, mu, alpha, G0, samples, duration, "
-                          "seed, not '%s'",
+                          "seed, h, not '%s'",
              key);
     return RFBI_EINVAL;
+}
+
+/* A word that is a number (a frequency, a duration, a mode number). */
+static int word_number(const char *w, double lo, double *out, char *err, size_t errlen)
+{
+    char *end;
+    *out = strtod(w, &end);
+    if (end == w || *end || !(*out >= lo) || !isfinite(*out)) {
+        snprintf(err, errlen, "'%s' is not a number >= %g", w, lo);
+        return RFBI_EINVAL;
+    }
+    return RFBI_OK;
+}
+
+/* The spectral moments lambda_0..2 of every output and of the input (index
+   0: Phi_g; 1 + k: output k) on the grid f_j = j / 163.84 Hz up to 50 Hz
+   (the grid of the predicted peaks, nlstats.c). */
+static int moments_entry(rquery *q, const char *keys, const double **v, size_t *nq, char *err,
+                         size_t errlen)
+{
+    int st = make_config(q->c, keys, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    sbuf key;
+    st = key_of("moments", q->c, &key);
+    size_t n = 0;
+    *v = st == RFBI_OK ? qcache_get(q->mem, sbuf_text(&key), &n) : NULL;
+    if (*v) {
+        q->served++;
+        *nq = n / 3 - 1;
+        sbuf_free(&key);
+        return RFBI_OK;
+    }
+    engine_result *r = malloc(sizeof *r);
+    double *row = malloc((MODEL_NQ_MAX + 1) * sizeof *row);
+    double *lam = calloc(3 * (MODEL_NQ_MAX + 1), sizeof *lam);
+    if (st == RFBI_OK && (!r || !row || !lam))
+        st = RFBI_ENOMEM;
+    if (st == RFBI_OK)
+        st = engine_psd_prepare(q->e, q->c, r);
+    const size_t m = 8192;
+    const double df = 1.0 / 163.84;
+    for (size_t j = 1; j <= m && st == RFBI_OK; j++) {
+        const double f = (double)j * df, om = 2.0 * M_PI * f;
+        if ((st = engine_psd_row(q->e, f, row)) != RFBI_OK)
+            break;
+        for (size_t k = 0; k <= r->nq; k++) {
+            lam[3 * k] += row[k] * df;
+            lam[3 * k + 1] += om * row[k] * df;
+            lam[3 * k + 2] += om * om * row[k] * df;
+        }
+    }
+    if (st == RFBI_OK)
+        st = qcache_put(q->mem, sbuf_text(&key), lam, 3 * (r->nq + 1));
+    if (st == RFBI_OK) {
+        *v = qcache_get(q->mem, sbuf_text(&key), &n);
+        *nq = r->nq;
+    } else if (!err[0]) {
+        snprintf(err, errlen, "%s", rfbi_strerror(st));
+    }
+    free(r);
+    free(row);
+    free(lam);
+    sbuf_free(&key);
+    return st;
+}
+
+/* Der Kiureghian's peak factor of output name (or "input") over T seconds,
+   or (expected = 1) the expected peak: the factor times the exact sigma. */
+static int peak_of(rquery *q, const char *name, double T, const char *keys, int expected,
+                   double *out, char *err, size_t errlen)
+{
+    int st = RFBI_OK;
+    const double *lam = NULL, *v = NULL;
+    size_t nq = 0;
+    if (st == RFBI_OK)
+        st = moments_entry(q, keys, &lam, &nq, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    long k = 0;
+    if (strcmp(name, "input") != 0) {
+        if ((k = output_index(q->c, name)) < 0) {
+            snprintf(err, errlen, "no output '%s' (or 'input')", name);
+            return RFBI_EINVAL;
+        }
+        k++;
+    }
+    const double *l = lam + 3 * k;
+    double pf;
+    if ((st = montecarlo_peak_factor(l[0], l[1], l[2], T, 1, &pf)) != RFBI_OK) {
+        snprintf(err, errlen, "no peak factor for '%s' over %g s (%s)", name, T, rfbi_strerror(st));
+        return st;
+    }
+    *out = pf;
+    if (expected) {
+        if ((st = sigma_entry(q, keys, &v, err, errlen)) != RFBI_OK)
+            return st;
+        *out = pf * (k == 0 ? v[5] : v[RQ_HEAD + k - 1]);
+    }
+    return RFBI_OK;
+}
+
+/* The PSD of output name (or "input") at f Hz. */
+static int psd_at(rquery *q, const char *name, const char *fw, const char *keys, double *out,
+                  char *err, size_t errlen)
+{
+    double f;
+    int st = word_number(fw, 0.0, &f, err, errlen);
+    if (st == RFBI_OK)
+        st = make_config(q->c, keys, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    long k = -1;
+    if (strcmp(name, "input") != 0 && (k = output_index(q->c, name)) < 0) {
+        snprintf(err, errlen, "no output '%s' (or 'input')", name);
+        return RFBI_EINVAL;
+    }
+    engine_result *r = malloc(sizeof *r);
+    double *row = malloc((MODEL_NQ_MAX + 1) * sizeof *row);
+    st = r && row ? engine_psd_prepare(q->e, q->c, r) : RFBI_ENOMEM;
+    if (st == RFBI_OK)
+        st = engine_psd_row(q->e, f, row);
+    if (st == RFBI_OK)
+        *out = row[k + 1];
+    else
+        snprintf(err, errlen, "%s", rfbi_strerror(st));
+    free(r);
+    free(row);
+    return st;
+}
+
+/* Model quantities: param NAME, period J, mdamp J (the xi_e solved when mu
+   is given). */
+static int model_value(rquery *q, const char *fn, const char *w, const char *keys, double *out,
+                       char *err, size_t errlen)
+{
+    const double *v = NULL;
+    int st = sigma_entry(q, keys, &v, err, errlen);
+    if (st != RFBI_OK)
+        return st;
+    model_params p = q->c->model;
+    if (q->c->have_mu) {
+        if (v[3] != 0.0) {
+            snprintf(err, errlen, "the linearized isolator locks here: no isolated modes");
+            return RFBI_EINVAL;
+        }
+        p.xi_e = v[1];
+    }
+    model *m = NULL;
+    if ((st = model_alloc(p.n_stories, p.base, &m)) == RFBI_OK)
+        st = model_build(m, &p);
+    double j = 0.0;
+    if (st == RFBI_OK && strcmp(fn, "param") != 0)
+        st = word_number(w, 1.0, &j, err, errlen);
+    if (st == RFBI_OK && j > (double)m->n) {
+        snprintf(err, errlen, "mode %s: the model has %zu", w, m->n);
+        st = RFBI_EINVAL;
+    }
+    if (st == RFBI_OK && !strcmp(fn, "param")) {
+        const struct {
+            const char *k;
+            double x;
+        } t[] = {{"k", m->k},   {"kb", m->k_b}, {"cb", m->c_b},         {"ce", m->c_e},
+                 {"Mt", m->M_t}, {"mref", m->m_ref}, {"wb", m->omega_b}, {"m", m->m}};
+        size_t i = 0;
+        while (i < sizeof t / sizeof t[0] && strcmp(t[i].k, w) != 0)
+            i++;
+        if (i == sizeof t / sizeof t[0]) {
+            snprintf(err, errlen, "no parameter '%s' (k kb cb ce Mt mref wb m)", w);
+            st = RFBI_EINVAL;
+        } else {
+            *out = t[i].x;
+        }
+    } else if (st == RFBI_OK && !strcmp(fn, "period")) {
+        *out = 2.0 * M_PI / m->Om[(size_t)j - 1];
+    } else if (st == RFBI_OK) {
+        /* the eigenvalues of the balanced state matrix, in conjugate pairs
+           -zeta w +- i w sqrt(1 - zeta^2), ordered by |lambda| */
+        const size_t ns = m->ns;
+        double *A = malloc(ns * ns * sizeof *A), *wr = malloc(ns * sizeof *wr),
+               *wi = malloc(ns * sizeof *wi);
+        if (!A || !wr || !wi)
+            st = RFBI_ENOMEM;
+        if (st == RFBI_OK) {
+            memcpy(A, m->A, ns * ns * sizeof *A);
+            if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)ns, A, (lapack_int)ns, wr, wi,
+                              NULL, 1, NULL, 1) != 0)
+                st = RFBI_ELAPACK;
+        }
+        if (st == RFBI_OK) {
+            /* the j-th smallest |lambda| among the upper half-plane */
+            double prev = -1.0, mag = 0.0, re = 0.0;
+            for (size_t c = 0; c < (size_t)j; c++) {
+                double best = INFINITY;
+                for (size_t i = 0; i < ns; i++) {
+                    const double a = hypot(wr[i], wi[i]);
+                    if (wi[i] >= 0.0 && a > prev && a < best) {
+                        best = a;
+                        re = wr[i];
+                    }
+                }
+                prev = mag = best;
+            }
+            if (!isfinite(mag)) {
+                snprintf(err, errlen, "mode %s: no such complex mode", w);
+                st = RFBI_EINVAL;
+            } else {
+                *out = -re / mag;
+            }
+        } else {
+            snprintf(err, errlen, "%s", rfbi_strerror(st));
+        }
+        free(A);
+        free(wr);
+        free(wi);
+    }
+    model_free(m);
+    return st;
 }
 
 int rquery_number(rquery *q, const char *fn, const char *const *w, const char *keys, double *out,
@@ -454,7 +686,9 @@ int rquery_number(rquery *q, const char *fn, const char *const *w, const char *k
         *out = j < 7 ? o[j] : o[NLSTATS_MC_SIGMA] / o[NLSTATS_MC_EL] - 1.0;
         return RFBI_OK;
     }
-    if (!strcmp(fn, "rec") || !strcmp(fn, "rec_duration") || !strcmp(fn, "rec_pga")) {
+    if (!strcmp(fn, "rec") || !strcmp(fn, "rec_duration") || !strcmp(fn, "rec_pga") ||
+        !strcmp(fn, "rec_arias") || !strcmp(fn, "rec_fpeak") || !strcmp(fn, "rec_pred_pga") ||
+        !strcmp(fn, "rec_pred_arias")) {
         if ((st = make_config(q->c, keys, err, errlen)) != RFBI_OK)
             return st;
         long k = 0;
@@ -479,6 +713,23 @@ int rquery_number(rquery *q, const char *fn, const char *const *w, const char *k
             *out = v[NLSTATS_REC_DURATION(nq)];
         else if (!strcmp(fn, "rec_pga"))
             *out = v[NLSTATS_REC_PGA(nq)];
+        else if (!strcmp(fn, "rec_arias"))
+            *out = v[NLSTATS_REC_ARIAS(nq)];
+        else if (!strcmp(fn, "rec_pred_pga") || !strcmp(fn, "rec_pred_arias")) {
+            const double T = v[NLSTATS_REC_DURATION(nq)];
+            char k2[RQ_KEYS_MAX];
+            snprintf(k2, sizeof k2, "%s", keys);
+            if ((st = peak_of(q, "input", T, k2, 1, out, err, errlen)) != RFBI_OK)
+                return st;
+            if (fn[9] == 'a') {
+                const double *sv = NULL;
+                if ((st = sigma_entry(q, k2, &sv, err, errlen)) != RFBI_OK)
+                    return st;
+                *out = M_PI / (2.0 * RFBI_G) * sv[5] * sv[5] * T;
+            }
+        }
+        else if (!strcmp(fn, "rec_fpeak"))
+            *out = v[NLSTATS_REC_FPEAK(nq)];
         else if (!strcmp(w[0], "peak"))
             *out = o[NLSTATS_REC_PEAK];
         else if (!strcmp(w[0], "pred"))
@@ -487,6 +738,32 @@ int rquery_number(rquery *q, const char *fn, const char *const *w, const char *k
             *out = o[NLSTATS_REC_PRED] / o[NLSTATS_REC_PEAK];
         return RFBI_OK;
     }
+    if (!strcmp(fn, "mu_for")) {
+        if ((st = sigma_entry(q, keys, &v, err, errlen)) != RFBI_OK)
+            return st;
+        const config *c = q->c;
+        if (c->have_mu || c->model.base != MODEL_BASE_ISOLATED) {
+            snprintf(err, errlen, "needs the isolated base with xi_e given (not mu)");
+            return RFBI_EINVAL;
+        }
+        /* Eq. (7) read for mu': mu' = xi_e sqrt(2 pi) w_b sigma_vb (m_ref / M_t) / g */
+        const double mb = 1.0 / c->model.alpha, Mt = mb + (double)c->model.n_stories;
+        const double ratio = c->model.mref == MODEL_MREF_TOTAL ? 1.0 : mb / Mt;
+        const double wb = 2.0 * M_PI / c->model.Tb;
+        *out = c->model.xi_e * sqrt(2.0 * M_PI) * wb * v[RQ_HEAD + output_index(c, "vb")] * ratio /
+               RFBI_G;
+        return RFBI_OK;
+    }
+    if (!strcmp(fn, "psd_at"))
+        return psd_at(q, w[0], w[1], keys, out, err, errlen);
+    if (!strcmp(fn, "pfactor") || !strcmp(fn, "epeak")) {
+        double T;
+        if ((st = word_number(w[1], 0.0, &T, err, errlen)) != RFBI_OK)
+            return st;
+        return peak_of(q, w[0], T, keys, fn[0] == 'e', out, err, errlen);
+    }
+    if (!strcmp(fn, "param") || !strcmp(fn, "period") || !strcmp(fn, "mdamp"))
+        return model_value(q, fn, w[0], keys, out, err, errlen);
     if (!strcmp(fn, "eq8"))
         return eq8(q, keys, out, err, errlen);
     if (!strcmp(fn, "val"))
@@ -610,7 +887,7 @@ int rquery_verify_panels(rquery *q, char *err, size_t errlen)
         }
     qcache_free(seen);
     /* compute them on the threads; account them in order */
-    job j = {cs, NULL, NULL, n, RQ_HEAD + 2 * (4 * MODEL_N_MAX + 3), 0, PTHREAD_MUTEX_INITIALIZER};
+    job j = {cs, NULL, NULL, n, RQ_HEAD + 2 * MODEL_NQ_MAX, 0, PTHREAD_MUTEX_INITIALIZER};
     if (st == RFBI_OK && n) {
         j.v = malloc(n * j.stride * sizeof *j.v);
         j.st = calloc(n, sizeof *j.st);

@@ -340,7 +340,7 @@ static keyset *find_set(ev *e, const char *name)
 
 static const char *const aggregates[] = {"min",   "max", "argmin",     "argmax",     "mean",
                                          "count", "all", "any",        "increasing", "decreasing",
-                                         NULL};
+                                         "upfrac", NULL};
 static const char *const reserved[] = {"and", "or", "not", "abs", "sqrt", "maxof", "minof", "let", "keys",
                                        "verdict", "criterion", "table", "figure", "provenance",
                                        NULL};
@@ -410,8 +410,10 @@ static int note_command(ev *e, const char *fn, const char *callkeys)
 {
     static const struct {
         const char *fn, *cmd;
-    } map[] = {{"mc", "montecarlo"}, {"rec", "timehist"}, {"rec_duration", "timehist"},
-               {"rec_pga", "timehist"}, {"psd_fpeak", "psd"}, {"psd_peak", "psd"}};
+    } map[] = {{"mc", "montecarlo"},        {"rec", "timehist"},      {"rec_duration", "timehist"},
+               {"rec_pga", "timehist"},     {"rec_arias", "timehist"}, {"rec_fpeak", "timehist"},
+               {"rec_pred_pga", "timehist"}, {"rec_pred_arias", "timehist"},
+               {"psd_fpeak", "psd"},        {"psd_peak", "psd"},       {"psd_at", "psd"}};
     const char *cmd = "sigma";
     for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
         if (strcmp(map[i].fn, fn) == 0)
@@ -595,7 +597,7 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
     snprintf(e->ctxshow, sizeof e->ctxshow, "%s%s%s", saveshow, saveshow[0] ? " " : "", rng);
     double acc = 0.0, best = NAN, arg = NAN, prev = NAN;
     int all = 1, any = 0, inc = 1, dec = 1;
-    size_t cnt = 0;
+    size_t cnt = 0, ups = 0;
     const int amin = !strcmp(agg, "min") || !strcmp(agg, "argmin");
     for (size_t i = 0; i < n && st == RFBI_OK; i++) {
         snprintf(e->ctx, sizeof e->ctx, "%s%s%s=%s", savectx, savectx[0] ? " " : "", key, vals[i]);
@@ -613,6 +615,7 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
         if (i > 0) {
             inc = inc && v.v > prev;
             dec = dec && v.v < prev;
+            ups += v.v > prev;
         }
         prev = v.v;
         if (i == 0 || (amin ? v.v < best : v.v > best)) {
@@ -642,6 +645,8 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
         r = any;
     else if (!strcmp(agg, "increasing"))
         r = inc;
+    else if (!strcmp(agg, "upfrac"))
+        r = n > 1 ? (double)ups / (double)(n - 1) : 0.0;
     else
         r = dec;
     set_num(out, r, NULL);
@@ -999,10 +1004,16 @@ static int form_let(ev *e)
     if (st == RFBI_OK)
         st = parse_expr(e, &v);
     char shown[TMPL_SHOWN_MAX];
+    /* without filters a condition keeps its criterion as its shown text,
+       so that a verdict on it shows the rule and its numbers */
+    const int plain = peek(e)->t == T_END;
+    const val raw = v;
     if (st == RFBI_OK)
         st = apply_filters(e, &v, shown, sizeof shown);
     if (st != RFBI_OK)
         return st;
+    if (plain && !v.str)
+        snprintf(shown, sizeof shown, "%s", raw.shown);
     var *slot = find_var(e, name);
     if (!slot) {
         if (e->nvars == e->capvars) {
@@ -1099,6 +1110,7 @@ static int form_figure(ev *e, sbuf *out)
     const figdef_panel *pan[FIGDEF_MAX_PANELS];
     size_t np = 0;
     long cols = 0;
+    double width = 0.0;
     for (const tok *k = peek(e); k->t != T_END; k = peek(e)) {
         char id[TMPL_NAME_MAX];
         tok_text(k, id, sizeof id);
@@ -1106,6 +1118,14 @@ static int form_figure(ev *e, sbuf *out)
             cols = strtol(id + 5, NULL, 10);
             if (cols < 1 || cols > 3)
                 return fail(e, RFBI_EINVAL, k->off, "cols must be 1, 2 or 3");
+            e->pos++;
+            continue;
+        }
+        if (k->t == T_KV && !strncmp(id, "width=", 6)) {
+            char *end;
+            width = strtod(id + 6, &end);
+            if (*end || !(width > 0.05 && width <= 1.0))
+                return fail(e, RFBI_EINVAL, k->off, "width is a fraction of the line, 0.05 to 1");
             e->pos++;
             continue;
         }
@@ -1141,7 +1161,10 @@ static int form_figure(ev *e, sbuf *out)
     const char *num = fig->id;
     while (*num && !isdigit((unsigned char)*num))
         num++;
-    sbuf_printf(out, "::: {#%s .rfbi-figure number=\"%s\" cols=\"%ld\"}\n", fig->id, num, cols);
+    sbuf_printf(out, "::: {#%s .rfbi-figure number=\"%s\" cols=\"%ld\"", fig->id, num, cols);
+    if (width > 0.0)
+        sbuf_printf(out, " width=\"%.2f\"", width);
+    sbuf_puts(out, "}\n");
     for (size_t i = 0; i < np; i++) {
         sbuf_puts(out, "![");
         tmpl_caption(pan[i]->title, out);
@@ -1332,14 +1355,134 @@ static int form_table(ev *e, size_t a, size_t b, sbuf *out)
     return st;
 }
 
+/* The keys of command c with key j left out ("" when c has no key j). */
+static void command_mask(const char *c, size_t j, char *out, size_t size, char *key, char *value)
+{
+    out[0] = key[0] = value[0] = '\0';
+    char copy[TMPL_KEYS_MAX + 32];
+    snprintf(copy, sizeof copy, "%s", c);
+    size_t i = 0, o = 0;
+    int found = 0;
+    for (char *t = strtok(copy, " "); t; t = strtok(NULL, " "), i++) {
+        const int kv = strchr(t, '=') != NULL;
+        if (kv && i == j + 2) { /* "rfbi CMD" first */
+            const size_t kl = strcspn(t, "=");
+            snprintf(key, TMPL_NAME_MAX, "%.*s", (int)kl, t);
+            snprintf(value, 64, "%s", t + kl + 1);
+            snprintf(out + o, size - o, "%s%.*s=*", o ? " " : "", (int)kl, t);
+            found = 1;
+        } else {
+            snprintf(out + o, size - o, "%s%s", o ? " " : "", t);
+        }
+        o = strlen(out);
+    }
+    if (!found)
+        out[0] = '\0';
+}
+
 /* The commands behind every value so far, numbered, each with the template
-   lines that use it: a div the Lua filter sets in two columns. */
+   lines that use it; commands that differ in one key only are one line, the
+   key's values listed (KEY={v1,v2,...}).  A div the Lua filter sets in two
+   columns. */
 static int form_provenance(ev *e, sbuf *out)
 {
     sbuf_puts(out, "::: {.rfbi-provenance}\n");
-    for (size_t i = 0; i < e->ncmds; i++)
-        sbuf_printf(out, "%zu. `%s` (%s)\n", i + 1, e->cmds[i].cmd, e->cmds[i].lines);
+    char *done = calloc(e->ncmds + 1, 1);
+    size_t *grp = malloc((e->ncmds + 1) * sizeof *grp);
+    char (*sig)[TMPL_KEYS_MAX + 32] = malloc(2 * sizeof *sig);
+    if (!done || !grp || !sig) {
+        free(done);
+        free(grp);
+        free(sig);
+        return RFBI_ENOMEM;
+    }
+    size_t num = 0;
+    for (size_t i = 0; i < e->ncmds; i++) {
+        if (done[i])
+            continue;
+        /* the key whose values, varied, gather most later commands */
+        size_t best_j = 0, best_n = 1;
+        for (size_t j = 0; j < 64; j++) {
+            char key[TMPL_NAME_MAX], value[64];
+            command_mask(e->cmds[i].cmd, j, sig[0], sizeof sig[0], key, value);
+            if (!sig[0][0])
+                break;
+            size_t n = 1;
+            for (size_t k = i + 1; k < e->ncmds; k++) {
+                char k2[TMPL_NAME_MAX], v2[64];
+                if (done[k])
+                    continue;
+                command_mask(e->cmds[k].cmd, j, sig[1], sizeof sig[1], k2, v2);
+                n += sig[1][0] && !strcmp(sig[0], sig[1]);
+            }
+            if (n > best_n) {
+                best_n = n;
+                best_j = j;
+            }
+        }
+        size_t ng = 0;
+        grp[ng++] = i;
+        done[i] = 1;
+        char key[TMPL_NAME_MAX] = "", value[64];
+        if (best_n > 1) {
+            command_mask(e->cmds[i].cmd, best_j, sig[0], sizeof sig[0], key, value);
+            for (size_t k = i + 1; k < e->ncmds; k++) {
+                char k2[TMPL_NAME_MAX], v2[64];
+                if (done[k])
+                    continue;
+                command_mask(e->cmds[k].cmd, best_j, sig[1], sizeof sig[1], k2, v2);
+                if (sig[1][0] && !strcmp(sig[0], sig[1])) {
+                    grp[ng++] = k;
+                    done[k] = 1;
+                }
+            }
+        }
+        sbuf_printf(out, "%zu. `", ++num);
+        if (ng == 1) {
+            sbuf_puts(out, e->cmds[i].cmd);
+        } else {
+            /* the masked command with the values listed in place of '*' */
+            const char *star = strstr(sig[0], "=*");
+            sbuf_append(out, sig[0], (size_t)(star - sig[0]) + 1);
+            sbuf_puts(out, "{");
+            for (size_t g = 0; g < ng; g++) {
+                char k2[TMPL_NAME_MAX], v2[64];
+                command_mask(e->cmds[grp[g]].cmd, best_j, sig[1], sizeof sig[1], k2, v2);
+                sbuf_printf(out, "%s%s", g ? "," : "", v2);
+            }
+            sbuf_puts(out, "}");
+            sbuf_puts(out, star + 2);
+        }
+        sbuf_puts(out, "` (");
+        /* the lines of the group, each once, ascending */
+        size_t last = 0;
+        for (;;) {
+            size_t next = (size_t)-1;
+            for (size_t g = 0; g < ng; g++) {
+                const char *l = e->cmds[grp[g]].lines;
+                while (*l) {
+                    char *end;
+                    const size_t v = strtoul(l, &end, 10);
+                    if (end == l)
+                        break;
+                    if (v > last && v < next)
+                        next = v;
+                    l = end;
+                    while (*l == ',' || *l == ' ')
+                        l++;
+                }
+            }
+            if (next == (size_t)-1)
+                break;
+            sbuf_printf(out, "%s%zu", last ? ", " : "", next);
+            last = next;
+        }
+        sbuf_puts(out, ")\n");
+    }
     sbuf_puts(out, ":::");
+    free(done);
+    free(grp);
+    free(sig);
     return sbuf_status(out);
 }
 
@@ -1407,8 +1550,18 @@ int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file
         }
         sbuf_append(out, text + i, (size_t)(open - (text + i)));
         const size_t a = (size_t)(open - text) + 2;
-        const char *close = strstr(text + a, "}}");
-        const char *again = strstr(text + a, "{{");
+        /* the closing braces outside $math$ (a table's labels may hold TeX,
+           whose braces close in pairs) */
+        const char *close = NULL, *again = NULL;
+        int math = 0;
+        for (const char *s = text + a; *s && !close; s++) {
+            if (*s == '$')
+                math = !math;
+            else if (!math && s[0] == '}' && s[1] == '}')
+                close = s;
+            else if (!math && !again && s[0] == '{' && s[1] == '{')
+                again = s;
+        }
         if (!close || (again && again < close)) {
             st = fail(&e, RFBI_EFORMAT, a - 2, "unterminated placeholder (no '}}')");
             break;

@@ -14,13 +14,13 @@
  *   {{verdict COND}}                   "holds" / "does not hold", with the
  *                                      criterion shown in its numbers
  *   {{criterion COND}}                 the criterion alone, in its numbers
- *   {{min|max|argmin|argmax|mean|count|all|any|increasing|decreasing
+ *   {{min|max|argmin|argmax|mean|count|all|any|increasing|decreasing|upfrac
  *        KEY=RANGE (EXPR)}}            over a sweep: every query in EXPR
  *                                      gets KEY=value; RANGE a:b:step or v1,v2,...
  *   {{table ... }}                     a table: `row LABEL :: KEYS`,
  *                                      `rows KEY=RANGE :: KEYS`, `col HEAD :: EXPR | ...`,
  *                                      `caption TEXT` lines
- *   {{figure ID ... [cols=N]}}         a figure (or chosen panels) by id, with
+ *   {{figure ID ... [cols=N] [width=W]}}  a figure (or chosen panels) by id, with
  *                                      captions from its definition
  *   {{provenance}}                     the commands behind every value
  *   {{# comment}}                      nothing

@@ -318,7 +318,8 @@ local function latex_figure(div, panels, caption, number, cols)
       row[#row + 1] = raw(string.format(
         '%s\\begin{subfigure}[t]{%.3f\\linewidth}\n\\centering\n' ..
         '%s\\includegraphics[width=\\linewidth]{%s}\n\\caption{',
-        i == 1 and (anchor(id) .. '%\n') or '', g.w, anchor(img.identifier),
+        i == 1 and (anchor(id) .. '%\n') or '', tonumber(div.attributes.width or '') or g.w,
+        anchor(img.identifier),
         with_ext(img.src)))
       append(row, trim(img.caption))
       row[#row + 1] = raw('}' .. labels(img.identifier) .. '\n\\end{subfigure}%\n')

@@ -94,11 +94,11 @@ static void test_csv_sigma_has_the_documented_header_and_rows(void **state)
     assert_true(strncmp(r.out, "quantity,sigma\ny1,", 18) == 0);
     assert_non_null(strstr(r.out, "\nyb,"));
     assert_non_null(strstr(r.out, "\nab,"));
-    assert_int_equal(count_lines(r.out), 1 + 23);
+    assert_int_equal(count_lines(r.out), 1 + 26);
     run_free(&r);
     r = run_rfbi((const char *[]){"sigma", "base=fixed", "--format", "csv", NULL});
     assert_null(strstr(r.out, "yb"));
-    assert_int_equal(count_lines(r.out), 1 + 20);
+    assert_int_equal(count_lines(r.out), 1 + 22);
     run_free(&r);
     r = run_rfbi((const char *[]){"sigma", "mu=0.03", "--format", "csv", NULL});
     assert_non_null(strstr(r.out, "\nxi_e,"));
@@ -246,12 +246,12 @@ static void test_montecarlo_csv_has_the_documented_header_and_the_el_sigma(void 
         fail_msg("status %d: %s", r.status, r.err);
     const char *head = "quantity,sigma_mc,ci_low,ci_high,sigma_el,rel_diff\n";
     assert_true(strncmp(r.out, head, strlen(head)) == 0);
-    assert_int_equal(count_lines(r.out), 1 + 23);
+    assert_int_equal(count_lines(r.out), 1 + 26);
     run_result s = run_rfbi((const char *[]){"sigma", "mu=0.05", "--format", "csv", NULL});
     assert_int_equal(s.status, 0);
     /* every row: the interval holds sigma_mc, sigma_el is rfbi sigma's */
     const char *p = r.out + strlen(head), *q = strchr(s.out, '\n') + 1;
-    for (int k = 0; k < 23; k++) {
+    for (int k = 0; k < 26; k++) {
         char name[16], sname[16];
         double v[5], sel;
         assert_int_equal(sscanf(p, "%15[^,],%lf,%lf,%lf,%lf,%lf", name, &v[0], &v[1], &v[2],

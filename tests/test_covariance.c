@@ -35,7 +35,7 @@ static ctx C;
 static int setup(void **state)
 {
     (void)state;
-    if (covariance_workspace_alloc(31, 4 * 30 + 3, 0, &C.w) != RFBI_OK)
+    if (covariance_workspace_alloc(31, MODEL_NQ(30, MODEL_BASE_ISOLATED), 0, &C.w) != RFBI_OK)
         return -1;
     C.v1 = malloc(200 * sizeof(double));
     C.v2 = malloc(200 * sizeof(double));
@@ -212,8 +212,9 @@ static void test_the_modal_and_schur_routes_agree_from_1_to_100_stories(void **s
     const size_t Ns[] = {1, 2, 5, 10, 30, 100};
     const double xie[] = {0.0, 0.03, 0.5, 20.0};
     covariance_workspace *w;
-    assert_int_equal(covariance_workspace_alloc(101, 403, 0, &w), RFBI_OK);
-    double *v1 = malloc(403 * sizeof(double)), *v2 = malloc(403 * sizeof(double));
+    assert_int_equal(covariance_workspace_alloc(101, MODEL_NQ(100, MODEL_BASE_ISOLATED), 0, &w),
+                     RFBI_OK);
+    double *v1 = malloc(MODEL_NQ_MAX * sizeof(double)), *v2 = malloc(MODEL_NQ_MAX * sizeof(double));
     for (int in = 0; in < 2; in++) {
         spectrum_params sp = {0};
         if (in == 0) {

@@ -4,10 +4,16 @@
  * root; a locked isolator maps to the fixed-base building with the base
  * moving with the ground; PSD rows integrate (trapezoidal rule on a fine
  * grid, an independent third route) to the variances; workspaces survive a
- * change of N.
+ * change of N; the combined outputs (the shears V, Vb and the roof-to-ground
+ * displacement yt) equal the forces that carry them (closed forms).
  */
 #include "config.h"
 #include "engine.h"
+#include "frf.h"
+#include "model.h"
+#include "spectrum.h"
+
+#include <complex.h>
 #include "rfbi.h"
 #include "testutil.h"
 
@@ -30,7 +36,7 @@ static void test_a_locked_isolator_gives_the_fixed_base_building_on_a_moving_gro
     engine_result *lk = malloc(sizeof *lk), *fx = malloc(sizeof *fx);
     const char *lock[] = {"N", "3", "xi", "A", "Ts", "1.9", "Tb", "2.5", "xi_b", "0.04", "mu", "0.08", NULL};
     assert_int_equal(engine_sigma(e, cfg(lock), lk), RFBI_OK);
-    assert_true(lk->locked && lk->nq == 15);
+    assert_true(lk->locked && lk->nq == 18);
     const char *fixed[] = {"N", "3", "xi", "A", "Ts", "1.9", "base", "fixed", NULL};
     assert_int_equal(engine_sigma(e, cfg(fixed), fx), RFBI_OK);
     for (size_t g = 0; g < 4; g++)
@@ -52,7 +58,7 @@ static void test_psd_rows_integrate_to_the_variances(void **state)
     const char *kv[] = {"Ts", "0.8", "xi_b", "0.15", "xi_e", "0.05", NULL};
     config *c = cfg(kv);
     assert_int_equal(engine_sigma(e, c, r), RFBI_OK);
-    double sig[23];
+    double sig[26];
     memcpy(sig, r->sigma, sizeof sig);
     assert_int_equal(engine_psd_prepare(e, c, r), RFBI_OK);
     /* trapezoid on 0..50 Hz, h = 2e-4 Hz: every resonance here has damping
@@ -60,15 +66,15 @@ static void test_psd_rows_integrate_to_the_variances(void **state)
        steps (trapezoid error ~ (h / width)^2 < 1e-6); beyond 50 Hz Phi_g
        falls as f^-6 and the neglected tail is far below the tolerance */
     const double h = 2e-4, fmax = 50.0;
-    double acc[23] = {0}, row[24];
+    double acc[26] = {0}, row[27];
     const size_t steps = (size_t)(fmax / h + 0.5);
     for (size_t i = 0; i <= steps; i++) {
         assert_int_equal(engine_psd_row(e, (double)i * h, row), RFBI_OK);
         const double w = (i == 0 || i == steps) ? 0.5 * h : h;
-        for (size_t k = 0; k < 23; k++)
+        for (size_t k = 0; k < 26; k++)
             acc[k] += w * row[1 + k];
     }
-    for (size_t k = 0; k < 23; k++)
+    for (size_t k = 0; k < 26; k++)
         assert_rel(sqrt(acc[k]), sig[k], 1e-5, "sigma from the integrated PSD");
     free(r);
     engine_free(e);
@@ -102,7 +108,7 @@ static void test_an_engine_serves_configurations_of_different_N(void **state)
     assert_int_equal(engine_alloc(&e), RFBI_OK);
     engine_result *r = malloc(sizeof *r);
     const char *Ns[] = {"5", "12", "1", "5"};
-    size_t want[] = {23, 51, 7, 23};
+    size_t want[] = {26, 54, 10, 26};
     for (size_t i = 0; i < 4; i++) {
         const char *kv[] = {"N", Ns[i], "xi", "0.05", NULL};
         assert_int_equal(engine_sigma(e, cfg(kv), r), RFBI_OK);
@@ -115,9 +121,105 @@ static void test_an_engine_serves_configurations_of_different_N(void **state)
     engine_free(NULL);
 }
 
+/* sigma of output name in r (N stories, base), by its label. */
+static double out_sigma(const engine_result *r, size_t N, model_base b, const char *name)
+{
+    for (size_t k = 0; k < r->nq; k++) {
+        char nm[16];
+        model_output_label(N, b, k, nm, sizeof nm, NULL);
+        if (strcmp(nm, name) == 0)
+            return r->sigma[k];
+    }
+    fail_msg("no output %s", name);
+    return NAN;
+}
+
+static void test_the_shears_equal_the_forces_that_carry_them_by_both_routes(void **state)
+{
+    (void)state;
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    engine_result *r = malloc(sizeof *r);
+    for (int route = 0; route < 2; route++) {
+        const char *method = route ? "quadrature" : "lyapunov";
+        /* the isolator's shear is -(k_b y_b + (c_b + c_e) y_b'), and y_b, y_b'
+           are uncorrelated in a stationary response */
+        const char *iso[] = {"Ts", "0.7", "xi_b", "0.08", "xi_e", "0.12", "alpha", "0.8",
+                             "method", method, NULL};
+        assert_int_equal(engine_sigma(e, cfg(iso), r), RFBI_OK);
+        const double Mt = 1.0 / 0.8 + 5.0, wb = 2.0 * M_PI / 2.0;
+        const double kb = Mt * wb * wb, cb = 2.0 * (0.08 + 0.12) * wb * Mt;
+        const double yb = out_sigma(r, 5, MODEL_BASE_ISOLATED, "yb");
+        const double vb = out_sigma(r, 5, MODEL_BASE_ISOLATED, "vb");
+        assert_rel(out_sigma(r, 5, MODEL_BASE_ISOLATED, "Vb"), sqrt(kb * kb * yb * yb + cb * cb * vb * vb),
+                   1e-9, "sigma of the isolator shear");
+        /* a fixed base with story dashpots: the base shear is the first
+           story's force k y_1 + c_1 y_1' */
+        const char *fix[] = {"Ts", "0.6", "base", "fixed", "damping", "story", "xi", "0.05",
+                             "method", method, NULL};
+        assert_int_equal(engine_sigma(e, cfg(fix), r), RFBI_OK);
+        /* k from Eq. (1): the fixed period of unit-stiffness K0 scaled to Ts */
+        model *m;
+        assert_int_equal(model_alloc(5, MODEL_BASE_FIXED, &m), RFBI_OK);
+        assert_int_equal(model_build(m, &cfg(fix)->model), RFBI_OK);
+        const double k = m->k, c1 = 2.0 * 0.05 * sqrt(k * m->m);
+        model_free(m);
+        const double y1 = out_sigma(r, 5, MODEL_BASE_FIXED, "y1");
+        const double v1 = out_sigma(r, 5, MODEL_BASE_FIXED, "v1");
+        assert_rel(out_sigma(r, 5, MODEL_BASE_FIXED, "V"), sqrt(k * k * y1 * y1 + c1 * c1 * v1 * v1),
+                   1e-9, "sigma of the base shear");
+        /* on a fixed base the roof moves relative to the ground as y_N */
+        assert_true(out_sigma(r, 5, MODEL_BASE_FIXED, "yt") == out_sigma(r, 5, MODEL_BASE_FIXED, "y5"));
+    }
+    free(r);
+    engine_free(e);
+}
+
+static void test_the_roof_to_ground_sigma_is_the_cross_spectral_integral_not_a_sum_of_sigmas(void **state)
+{
+    (void)state;
+    /* sigma of y_b + y_5 from |H_yb + H_y5|^2 Phi_g integrated by the
+       trapezoid rule (as the PSD test above; every resonance >= 0.05 damped
+       at >= 0.4 Hz), against the engine's yt */
+    const char *kv[] = {"Ts", "0.9", "xi_b", "0.12", "xi_e", "0.06", NULL};
+    config *c = cfg(kv);
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    engine_result *r = malloc(sizeof *r);
+    assert_int_equal(engine_sigma(e, c, r), RFBI_OK);
+    model *m;
+    frf_workspace *w;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &c->model), RFBI_OK);
+    assert_int_equal(frf_workspace_alloc(m->n, m->nq, &w), RFBI_OK);
+    double complex *H = malloc(m->nq * sizeof *H);
+    const double h = 2e-4, fmax = 50.0;
+    const size_t steps = (size_t)(fmax / h + 0.5);
+    double acc = 0.0;
+    for (size_t i = 0; i <= steps; i++) {
+        const double f = (double)i * h;
+        assert_int_equal(frf_eval(w, m, 2.0 * M_PI * f, H, NULL), RFBI_OK);
+        const double complex s = H[5] + H[4]; /* yb (output N) + y5 (output N - 1) */
+        const double wt = (i == 0 || i == steps) ? 0.5 * h : h;
+        acc += wt * (creal(s) * creal(s) + cimag(s) * cimag(s)) * spectrum_phi(&c->spectrum, f);
+    }
+    const double yt = out_sigma(r, 5, MODEL_BASE_ISOLATED, "yt");
+    assert_rel(yt, sqrt(acc), 1e-5, "sigma of y_b + y_5");
+    /* and it is not the sum of the two sigmas */
+    const double sum = out_sigma(r, 5, MODEL_BASE_ISOLATED, "yb") + out_sigma(r, 5, MODEL_BASE_ISOLATED, "y5");
+    assert_true(fabs(yt - sum) > 1e-3 * sum);
+    free(H);
+    frf_workspace_free(w);
+    model_free(m);
+    free(r);
+    engine_free(e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_the_shears_equal_the_forces_that_carry_them_by_both_routes),
+        cmocka_unit_test(test_the_roof_to_ground_sigma_is_the_cross_spectral_integral_not_a_sum_of_sigmas),
         cmocka_unit_test(test_a_locked_isolator_gives_the_fixed_base_building_on_a_moving_ground),
         cmocka_unit_test(test_psd_rows_integrate_to_the_variances),
         cmocka_unit_test(test_mu_given_reports_the_solved_xi_e_and_its_iterations),

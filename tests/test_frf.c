@@ -58,7 +58,7 @@ static void test_absolute_accelerations_equal_one_minus_omega_squared_displaceme
     assert_int_equal(frf_workspace_alloc(m->n, m->nq, &w), RFBI_OK);
     for (size_t i = 0; i < sizeof omegas / sizeof omegas[0]; i++) {
         const double om = omegas[i];
-        double complex H[23];
+        double complex H[26];
         assert_int_equal(frf_eval(w, m, om, H, NULL), RFBI_OK);
         const double complex Yb = H[5];
         for (size_t f = 0; f < 5; f++) {
@@ -103,7 +103,7 @@ static void test_story_damping_with_base_mass_reproduces_eqs_16_to_20(void **sta
         for (size_t s = 0; s < sizeof omegas / sizeof omegas[0]; s++) {
             const double om = omegas[s];
             const double complex io = I * om;
-            double complex H[23], Q[6];
+            double complex H[26], Q[6];
             assert_int_equal(frf_eval(w, m, om, H, Q), RFBI_OK);
             double complex Hy[7]; /* Hy[0] = 0 (the base itself, relative), 1..n floors */
             Hy[0] = 0.0;
@@ -154,7 +154,7 @@ static void test_a_negative_frequency_is_refused(void **state)
     assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
     assert_int_equal(model_build(m, &p), RFBI_OK);
     assert_int_equal(frf_workspace_alloc(m->n, m->nq, &w), RFBI_OK);
-    double complex H[23];
+    double complex H[26];
     assert_int_equal(frf_eval(w, m, -1.0, H, NULL), RFBI_EINVAL);
     assert_int_equal(frf_eval(w, m, NAN, H, NULL), RFBI_EINVAL);
     frf_workspace_free(w);

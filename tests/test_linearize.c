@@ -29,7 +29,7 @@ static fixture *fx_new(size_t N)
     fixture *x = calloc(1, sizeof *x);
     assert_int_equal(model_alloc(N, MODEL_BASE_ISOLATED, &x->iso), RFBI_OK);
     assert_int_equal(model_alloc(N, MODEL_BASE_FIXED, &x->fixed), RFBI_OK);
-    assert_int_equal(covariance_workspace_alloc(N + 1, 4 * N + 3, 0, &x->w), RFBI_OK);
+    assert_int_equal(covariance_workspace_alloc(N + 1, MODEL_NQ(N, MODEL_BASE_ISOLATED), 0, &x->w), RFBI_OK);
     return x;
 }
 

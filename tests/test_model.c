@@ -148,8 +148,9 @@ static void test_outputs_are_named_in_the_documented_order(void **state)
 {
     (void)state;
     model *m = built(2, MODEL_BASE_ISOLATED, NULL);
-    const char *want[] = {"y1", "y2", "yb", "v1", "v2", "vb", "a1", "a2", "ab", "d1", "d2"};
-    assert_int_equal(m->nq, 11);
+    const char *want[] = {"y1", "y2", "yb", "v1", "v2", "vb", "a1",
+                          "a2", "ab", "d1", "d2", "V",  "Vb", "yt"};
+    assert_int_equal(m->nq, 14);
     for (size_t k = 0; k < m->nq; k++) {
         char name[16];
         const char *unit;
@@ -158,10 +159,14 @@ static void test_outputs_are_named_in_the_documented_order(void **state)
     }
     model_free(m);
     m = built(2, MODEL_BASE_FIXED, NULL);
-    assert_int_equal(m->nq, 8);
+    assert_int_equal(m->nq, 10);
     char name[16];
     model_output_name(m, 4, name, sizeof name, NULL);
     assert_string_equal(name, "a1");
+    model_output_name(m, 8, name, sizeof name, NULL);
+    assert_string_equal(name, "V");
+    model_output_name(m, 9, name, sizeof name, NULL);
+    assert_string_equal(name, "yt");
     model_free(m);
 }
 

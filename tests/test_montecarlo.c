@@ -11,7 +11,7 @@
  *    ln(1e6) / (2 xi w) rounded up to a step, omega_max h <= 0.25;
  *  - with mu' = 0 the ensemble sigma of every output of the isolated
  *    building agrees with the exact (Lyapunov) sigma within its interval at
- *    the Bonferroni level 1 - 0.05 / nq (23 outputs, so a single false
+ *    the Bonferroni level 1 - 0.05 / nq (26 outputs, so a single false
  *    alarm somewhere is 5 % likely, not 70 %), with every interval narrower
  *    than +-8 % so that the check could see an error of that size, and the
  *    sampled spectrum's sigma equals the exact one to 1e-6 (what the

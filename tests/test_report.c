@@ -47,8 +47,13 @@ static void test_every_figure_the_report_references_exists_and_nothing_is_left_u
     (void)state;
     char *md = slurp("report/report.md");
     assert_non_null(md);
-    /* Fig. 1, the 15 panels of Figs. 2-6 and the 10 of Figs. 7-10 */
-    assert_int_equal(check_refs(md, "src=\"", "\""), 26);
+    /* Fig. 1 and every panel of every figure definition, each once */
+    FILE *pp = popen("cat figures/*.ini | grep -c '^\\[fig[0-9]'", "r");
+    int panels = 0;
+    assert_non_null(pp);
+    assert_int_equal(fscanf(pp, "%d", &panels), 1);
+    pclose(pp);
+    assert_int_equal(check_refs(md, "src=\"", "\""), (size_t)panels + 1);
     assert_null(strstr(md, "{{"));
     free(md);
     char *eval = slurp("build/report/report.md");
@@ -84,31 +89,110 @@ static void test_the_pdf_opens_has_pages_and_carries_the_numbers(void **state)
     free(txt);
 }
 
+static double cli(const char *name, const char *const *args)
+{
+    run_result r = run_rfbi(args);
+    assert_int_equal(r.status, 0);
+    char key[32];
+    snprintf(key, sizeof key, "\n%s,", name);
+    const char *p = strstr(r.out, key);
+    assert_non_null(p);
+    const double v = strtod(p + strlen(key), NULL);
+    run_free(&r);
+    return v;
+}
+
+static size_t table_row(const char *md, const char *anchor, const char *label, char head[][64],
+                        double *v);
+
 static void test_a_number_in_a_table_equals_rfbi_sigma(void **state)
 {
     (void)state;
     char *md = slurp("report/report.md");
-    /* the Fig. 4 table's row T_s = 1.0: y5 fixed, y5 isolated (mm, 3 decimals) */
-    const char *row = strstr(md, "| 1.0 ");
-    assert_non_null(row);
-    double y5f, y5i;
-    assert_int_equal(sscanf(row, "| 1.0 | %lf | %lf |", &y5f, &y5i), 2);
-    run_result r = run_rfbi((const char *[]){"sigma", "Ts=1.0", "Tb=2.0", "xi=A", "xi_b=0.20",
-                                             "xi_e=0.20", "--format", "csv", NULL});
-    assert_int_equal(r.status, 0);
-    const char *p = strstr(r.out, "\ny5,");
-    assert_non_null(p);
-    assert_true(fabs(y5i - 1e3 * strtod(p + 4, NULL)) <= 5e-4 + 1e-12);
-    run_free(&r);
-    r = run_rfbi((const char *[]){"sigma", "Ts=1.0", "xi=A", "base=fixed", "--format", "csv",
-                                  NULL});
-    p = strstr(r.out, "\ny5,");
-    assert_true(fabs(y5f - 1e3 * strtod(p + 4, NULL)) <= 5e-4 + 1e-12);
-    run_free(&r);
+    char h[16][64];
+    double v[16];
+    /* the main configurations at T_s = 1.0: y5 fixed, y5 isolated (mm, 2 decimals) */
+    assert_true(table_row(md, "The main configurations", "1.0", h, v) >= 2);
+    const double y5i = cli("y5", (const char *[]){"sigma", "Ts=1.0", "Tb=2.0", "xi=A", "xi_b=0.10",
+                                                   "xi_e=0.10", "--format", "csv", NULL});
+    const double y5f = cli("y5", (const char *[]){"sigma", "Ts=1.0", "xi=A", "base=fixed", "--format",
+                                                   "csv", NULL});
+    assert_true(fabs(v[0] - 1e3 * y5f) <= 5e-3 + 1e-12);
+    assert_true(fabs(v[1] - 1e3 * y5i) <= 5e-3 + 1e-12);
     /* the appendix: numbered commands with the template lines using them */
-    assert_non_null(strstr(md, "`rfbi sigma Ts=0.5 Tb=2.0 input=M7.3`"));
+    assert_non_null(strstr(md, "`rfbi sigma "));
     assert_non_null(strstr(md, "`rfbi montecarlo "));
     assert_non_null(strstr(md, "`rfbi timehist "));
+    free(md);
+}
+
+/* The cells of the pipe-table row that starts with "| label" in the table
+   whose caption paragraph begins with anchor (pandoc's gfm writes the
+   caption after the table): its headings and up to 16 numbers. */
+static size_t table_row(const char *md, const char *anchor, const char *label, char head[][64],
+                        double *v)
+{
+    const char *t = strstr(md, anchor);
+    if (!t)
+        fail_msg("no table captioned '%s'", anchor);
+    /* back over the blank line before the caption, then to the table's start */
+    const char *end = t;
+    while (end > md && !(end[0] == '\n' && end[-1] == '\n'))
+        end--;
+    const char *start = end - 1;
+    while (start > md && !(start[0] == '\n' && start[-1] == '\n'))
+        start--;
+    char want[64];
+    snprintf(want, sizeof want, "\n| %s ", label);
+    const char *row = strstr(start, want), *hdr = strstr(start, "\n|");
+    if (!row || !hdr || row > end)
+        fail_msg("no row %s in the table captioned '%s'", label, anchor);
+    size_t n = 0;
+    const char *h = strchr(hdr + 2, '|') + 1, *c = strchr(row + 2, '|') + 1;
+    while (n < 16 && *c && *c != '\n') {
+        const char *he = strchr(h, '|'), *ce = strchr(c, '|');
+        if (!he || !ce || strchr(c, '\n') < ce)
+            break;
+        snprintf(head[n], 64, "%.*s", (int)(he - h), h);
+        v[n++] = strtod(c, NULL);
+        h = he + 1;
+        c = ce + 1;
+    }
+    return n;
+}
+
+static void test_the_summary_quotes_the_tables(void **state)
+{
+    (void)state;
+    char *md = slurp("report/report.md");
+    assert_non_null(md);
+    const char *labels[] = {"0.5", "1.0", "2.0"};
+    for (size_t r = 0; r < 3; r++) {
+        char hs[16][64], ht[16][64];
+        double vs[16], vt[16];
+        const size_t ns = table_row(md, "Key results", labels[r], hs, vs);
+        const size_t nt = table_row(md, "The main configurations", labels[r], ht, vt);
+        size_t matched = 0;
+        for (size_t i = 0; i < ns; i++)
+            for (size_t j = 0; j < nt; j++) {
+                /* the same column heading (padding aside) */
+                char a[64], b[64];
+                sscanf(hs[i], " %63[^\n]", a);
+                sscanf(ht[j], " %63[^\n]", b);
+                for (char *p = a + strlen(a); p > a && p[-1] == ' '; p--)
+                    p[-1] = 0;
+                for (char *p = b + strlen(b); p > b && p[-1] == ' '; p--)
+                    p[-1] = 0;
+                if (strcmp(a, b) != 0)
+                    continue;
+                if (vs[i] != vt[j])
+                    fail_msg("row %s, column %s: the summary says %g, the table %g", labels[r], a,
+                             vs[i], vt[j]);
+                matched++;
+            }
+        /* a5 fixed and isolated, V/W fixed and isolated, y_b */
+        assert_true(matched >= 5);
+    }
     free(md);
 }
 
@@ -142,6 +226,7 @@ int main(void)
         cmocka_unit_test(test_every_figure_the_report_references_exists_and_nothing_is_left_unfilled),
         cmocka_unit_test(test_the_pdf_opens_has_pages_and_carries_the_numbers),
         cmocka_unit_test(test_a_number_in_a_table_equals_rfbi_sigma),
+        cmocka_unit_test(test_the_summary_quotes_the_tables),
         cmocka_unit_test(test_a_second_make_report_recomputes_nothing_and_changes_no_byte),
     };
     return cmocka_run_group_tests_name("report", tests, NULL, NULL);

@@ -410,6 +410,34 @@ static void test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_al
     free(b);
 }
 
+static void test_the_design_quantities_match_their_independent_computations(void **state)
+{
+    (void)state;
+    char *doc = NULL;
+    run_result r = render("EX1: {{mu_for Ts=0.8 xi_e=0.12 | %.12e}}\n"
+                          "EX2: {{sigma d1 Ts=0.8 base=fixed h=2.5 / val h Ts=0.8 h=2.5 | %.10e}}\n"
+                          "EX3: {{sigma V Ts=0.8 base=fixed / val N | g | %.10e}}\n",
+                          "/tmp/rfbi-tmpl-design.md", &doc);
+    if (r.status != 0)
+        fail_msg("rfbi report: %s", r.err);
+    /* the friction coefficient of the map, given to the root solve of Eq. (7),
+       gives back the xi_e it was mapped from (the solve's tolerance 1e-10) */
+    char mu[64];
+    snprintf(mu, sizeof mu, "mu=%.15g", ex_num(doc, 1));
+    const double xie = cli_sigma("xi_e", (const char *[]){"Ts=0.8", mu, NULL});
+    assert_rel(xie, 0.12, 1e-8, "xi_e of the mapped mu'");
+    /* the drift ratio is the drift over the story height */
+    assert_rel(ex_num(doc, 2),
+               cli_sigma("d1", (const char *[]){"Ts=0.8", "base=fixed", NULL}) / 2.5, 1e-9,
+               "drift ratio");
+    /* the base-shear coefficient: V over the superstructure's weight N m g */
+    assert_rel(ex_num(doc, 3),
+               cli_sigma("V", (const char *[]){"Ts=0.8", "base=fixed", NULL}) / (5.0 * 9.80665),
+               1e-9, "V/W");
+    run_free(&r);
+    free(doc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -417,6 +445,7 @@ int main(void)
         cmocka_unit_test(test_each_template_error_names_line_and_column_and_writes_nothing),
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),
         cmocka_unit_test(test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike),
+        cmocka_unit_test(test_the_design_quantities_match_their_independent_computations),
     };
     return cmocka_run_group_tests_name("tmpl", tests, NULL, NULL);
 }
