@@ -8,11 +8,12 @@ set output out.".png"
 set title "Φ_g(f) for the three Table 1 fits (one-sided, per Hz)" font ",15"
 set xlabel "frequency f (Hz)"
 set ylabel "Φ_g (cm^2/s^3)"
+set logscale x
 set xrange [0.01:10]
 set logscale y
 set format y "10^{%L}"
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside right top Left reverse samplen 3 spacing 1.2 font ",14"
+set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
@@ -20,6 +21,8 @@ plot \
   "fig2.dat" using 1:3 with linespoints lw 1.5 dt 2 lc rgb "#D55E00" pt 5 ps 1.1 pi 100 title "M = 6.7", \
   "fig2.dat" using 1:4 with linespoints lw 1.5 dt 3 lc rgb "#009E73" pt 9 ps 1.1 pi 100 title "M = 6.0"
 set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
+set title font ",10"
+set key font ",9"
 set output out.".pdf"
 replot
 unset output

@@ -8,11 +8,12 @@ set output out.".png"
 set title "PSD of the relative displacement of the 5th floor" font ",15"
 set xlabel "frequency f (Hz)"
 set ylabel "S_{y5} (m^2/Hz)"
+set logscale x
 set xrange [0.01:10]
 set logscale y
 set format y "10^{%L}"
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside right top Left reverse samplen 3 spacing 1.2 font ",14"
+set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
@@ -22,6 +23,8 @@ plot \
   "fig4a.dat" using 1:5 with linespoints lw 1.5 dt 4 lc rgb "#CC79A7" pt 13 ps 1.1 pi 100 title "T_s = 1.5 s", \
   "fig4a.dat" using 1:6 with linespoints lw 1.5 dt 5 lc rgb "#E69F00" pt 6 ps 1.1 pi 100 title "T_s = 2.0 s"
 set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
+set title font ",10"
+set key font ",9"
 set output out.".pdf"
 replot
 unset output

@@ -8,23 +8,26 @@ set output out.".png"
 set title "σ of the 5th-floor (solid) and base (dashed) absolute accelerations" font ",15"
 set xlabel "T_s (s)"
 set ylabel "σ (m/s^2)"
-set xrange [0.10000000000000001:2]
+set xrange [0.062000000000000006:2.0379999999999998]
+set xtics 0.10000000000000001, 0.5
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside right top Left reverse samplen 3 spacing 1.2 font ",14"
+set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
-  "fig5e.dat" using 1:2 with linespoints lw 1.5 dt 1 lc rgb "#0072B2" pt 7 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.05, a5", \
-  "fig5e.dat" using 1:3 with linespoints lw 1.5 dt 2 lc rgb "#0072B2" pt 7 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.05, ab", \
-  "fig5e.dat" using 1:4 with linespoints lw 1.5 dt 1 lc rgb "#D55E00" pt 5 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.10, a5", \
-  "fig5e.dat" using 1:5 with linespoints lw 1.5 dt 2 lc rgb "#D55E00" pt 5 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.10, ab", \
-  "fig5e.dat" using 1:6 with linespoints lw 1.5 dt 1 lc rgb "#009E73" pt 9 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.15, a5", \
-  "fig5e.dat" using 1:7 with linespoints lw 1.5 dt 2 lc rgb "#009E73" pt 9 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.15, ab", \
-  "fig5e.dat" using 1:8 with linespoints lw 1.5 dt 1 lc rgb "#CC79A7" pt 13 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.20, a5", \
-  "fig5e.dat" using 1:9 with linespoints lw 1.5 dt 2 lc rgb "#CC79A7" pt 13 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.20, ab", \
-  "fig5e.dat" using 1:10 with linespoints lw 1.5 dt 1 lc rgb "#E69F00" pt 6 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.25, a5", \
-  "fig5e.dat" using 1:11 with linespoints lw 1.5 dt 2 lc rgb "#E69F00" pt 6 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.25, ab"
+  "fig5e.dat" using 1:2 with linespoints lw 1.5 dt 1 lc rgb "#0072B2" pt 7 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.05", \
+  "fig5e.dat" using 1:3 with linespoints lw 1.5 dt 2 lc rgb "#0072B2" pt 7 ps 1.1 pi 19 notitle, \
+  "fig5e.dat" using 1:4 with linespoints lw 1.5 dt 1 lc rgb "#D55E00" pt 5 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.10", \
+  "fig5e.dat" using 1:5 with linespoints lw 1.5 dt 2 lc rgb "#D55E00" pt 5 ps 1.1 pi 19 notitle, \
+  "fig5e.dat" using 1:6 with linespoints lw 1.5 dt 1 lc rgb "#009E73" pt 9 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.15", \
+  "fig5e.dat" using 1:7 with linespoints lw 1.5 dt 2 lc rgb "#009E73" pt 9 ps 1.1 pi 19 notitle, \
+  "fig5e.dat" using 1:8 with linespoints lw 1.5 dt 1 lc rgb "#CC79A7" pt 13 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.20", \
+  "fig5e.dat" using 1:9 with linespoints lw 1.5 dt 2 lc rgb "#CC79A7" pt 13 ps 1.1 pi 19 notitle, \
+  "fig5e.dat" using 1:10 with linespoints lw 1.5 dt 1 lc rgb "#E69F00" pt 6 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.25", \
+  "fig5e.dat" using 1:11 with linespoints lw 1.5 dt 2 lc rgb "#E69F00" pt 6 ps 1.1 pi 19 notitle
 set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
+set title font ",10"
+set key font ",9"
 set output out.".pdf"
 replot
 unset output
