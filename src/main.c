@@ -747,11 +747,7 @@ static char *read_text(const char *path)
         return NULL;
     sbuf sb;
     sbuf_init(&sb);
-    char buf[8192];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
-        sbuf_append(&sb, buf, n);
-    const int bad = ferror(fp) || sbuf_status(&sb) != RFBI_OK;
+    const int bad = sbuf_read(&sb, fp) != RFBI_OK;
     fclose(fp);
     if (bad) {
         sbuf_free(&sb);
@@ -874,9 +870,17 @@ static int cmd_report(int argc, char **argv)
         fprintf(stderr, "rfbi: report: verification: %s\n", err);
         rc = st == RFBI_EINVAL ? EXIT_INPUT : EXIT_NUMERIC;
     }
+    /* two passes: the first computes every value (so the verification's
+       counts and largest difference are final wherever the text quotes them),
+       the second, all from the cache, is the document */
     if (rc == 0 &&
-        (st = tmpl_render(q, text, tmplpath, defs, nfiles, figdir, &doc, err, sizeof err)) !=
+        (st = tmpl_render(q, text, tmplpath, defs, nfiles, figdir, &doc, err, sizeof err)) ==
             RFBI_OK) {
+        sbuf_free(&doc);
+        sbuf_init(&doc);
+        st = tmpl_render(q, text, tmplpath, defs, nfiles, figdir, &doc, err, sizeof err);
+    }
+    if (rc == 0 && st != RFBI_OK) {
         fprintf(stderr, "rfbi: %s\n", err);
         rc = st == RFBI_EFORMAT || st == RFBI_EINVAL ? EXIT_INPUT : EXIT_NUMERIC;
     }

@@ -489,14 +489,9 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
         sbuf_printf(gp, "set logscale x\nset xrange [%.17g:%.17g]\n", p->start, p->stop);
     } else if (p->kind != FIGDEF_HISTORY) {
         const double span = p->stop - p->start;
+        /* gnuplot's own tics at round values; none falls outside the range */
         sbuf_printf(gp, "set xrange [%.17g:%.17g]\n", p->start - 0.02 * span,
                     p->stop + 0.02 * span);
-        if (p->kind != FIGDEF_PSD && p->npoints > 1) {
-            size_t k = 1;
-            while ((p->npoints - 1) / k > 8)
-                k = k == 1 ? 2 : k == 2 ? 5 : k == 5 ? 10 : k == 10 ? 20 : k == 20 ? 50 : 10 * k;
-            sbuf_printf(gp, "set xtics %.17g, %.17g\n", p->start, p->step * (double)k);
-        }
     } else {
         sbuf_printf(gp, "set xrange [%.17g:%.17g]\n", p->start, p->stop);
     }
@@ -504,7 +499,7 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
         sbuf_puts(gp, "set logscale y\nset format y \"10^{%L}\"\n");
     sbuf_puts(gp, "set grid lw 0.5 lc rgb \"#c0c0c0\"\n");
     /* the legend below the plot, so the plot keeps the panel's width */
-    sbuf_puts(gp, "set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 "
+    sbuf_puts(gp, "set key outside top center horizontal Left reverse samplen 3 spacing 1.1 "
                   "maxcols 3 font \",13\"\n");
     sbuf_puts(gp, "set border lw 1\nset tics out nomirror\n");
     /* ... and a marker per curve every tenth of the range, so that even
@@ -515,9 +510,9 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
     const size_t every = p->npoints / 10 > 1 ? p->npoints / 10 : 1;
     if (p->kind == FIGDEF_MONTECARLO || p->kind == FIGDEF_HISTORY || p->kind == FIGDEF_PEAKS) {
         plot_lines_nonlinear(p, gp, colour, dash, marker);
-        sbuf_puts(gp, "set terminal pdfcairo size 7.5in,5in enhanced font \"DejaVu Sans,11\" "
-                      "linewidth 2\n");
-        sbuf_puts(gp, "set title font \",10\"\nset key font \",9\"\n");
+        sbuf_puts(gp, "set terminal pdfcairo size 4.8in,3.4in enhanced font \"DejaVu Sans,9\" "
+                      "linewidth 1.5\n");
+        sbuf_puts(gp, "unset title\nset key font \",8\"\n");
         sbuf_puts(gp, "set output out.\".pdf\"\nreplot\nunset output\n");
         return sbuf_status(gp);
     }
@@ -540,8 +535,8 @@ int plot_panel_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
             }
             sbuf_puts(gp, (ci + 1 == p->ncurves && q + 1 == p->nq) ? "\n" : ", \\\n");
         }
-    sbuf_puts(gp, "set terminal pdfcairo size 7.5in,5in enhanced font \"DejaVu Sans,11\" linewidth 2\n");
-    sbuf_puts(gp, "set title font \",10\"\nset key font \",9\"\n");
+    sbuf_puts(gp, "set terminal pdfcairo size 4.8in,3.4in enhanced font \"DejaVu Sans,9\" linewidth 1.5\n");
+    sbuf_puts(gp, "unset title\nset key font \",8\"\n");
     sbuf_puts(gp, "set output out.\".pdf\"\nreplot\nunset output\n");
     return sbuf_status(gp);
 }
@@ -646,11 +641,7 @@ int plot_pdf_date(const char *path)
     /* the Info dictionary is near the end: read the file, find the key */
     sbuf sb;
     sbuf_init(&sb);
-    char buf[65536];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
-        sbuf_append(&sb, buf, n);
-    int st = sbuf_status(&sb);
+    int st = sbuf_read(&sb, fp);
     const char key[] = "/CreationDate (";
     const char *text = sbuf_text(&sb), *hit = NULL;
     for (size_t i = 0; st == RFBI_OK && i + sizeof key - 1 <= sb.len; i++)

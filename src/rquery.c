@@ -232,20 +232,32 @@ static int key_of(const char *kind, const config *c, sbuf *key)
     return config_canonical(c, key);
 }
 
+/* keys as a finished configuration (q->c), its cache key (kind, then the
+   canonical text) in *key (the caller frees it), and *v the cached entry of
+   *n values, or NULL on a miss. */
+static int entry_lookup(rquery *q, const char *kind, const char *keys, sbuf *key,
+                        const double **v, size_t *n, char *err, size_t errlen)
+{
+    *v = NULL;
+    *n = 0;
+    sbuf_init(key);
+    int st = make_config(q->c, keys, err, errlen);
+    if (st == RFBI_OK)
+        st = key_of(kind, q->c, key);
+    if (st == RFBI_OK && (*v = qcache_get(q->mem, sbuf_text(key), n)))
+        q->served++;
+    return st;
+}
+
 /* The sigma entry of keys (computed on a miss). */
 static int sigma_entry(rquery *q, const char *keys, const double **v, char *err, size_t errlen)
 {
-    int st = make_config(q->c, keys, err, errlen);
-    if (st != RFBI_OK)
-        return st;
     sbuf key;
-    st = key_of("sigma", q->c, &key);
     size_t n = 0;
-    *v = st == RFBI_OK ? qcache_get(q->mem, sbuf_text(&key), &n) : NULL;
-    if (*v) {
-        q->served++;
+    int st = entry_lookup(q, "sigma", keys, &key, v, &n, err, errlen);
+    if (st != RFBI_OK || *v) {
         sbuf_free(&key);
-        return RFBI_OK;
+        return st;
     }
     double *buf = malloc((RQ_HEAD + 2 * MODEL_NQ_MAX) * sizeof *buf);
     engine_result *r = malloc(sizeof *r);
@@ -270,24 +282,19 @@ static int sigma_entry(rquery *q, const char *keys, const double **v, char *err,
 static int psd_entry(rquery *q, const char *name, const char *keys, const double **v, char *err,
                      size_t errlen)
 {
-    int st = make_config(q->c, keys, err, errlen);
-    if (st != RFBI_OK)
-        return st;
-    long idx = -1;
-    if (strcmp(name, "input") != 0 && (idx = output_index(q->c, name)) < 0) {
-        snprintf(err, errlen, "no output '%s' (or 'input')", name);
-        return RFBI_EINVAL;
-    }
+    char kind[64];
+    snprintf(kind, sizeof kind, "psdpeak %.40s", name);
     sbuf key;
-    sbuf_init(&key);
-    sbuf_printf(&key, "psdpeak %s ", name);
-    st = config_canonical(q->c, &key);
     size_t n = 0;
-    *v = st == RFBI_OK ? qcache_get(q->mem, sbuf_text(&key), &n) : NULL;
-    if (*v) {
-        q->served++;
+    int st = entry_lookup(q, kind, keys, &key, v, &n, err, errlen);
+    long idx = -1;
+    if (st == RFBI_OK && strcmp(name, "input") != 0 && (idx = output_index(q->c, name)) < 0) {
+        snprintf(err, errlen, "no output '%s' (or 'input')", name);
+        st = RFBI_EINVAL;
+    }
+    if (st != RFBI_OK || *v) {
         sbuf_free(&key);
-        return RFBI_OK;
+        return st;
     }
     engine_result *r = malloc(sizeof *r);
     double *row = malloc((MODEL_NQ_MAX + 1) * sizeof *row);
@@ -408,18 +415,13 @@ static int word_number(const char *w, double lo, double *out, char *err, size_t 
 static int moments_entry(rquery *q, const char *keys, const double **v, size_t *nq, char *err,
                          size_t errlen)
 {
-    int st = make_config(q->c, keys, err, errlen);
-    if (st != RFBI_OK)
-        return st;
     sbuf key;
-    st = key_of("moments", q->c, &key);
     size_t n = 0;
-    *v = st == RFBI_OK ? qcache_get(q->mem, sbuf_text(&key), &n) : NULL;
-    if (*v) {
-        q->served++;
-        *nq = n / 3 - 1;
+    int st = entry_lookup(q, "moments", keys, &key, v, &n, err, errlen);
+    if (st != RFBI_OK || *v) {
+        *nq = *v ? n / 3 - 1 : 0;
         sbuf_free(&key);
-        return RFBI_OK;
+        return st;
     }
     engine_result *r = malloc(sizeof *r);
     double *row = malloc((MODEL_NQ_MAX + 1) * sizeof *row);

@@ -103,3 +103,14 @@ int sbuf_status(const sbuf *sb)
 {
     return sb->status;
 }
+
+int sbuf_read(sbuf *sb, FILE *fp)
+{
+    char buf[65536];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
+        sbuf_append(sb, buf, n);
+    if (ferror(fp) && sb->status == RFBI_OK)
+        return RFBI_EIO;
+    return sb->status;
+}

@@ -9,6 +9,7 @@
 #define SBUF_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 typedef struct {
     char *text;   /* NUL-terminated contents, or NULL when empty */
@@ -33,6 +34,9 @@ int sbuf_append(sbuf *sb, const char *s, size_t n);
 int sbuf_puts(sbuf *sb, const char *s);
 /* Append a double that round-trips exactly (%.17g; "nan"/"inf" as C prints). */
 int sbuf_double(sbuf *sb, double x);
+/* Append the rest of stream fp (binary-safe).  Returns the sticky status, or
+   RFBI_EIO when the stream reports an error. */
+int sbuf_read(sbuf *sb, FILE *fp);
 /* The text so far ("" when empty); valid until the next append or free. */
 const char *sbuf_text(const sbuf *sb);
 /* The sticky status: RFBI_OK or the first error. */

@@ -130,7 +130,7 @@ static void draw(cairo_t *cr, size_t N)
     cairo_set_line_width(cr, 2.5);
     /* the ground acceleration arrow */
     arrow(cr, 140, ground + 40, 260);
-    text(cr, 140, ground + 75, 24, "ground acceleration \xc3\xbf_g (t)", 0);
+    text(cr, 275, ground + 48, 24, "ground acceleration \xc3\xbf_g (t)", 0);
 
     /* isolator: laminated rubber bearing (left) and friction plates (right) */
     const double iy0 = ground - iso_h;
@@ -193,8 +193,11 @@ static void draw(cairo_t *cr, size_t N)
         snprintf(buf, sizeof buf, "y_%zu", i);
         text(cr, right + 120, y + slab * 0.4 + 8, 22, buf, 0);
     }
-    text(cr, 60, H - 20, 18,
+    text(cr, 60, H - 40, 18,
          "y_i: floor i relative to the base;  y_b: base relative to the ground", 0);
+    /* both damping variants, labelled: the dashpots drawn are damping=story's */
+    text(cr, 60, H - 14, 18,
+         "c_i: story dashpots (damping=story); the default, modal damping, draws none", 0);
 }
 
 static int render_png(size_t N, const char *path)

@@ -1084,7 +1084,8 @@ static int form_verdict(ev *e, int verdict, sbuf *out)
     if (st != RFBI_OK)
         return st;
     if (verdict)
-        sbuf_printf(out, "%s (%s)", v.v != 0.0 ? "holds" : "does not hold", v.shown);
+        sbuf_printf(out, "%s (criterion %s: %s)", v.v != 0.0 ? "holds" : "does not hold",
+                    v.v != 0.0 ? "met" : "not met", v.shown);
     else
         sbuf_puts(out, v.shown);
     return RFBI_OK;
@@ -1167,7 +1168,8 @@ static int form_figure(ev *e, sbuf *out)
     sbuf_puts(out, "}\n");
     for (size_t i = 0; i < np; i++) {
         sbuf_puts(out, "![");
-        tmpl_caption(pan[i]->title, out);
+        if (np > 1) /* one panel: the figure's caption says it all */
+            tmpl_caption(pan[i]->title, out);
         sbuf_printf(out, "](%s/%s){#%s}\n\n", e->figdir, pan[i]->id, pan[i]->id);
     }
     /* the figure's title less its "Fig. N:" label, which the layout adds */
@@ -1176,7 +1178,12 @@ static int form_figure(ev *e, sbuf *out)
         t = colon + 1;
     while (*t == ' ')
         t++;
-    tmpl_caption(t, out);
+    /* a sentence: its first letter upper-case */
+    char cap[FIGDEF_TEXT];
+    snprintf(cap, sizeof cap, "%s", t);
+    if (cap[0] >= 'a' && cap[0] <= 'z')
+        cap[0] = (char)(cap[0] - 'a' + 'A');
+    tmpl_caption(cap, out);
     sbuf_puts(out, ".\n:::");
     return sbuf_status(out);
 }

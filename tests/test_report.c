@@ -9,20 +9,6 @@
 
 #include <sys/stat.h>
 
-static char *slurp(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    fseek(fp, 0, SEEK_END);
-    const long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    const size_t got = fread(s, 1, (size_t)n, fp);
-    s[got] = '\0';
-    fclose(fp);
-    return s;
-}
 
 /* Every src="..." / ](...) target under figures/ exists; the count. */
 static size_t check_refs(const char *text, const char *open, const char *close)
@@ -45,7 +31,7 @@ static size_t check_refs(const char *text, const char *open, const char *close)
 static void test_every_figure_the_report_references_exists_and_nothing_is_left_unfilled(void **state)
 {
     (void)state;
-    char *md = slurp("report/report.md");
+    char *md = slurp_text("report/report.md");
     assert_non_null(md);
     /* Fig. 1 and every panel of every figure definition, each once */
     FILE *pp = popen("cat figures/*.ini | grep -c '^\\[fig[0-9]'", "r");
@@ -56,7 +42,7 @@ static void test_every_figure_the_report_references_exists_and_nothing_is_left_u
     assert_int_equal(check_refs(md, "src=\"", "\""), (size_t)panels + 1);
     assert_null(strstr(md, "{{"));
     free(md);
-    char *eval = slurp("build/report/report.md");
+    char *eval = slurp_text("build/report/report.md");
     assert_non_null(eval);
     assert_null(strstr(eval, "{{"));
     free(eval);
@@ -81,7 +67,7 @@ static void test_the_pdf_opens_has_pages_and_carries_the_numbers(void **state)
     snprintf(want, sizeof want, "%.3f mm", 1e3 * strtod(p + 4, NULL));
     run_free(&r);
     assert_int_equal(system("pdftotext report/report.pdf build/report-test.txt"), 0);
-    char *txt = slurp("build/report-test.txt");
+    char *txt = slurp_text("build/report-test.txt");
     if (!strstr(txt, want))
         fail_msg("the PDF's text lacks %s", want);
     assert_null(strstr(txt, "{{"));
@@ -108,7 +94,7 @@ static size_t table_row(const char *md, const char *anchor, const char *label, c
 static void test_a_number_in_a_table_equals_rfbi_sigma(void **state)
 {
     (void)state;
-    char *md = slurp("report/report.md");
+    char *md = slurp_text("report/report.md");
     char h[16][64];
     double v[16];
     /* the main configurations at T_s = 1.0: y5 fixed, y5 isolated (mm, 2 decimals) */
@@ -164,7 +150,7 @@ static size_t table_row(const char *md, const char *anchor, const char *label, c
 static void test_the_summary_quotes_the_tables(void **state)
 {
     (void)state;
-    char *md = slurp("report/report.md");
+    char *md = slurp_text("report/report.md");
     assert_non_null(md);
     const char *labels[] = {"0.5", "1.0", "2.0"};
     for (size_t r = 0; r < 3; r++) {

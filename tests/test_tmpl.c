@@ -14,20 +14,6 @@
 
 #include <sys/stat.h>
 
-static char *slurp(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    fseek(fp, 0, SEEK_END);
-    const long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    const size_t got = fread(s, 1, (size_t)n, fp);
-    s[got] = '\0';
-    fclose(fp);
-    return s;
-}
 
 static void spit(const char *path, const char *text)
 {
@@ -49,7 +35,7 @@ static run_result render(const char *text, const char *outpath, char **out)
     run_result r = run_rfbi((const char *[]){"report", "--template", tpath, "--out", outpath,
                                              "figures/fig2.ini", NULL});
     if (out)
-        *out = slurp(outpath);
+        *out = slurp_text(outpath);
     unlink(tpath);
     return r;
 }
@@ -156,7 +142,7 @@ static const char *const examples[] = {
 static void test_every_readme_example_gives_what_the_cli_prints(void **state)
 {
     (void)state;
-    char *readme = slurp("README.md");
+    char *readme = slurp_text("README.md");
     assert_non_null(readme);
     size_t n = sizeof examples / sizeof examples[0];
     char tmpl[8192] = "";
@@ -261,8 +247,8 @@ static void test_every_readme_example_gives_what_the_cli_prints(void **state)
                cli_sigma("y5", (const char *[]){"Ts=0.5", "xi_b=0.10", "xi_e=0.10", NULL}),
                5e-4, "EX16 key set");
     ex_text(doc, 17, t, sizeof t);
-    snprintf(want, sizeof want, "%s (%.2f mm > 2)", 1e3 * y5 > 2 ? "holds" : "does not hold",
-             1e3 * y5);
+    snprintf(want, sizeof want, "%s (criterion %s: %.2f mm > 2)",
+             1e3 * y5 > 2 ? "holds" : "does not hold", 1e3 * y5 > 2 ? "met" : "not met", 1e3 * y5);
     assert_string_equal(t, want);
     ex_text(doc, 18, t, sizeof t);
     assert_string_equal(t, y5 > 0.01 ? "above" : "below");
@@ -380,7 +366,7 @@ static char *pipeline(const char *tmpl, const char *dir)
     if (system(cmd) != 0)
         fail_msg("the pandoc/pdflatex pipeline failed in %s", dir);
     snprintf(path, sizeof path, "%s/report.txt", dir);
-    return slurp(path);
+    return slurp_text(path);
 }
 
 static void test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike(void **state)
@@ -394,7 +380,7 @@ static void test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_al
     char *b = pipeline(tmpl, "/tmp/rfbi-tmpl-pipe-b");
     char want[64];
     snprintf(want, sizeof want, "%.6e", cli_sigma("y3", (const char *[]){"Ts=0.73", NULL}));
-    char *md = slurp("/tmp/rfbi-tmpl-pipe-a/report.md");
+    char *md = slurp_text("/tmp/rfbi-tmpl-pipe-a/report.md");
     if (!strstr(md, want))
         fail_msg("report.md lacks the new number %s", want);
     if (!strstr(a, want))

@@ -98,6 +98,17 @@ static inline void run_free(run_result *r)
     free(r->err);
 }
 
+/* The whole file at path, NUL-terminated (the caller frees it), or NULL. */
+static inline char *slurp_text(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    char *s = slurp_fd(fileno(fp));
+    fclose(fp);
+    return s;
+}
+
 /* Number of '\n' in s. */
 static inline size_t count_lines(const char *s)
 {
