@@ -9,9 +9,8 @@ set title "σ of the base displacement: the price of a longer period" font ",15"
 set xlabel "T_b (s)"
 set ylabel "σ_{yb} (mm)"
 set xrange [0.93999999999999995:4.0599999999999996]
-set xtics 1, 0.5
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
@@ -19,9 +18,9 @@ plot \
   "fig11c.dat" using 1:3 with linespoints lw 1.5 dt 2 lc rgb "#D55E00" pt 5 ps 1.1 pi 6 title "ξ_e = 0.20 held", \
   "fig11c.dat" using 1:4 with linespoints lw 1.5 dt 3 lc rgb "#009E73" pt 9 ps 1.1 pi 6 title "μ′ = 0.01 held", \
   "fig11c.dat" using 1:5 with linespoints lw 1.5 dt 4 lc rgb "#CC79A7" pt 13 ps 1.1 pi 6 title "μ′ = 0.05 held"
-set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
-set title font ",10"
-set key font ",9"
+set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
+unset title
+set key font ",8"
 set output out.".pdf"
 replot
 unset output

@@ -9,9 +9,8 @@ set title "σ_{a5} / σ_{ab}: the 5th floor's absolute acceleration over the iso
 set xlabel "T_s (s)"
 set ylabel "σ_{a5} / σ_{ab}"
 set xrange [0.062000000000000006:2.0379999999999998]
-set xtics 0.10000000000000001, 0.5
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
@@ -20,9 +19,9 @@ plot \
   "fig12b.dat" using 1:4 with linespoints lw 1.5 dt 3 lc rgb "#009E73" pt 9 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.15", \
   "fig12b.dat" using 1:5 with linespoints lw 1.5 dt 4 lc rgb "#CC79A7" pt 13 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.20", \
   "fig12b.dat" using 1:6 with linespoints lw 1.5 dt 5 lc rgb "#E69F00" pt 6 ps 1.1 pi 19 title "ξ_b = ξ_e = 0.25"
-set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
-set title font ",10"
-set key font ",9"
+set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
+unset title
+set key font ",8"
 set output out.".pdf"
 replot
 unset output

@@ -13,7 +13,7 @@ set xrange [0.01:10]
 set logscale y
 set format y "10^{%L}"
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
@@ -22,9 +22,9 @@ plot \
   "fig4d.dat" using 1:4 with linespoints lw 1.5 dt 3 lc rgb "#009E73" pt 9 ps 1.1 pi 100 title "T_s = 1.0 s", \
   "fig4d.dat" using 1:5 with linespoints lw 1.5 dt 4 lc rgb "#CC79A7" pt 13 ps 1.1 pi 100 title "T_s = 1.5 s", \
   "fig4d.dat" using 1:6 with linespoints lw 1.5 dt 5 lc rgb "#E69F00" pt 6 ps 1.1 pi 100 title "T_s = 2.0 s"
-set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
-set title font ",10"
-set key font ",9"
+set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
+unset title
+set key font ",8"
 set output out.".pdf"
 replot
 unset output

@@ -7,11 +7,10 @@ set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
 set output out.".png"
 set title "σ of the 5th-floor (solid) and base (dashed) displacements" font ",15"
 set xlabel "ξ_b"
-set ylabel "σ (m)"
+set ylabel "σ (mm)"
 set xrange [0.012400000000000001:0.40760000000000002]
-set xtics 0.02, 0.050000000000000003
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
@@ -25,9 +24,9 @@ plot \
   "fig6a.dat" using 1:9 with linespoints lw 1.5 dt 2 lc rgb "#CC79A7" pt 13 ps 1.1 pi 7 notitle, \
   "fig6a.dat" using 1:10 with linespoints lw 1.5 dt 1 lc rgb "#E69F00" pt 6 ps 1.1 pi 7 title "T_s = 2.0 s", \
   "fig6a.dat" using 1:11 with linespoints lw 1.5 dt 2 lc rgb "#E69F00" pt 6 ps 1.1 pi 7 notitle
-set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
-set title font ",10"
-set key font ",9"
+set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
+unset title
+set key font ",8"
 set output out.".pdf"
 replot
 unset output

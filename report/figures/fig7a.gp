@@ -9,19 +9,18 @@ set title "σ_{MC} / σ_{EL} of the base displacement (logarithmic axis)" font "
 set xlabel "μ′"
 set ylabel "σ_{MC} / σ_{EL}"
 set xrange [-0.0030000000000000001:0.153]
-set xtics 0, 0.025000000000000001
 set logscale y
 set format y "10^{%L}"
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
   1 with lines lw 1.5 lc rgb "#000000" title "equivalent linearization", \
   "fig7a.dat" using 1:($3/$2):($4/$2):($5/$2) with yerrorlines lw 1.5 dt 1 lc rgb "#0072B2" pt 7 ps 1.3 title "200 samples of 20 s: Monte Carlo / EL, 95% interval"
-set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
-set title font ",10"
-set key font ",9"
+set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
+unset title
+set key font ",8"
 set output out.".pdf"
 replot
 unset output

@@ -10,15 +10,15 @@ set xlabel "t (s)"
 set ylabel "a_5 (m/s^2)"
 set xrange [0:120]
 set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside bottom center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
 set border lw 1
 set tics out nomirror
 plot \
   "fig9c.dat" using 1:2 with lines lw 0.9 dt 1 lc rgb "#0072B2" title "fixed base", \
   "fig9c.dat" using 1:3 with lines lw 1.2 dt 2 lc rgb "#D55E00" title "isolated, μ′ = 0.05"
-set terminal pdfcairo size 7.5in,5in enhanced font "DejaVu Sans,11" linewidth 2
-set title font ",10"
-set key font ",9"
+set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
+unset title
+set key font ",8"
 set output out.".pdf"
 replot
 unset output
