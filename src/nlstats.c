@@ -15,20 +15,24 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The cache key: the kind, then the canonical configuration. */
-static int key_of(const char *kind, const config *c, sbuf *key)
+/* The cache key of c (the kind, then the canonical configuration) in *key,
+   which the caller frees, and the cached entry of *n values, or NULL. */
+static const double *lookup(const char *kind, const config *c, qcache *qc, sbuf *key, size_t *n,
+                            int *st)
 {
     sbuf_init(key);
     sbuf_printf(key, "%s ", kind);
-    return config_canonical(c, key);
+    *n = 0;
+    *st = config_canonical(c, key);
+    return *st == RFBI_OK ? qcache_get(qc, sbuf_text(key), n) : NULL;
 }
 
 int nlstats_mc(engine *e, const config *c, qcache *qc, const double **v, size_t *nq)
 {
     sbuf key;
-    int st = key_of("mc", c, &key);
-    size_t n = 0;
-    const double *hit = st == RFBI_OK ? qcache_get(qc, sbuf_text(&key), &n) : NULL;
+    size_t n;
+    int st;
+    const double *hit = lookup("mc", c, qc, &key, &n, &st);
     if (hit) {
         *v = hit;
         *nq = n / NLSTATS_MC_PER;
@@ -171,8 +175,8 @@ static int record_measures(const record *rec, double *arias, double *fpeak)
     return st;
 }
 
-int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, size_t *nq,
-                   char *err, size_t errlen)
+int nlstats_record(engine *e, const config *c, const record *given, qcache *qc,
+                   const double **v, size_t *nq, char *err, size_t errlen)
 {
     if (errlen)
         err[0] = '\0';
@@ -181,9 +185,9 @@ int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, siz
         return RFBI_EINVAL;
     }
     sbuf key;
-    int st = key_of("record", c, &key);
-    size_t n = 0;
-    const double *hit = st == RFBI_OK ? qcache_get(qc, sbuf_text(&key), &n) : NULL;
+    size_t n;
+    int st;
+    const double *hit = lookup("record", c, qc, &key, &n, &st);
     if (hit) {
         *v = hit;
         *nq = (n - NLSTATS_REC_EXTRA) / NLSTATS_REC_PER;
@@ -196,19 +200,21 @@ int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, siz
     double T = 0.0, *out = malloc((NLSTATS_REC_PER * MODEL_NQ_MAX + NLSTATS_REC_EXTRA) * sizeof *out);
     if (st == RFBI_OK && !out)
         st = RFBI_ENOMEM;
-    if (st == RFBI_OK && (record_path(c->records, c->record, path, sizeof path) != RFBI_OK ||
-                          record_read(path, RECORD_AUTO, c->column, c->units, &rec, &line, e2,
-                                      sizeof e2) != RFBI_OK)) {
+    if (st == RFBI_OK && !given &&
+        (record_path(c->records, c->record, path, sizeof path) != RFBI_OK ||
+         record_read(path, RECORD_AUTO, c->column, c->units, &rec, &line, e2, sizeof e2) !=
+             RFBI_OK)) {
         snprintf(err, errlen, "record %s%s%.0d: %s", path, line ? ":" : "", line, e2);
         st = RFBI_EINVAL;
     }
+    const record *use = given ? given : rec;
     if (st == RFBI_OK)
-        st = record_significant_duration(rec, 0.05, 0.95, &T);
+        st = record_significant_duration(use, 0.05, 0.95, &T);
     size_t q = 0;
     if (st == RFBI_OK)
-        st = record_compute(e, c, rec, T, out, &q);
+        st = record_compute(e, c, use, T, out, &q);
     if (st == RFBI_OK)
-        st = record_measures(rec, &out[NLSTATS_REC_ARIAS(q)], &out[NLSTATS_REC_FPEAK(q)]);
+        st = record_measures(use, &out[NLSTATS_REC_ARIAS(q)], &out[NLSTATS_REC_FPEAK(q)]);
     if (st == RFBI_OK)
         st = qcache_put(qc, sbuf_text(&key), out, NLSTATS_REC_PER * q + NLSTATS_REC_EXTRA);
     if (st == RFBI_OK) {

@@ -14,6 +14,7 @@
 #include "config.h"
 #include "engine.h"
 #include "qcache.h"
+#include "record.h"
 
 #include <stddef.h>
 
@@ -54,12 +55,13 @@ int nlstats_mc(engine *e, const config *c, qcache *qc, const double **v, size_t 
 
 /*
  * The record vector of configuration c (finished; record=, column=, units=,
- * records=): the record is read, integrated through the stick-slip model and
- * its peaks taken; the prediction uses c's input spectrum.  err receives a
- * message naming the record on a record error.  Errors: RFBI_EINVAL (no
+ * records=): the record (given, when the caller has read it already: it must
+ * be c's record; NULL: read here) is integrated through the stick-slip model
+ * and its peaks taken; the prediction uses c's input spectrum.  err receives
+ * a message naming the record on a record error.  Errors: RFBI_EINVAL (no
  * record, or a bad record file), and those of timehist and engine.
  */
-int nlstats_record(engine *e, const config *c, qcache *qc, const double **v, size_t *nq,
-                   char *err, size_t errlen);
+int nlstats_record(engine *e, const config *c, const record *given, qcache *qc,
+                   const double **v, size_t *nq, char *err, size_t errlen);
 
 #endif

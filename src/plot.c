@@ -333,7 +333,7 @@ static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const fig
             if (mc)
                 st = nlstats_mc(e, c, qc, &sv, &nq);
             else
-                st = nlstats_record(e, c, qc, &sv, &nq, err, errlen);
+                st = nlstats_record(e, c, rec[ci], qc, &sv, &nq, err, errlen);
             for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
                 const size_t k = (size_t)idx[ci][q];
                 if (mc) {

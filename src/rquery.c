@@ -705,7 +705,7 @@ int rquery_number(rquery *q, const char *fn, const char *const *w, const char *k
             }
         }
         size_t nq;
-        if ((st = nlstats_record(q->e, q->c, q->nl, &v, &nq, err, errlen)) != RFBI_OK) {
+        if ((st = nlstats_record(q->e, q->c, NULL, q->nl, &v, &nq, err, errlen)) != RFBI_OK) {
             if (!err[0])
                 snprintf(err, errlen, "%s", rfbi_strerror(st));
             return st;

@@ -1204,8 +1204,6 @@ static int form_table(ev *e, size_t a, size_t b, sbuf *out)
     size_t ncol = 0;
     char label[TMPL_SHOWN_MAX] = "", caption[1024] = "";
     int have_label = 0;
-    sbuf rows;
-    sbuf_init(&rows);
     /* pass 1: the columns, label and caption; rows kept as spans */
     typedef struct {
         size_t off, a, b, split;
@@ -1277,10 +1275,8 @@ static int form_table(ev *e, size_t a, size_t b, sbuf *out)
     }
     if (st == RFBI_OK && (!ncol || !nrs || !have_label))
         st = fail(e, RFBI_EFORMAT, a, "a table needs a label line, rows and columns");
-    if (st != RFBI_OK) {
-        sbuf_free(&rows);
+    if (st != RFBI_OK)
         return st;
-    }
     /* the header */
     sbuf_printf(out, "| %s |", label);
     for (size_t c = 0; c < ncol; c++)
@@ -1358,7 +1354,6 @@ static int form_table(ev *e, size_t a, size_t b, sbuf *out)
     memcpy(e->ctxshow, saveshow, sizeof saveshow);
     if (st == RFBI_OK && caption[0])
         sbuf_printf(out, "\nTable: %s", caption);
-    sbuf_free(&rows);
     return st;
 }
 
