@@ -34,8 +34,11 @@ LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(LDLIBS)
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 
-LIB_SRC  := $(filter-out src/main.c src/figdiff_cli.c,$(wildcard src/*.c))
-HDRS     := $(wildcard src/*.h)
+# the layers, bottom up; an include points only down (README.md, "Layout")
+LAYERS   := core nonlinear input figures report
+LIB_SRC  := $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
+CLI_SRC  := $(filter-out src/cli/figdiff_main.c,$(wildcard src/cli/*.c))
+HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
 .PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
@@ -63,30 +66,32 @@ VERSION_H := $(shell mkdir -p build && printf '\043define RFBI_VERSION "%s"\n' '
                rm -f build/version.h.tmp || mv build/version.h.tmp build/version.h; })
 
 # ---- plain build ----
-build/obj/%.o: src/%.c $(HDRS) | build/obj
+build/obj/%.o: src/%.c $(HDRS)
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 # only the CLI carries the version, so a new version recompiles main.o alone
-build/obj/main.o build/asan/obj/main.o: build/version.h
-build/obj/main.o build/asan/obj/main.o: CFLAGS += -include build/version.h
-build/rfbi: build/obj/main.o build/librfbi.a
+build/obj/cli/main.o build/asan/obj/cli/main.o: build/version.h
+build/obj/cli/main.o build/asan/obj/cli/main.o: CFLAGS += -include build/version.h
+build/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
-build/bin/figdiff: build/obj/figdiff_cli.o build/librfbi.a | build/bin
+build/bin/figdiff: build/obj/cli/figdiff_main.o build/librfbi.a | build/bin
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
-build/tests/%: tests/%.c tests/testutil.h build/librfbi.a build/rfbi build/bin/figdiff | build/tests
+build/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/librfbi.a build/rfbi build/bin/figdiff | build/tests
 	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< build/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
 # ---- sanitized build (same sources, separate objects) ----
-build/asan/obj/%.o: src/%.c $(HDRS) | build/asan/obj
+build/asan/obj/%.o: src/%.c $(HDRS)
+	@mkdir -p $(@D)
 	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS) $(CFLAGS) -c $< -o $@
 build/asan/librfbi.a: $(patsubst src/%.c,build/asan/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
-build/asan/rfbi: build/asan/obj/main.o build/asan/librfbi.a
+build/asan/rfbi: $(patsubst src/%.c,build/asan/obj/%.o,$(CLI_SRC)) build/asan/librfbi.a
 	$(CC) $(WARN) $(SAN) -o $@ $^ $(LDLIBS_ALL)
-build/asan/bin/figdiff: build/asan/obj/figdiff_cli.o build/asan/librfbi.a | build/asan/bin
+build/asan/bin/figdiff: build/asan/obj/cli/figdiff_main.o build/asan/librfbi.a | build/asan/bin
 	$(CC) $(WARN) $(SAN) -o $@ $^ $(LDLIBS_ALL)
-build/asan/tests/%: tests/%.c tests/testutil.h build/asan/librfbi.a build/asan/rfbi build/asan/bin/figdiff | build/asan/tests
+build/asan/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/asan/librfbi.a build/asan/rfbi build/asan/bin/figdiff | build/asan/tests
 	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc -Itests $(PKG_CFLAGS) -o $@ $< build/asan/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
 build/obj build/tests build/asan/obj build/asan/tests build/bench build/bin build/asan/bin:
@@ -99,6 +104,7 @@ test: deps
 
 # Each test binary runs with RFBI_BIN naming the rfbi program of its build.
 test-plain: $(addprefix build/tests/,$(TESTS))
+	@sh tests/check-layers.sh
 	@fail=0; for t in $(TESTS); do \
 	  RFBI_BIN=build/rfbi FIGDIFF_BIN=build/bin/figdiff ./build/tests/$$t || fail=1; done; \
 	  test $$fail -eq 0 && echo "plain build: all test binaries passed"

@@ -6,13 +6,14 @@
  * Markdown report on stdout: machine, date, and per target the measured
  * time against the target.
  */
-#include "config.h"
-#include "covariance.h"
-#include "engine.h"
-#include "model.h"
-#include "montecarlo.h"
-#include "rfbi.h"
-#include "spectrum.h"
+#include "input/config.h"
+#include "core/covariance.h"
+#include "core/engine.h"
+#include "core/model.h"
+#include "nonlinear/montecarlo.h"
+#include "core/errors.h"
+#include "core/spectrum.h"
+#include "../tests/testengine.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -65,16 +66,16 @@ static void cfg_for(config *c, size_t N, int fixed, double Ts, double xi_b, doub
 }
 
 /* Median seconds per engine_sigma of c over reps runs (after a warm-up). */
-static double time_config(const config *c, size_t reps, engine_result *r)
+static double time_config(const config *c, size_t reps, full_result *r)
 {
     double *t = malloc(reps * sizeof *t);
-    if (engine_sigma(E, c, r) != RFBI_OK) {
+    if (full_sigma(E, c, r) != RFBI_OK) {
         fprintf(stderr, "bench: engine_sigma failed\n");
         exit(1);
     }
     for (size_t i = 0; i < reps; i++) {
         double t0 = now();
-        engine_sigma(E, c, r);
+        full_sigma(E, c, r);
         t[i] = now() - t0;
     }
     double m = median(t, reps);
@@ -87,16 +88,16 @@ static double time_config(const config *c, size_t reps, engine_result *r)
    0.02..0.40 step 0.01, five Ts curves. */
 static size_t figs56(config *c)
 {
-    engine_result r;
+    full_result r;
     size_t n = 0;
     for (size_t i = 0; i <= 38; i++) {
         const double Ts = 0.1 + 0.05 * (double)i;
         cfg_for(c, 5, 1, Ts, 0.1, 0.1, "lyapunov");
-        engine_sigma(E, c, &r);
+        full_sigma(E, c, &r);
         n++;
         for (size_t x = 1; x <= 5; x++) {
             cfg_for(c, 5, 0, Ts, 0.05 * (double)x, 0.05 * (double)x, "lyapunov");
-            engine_sigma(E, c, &r);
+            full_sigma(E, c, &r);
             n++;
         }
     }
@@ -104,7 +105,7 @@ static size_t figs56(config *c)
     for (size_t i = 0; i < 5; i++)
         for (size_t j = 0; j <= 38; j++) {
             cfg_for(c, 5, 0, ts[i], 0.02 + 0.01 * (double)j, 0.05, "lyapunov");
-            engine_sigma(E, c, &r);
+            full_sigma(E, c, &r);
             n++;
         }
     return n;
@@ -139,7 +140,7 @@ static size_t samples_for(const montecarlo_result *pilot, double target, double 
     for (size_t k = 0; k < pilot->nq; k++) {
         montecarlo_stat s;
         double pe;
-        if (pilot->el.sigma[k] > 0.0 && montecarlo_result_stat(pilot, k, 0, &s, &pe) == RFBI_OK)
+        if (pilot->el_sigma[k] > 0.0 && montecarlo_result_stat(pilot, k, 0, &s, &pe) == RFBI_OK)
             cv = fmax(cv, s.cv);
     }
     *worst_cv = cv;
@@ -154,10 +155,18 @@ static double widest(const montecarlo_result *r)
     for (size_t k = 0; k < r->nq; k++) {
         montecarlo_stat s;
         double pe;
-        if (r->el.sigma[k] > 0.0 && montecarlo_result_stat(r, k, 0, &s, &pe) == RFBI_OK)
+        if (r->el_sigma[k] > 0.0 && montecarlo_result_stat(r, k, 0, &s, &pe) == RFBI_OK)
             w = fmax(w, 0.5 * (s.sigma_hi - s.sigma_lo) / s.sigma);
     }
     return w;
+}
+
+/* rfbi montecarlo's run of c on the bench's engine */
+static int mc_run(const config *c, montecarlo_result *out)
+{
+    montecarlo_opts o;
+    config_montecarlo_opts(c, &o);
+    return montecarlo_problem_run(E, &c->prob, &o, NULL, NULL, out);
 }
 
 static void bench_montecarlo(config *c)
@@ -169,25 +178,25 @@ static void bench_montecarlo(config *c)
     config_set(c, "samples", "100", "bench", err, sizeof err);
     config_finish(c, err, sizeof err);
     montecarlo_result pilot, r5, r1, s1;
-    if (montecarlo_config_run(E, c, NULL, NULL, &pilot) != RFBI_OK)
+    if (mc_run(c, &pilot) != RFBI_OK)
         return;
     double cv;
     const size_t n5 = samples_for(&pilot, 0.05, &cv), n1 = samples_for(&pilot, 0.01, &cv);
     char v[32];
     snprintf(v, sizeof v, "%zu", n5);
     config_set(c, "samples", v, "bench", err, sizeof err);
-    montecarlo_config_run(E, c, NULL, NULL, &r5);
+    mc_run(c, &r5);
     snprintf(v, sizeof v, "%zu", n1);
     config_set(c, "samples", v, "bench", err, sizeof err);
-    montecarlo_config_run(E, c, NULL, NULL, &r1);
+    mc_run(c, &r1);
     config_set(c, "threads", "1", "bench", err, sizeof err);
-    montecarlo_config_run(E, c, NULL, NULL, &s1);
+    mc_run(c, &s1);
     /* the EL time: the median of many (one run is a millisecond) */
     double te[101];
-    engine_result er;
+    full_result er;
     for (int k = 0; k < 101; k++) {
         const double t0 = now();
-        engine_sigma(E, c, &er);
+        full_sigma(E, c, &er);
         te[k] = now() - t0;
     }
     const double tel = median(te, 101);
@@ -220,7 +229,7 @@ int main(void)
     if (engine_alloc(&E) != RFBI_OK)
         return 1;
     config *c = malloc(sizeof *c);
-    engine_result *r = malloc(sizeof *r), *rq = malloc(sizeof *rq);
+    full_result *r = malloc(sizeof *r), *rq = malloc(sizeof *rq);
     char cpu[256] = "unknown";
     FILE *fp = fopen("/proc/cpuinfo", "r");
     if (fp) {

@@ -2,7 +2,10 @@
  * test_cli.c — the rfbi program as a user meets it: bad input gives exit
  * status 2, nothing on stdout and one line on stderr naming the key (and
  * file:line); csv and sweep output shapes; a sweep point equals the single
- * run of that configuration; the same inputs give byte-identical output.
+ * run of that configuration; the same inputs give byte-identical output;
+ * the one parser's rules (args.h): --help on every command, --version,
+ * --opt=value, --, -c -, a key or a --format the command does not take, a
+ * key given twice, an option missing its value; threads= changes no number.
  */
 #include "testutil.h"
 
@@ -285,6 +288,171 @@ static void test_help_lists_every_key(void **state)
     run_free(&r);
 }
 
+
+static void test_every_command_prints_its_own_usage_on_help_and_exits_0(void **state)
+{
+    (void)state;
+    const char *cmds[] = {"sigma", "psd", "timehist", "montecarlo", "figures", "fig1", "report"};
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+        for (int shortopt = 0; shortopt < 2; shortopt++) {
+            run_result r = run_rfbi((const char *[]){cmds[i], shortopt ? "-h" : "--help", NULL});
+            char want[64];
+            snprintf(want, sizeof want, "usage: rfbi %s ", cmds[i]);
+            if (r.status != 0 || strncmp(r.out, want, strlen(want)) != 0 || r.err[0])
+                fail_msg("rfbi %s --help: status %d, stdout '%.50s', stderr '%s'", cmds[i],
+                         r.status, r.out, r.err);
+            run_free(&r);
+        }
+}
+
+static void test_version_prints_the_version_baked_in_at_build(void **state)
+{
+    (void)state;
+    run_result r = run_rfbi((const char *[]){"--version", NULL});
+    assert_int_equal(r.status, 0);
+    assert_int_equal(strncmp(r.out, "rfbi ", 5), 0);
+    assert_int_equal(count_lines(r.out), 1);
+    assert_true(strlen(r.out) > 6 && strstr(r.out, "unknown") == NULL);
+    run_result s = run_rfbi((const char *[]){"sigma", "--version", NULL});
+    assert_int_equal(s.status, 0);
+    assert_string_equal(s.out, r.out);
+    run_free(&r);
+    run_free(&s);
+}
+
+static void expect_same_output(const char *const *a, const char *const *b)
+{
+    run_result ra = run_rfbi(a), rb = run_rfbi(b);
+    if (ra.status != 0 || rb.status != 0 || strcmp(ra.out, rb.out) != 0 || !ra.out[0])
+        fail_msg("'%s %s ...' (status %d) and '%s %s ...' (status %d) differ: %s | %s", a[0],
+                 a[1], ra.status, b[0], b[1], rb.status, ra.err, rb.err);
+    run_free(&ra);
+    run_free(&rb);
+}
+
+static void test_an_option_value_may_follow_an_equals_sign_or_a_space(void **state)
+{
+    (void)state;
+    expect_same_output((const char *[]){"sigma", "--format=csv", "Ts=0.4", NULL},
+                       (const char *[]){"sigma", "--format", "csv", "Ts=0.4", NULL});
+    /* and options may follow the keys */
+    expect_same_output((const char *[]){"sigma", "Ts=0.4", "--format", "json", NULL},
+                       (const char *[]){"sigma", "--format", "json", "Ts=0.4", NULL});
+}
+
+static void test_a_double_dash_ends_the_options(void **state)
+{
+    (void)state;
+    expect_same_output((const char *[]){"sigma", "--", "Ts=0.4", NULL},
+                       (const char *[]){"sigma", "Ts=0.4", NULL});
+    /* after --, an option is an operand, and not KEY=VALUE */
+    expect_input_error((const char *[]){"sigma", "--", "--format", NULL}, "'--format'",
+                       "KEY=VALUE");
+}
+
+static void test_dash_c_dash_reads_the_configuration_from_standard_input(void **state)
+{
+    (void)state;
+    const char *text = "Ts = 0.8\nmu = 0.04\n";
+    run_result fr = run_rfbi((const char *[]){"sigma", "-c", tmp_ini(text), NULL});
+    run_result sr = run_rfbi_stdin((const char *[]){"sigma", "-c", "-", NULL}, text);
+    run_result dr = run_rfbi((const char *[]){"sigma", NULL});
+    assert_int_equal(fr.status, 0);
+    assert_int_equal(sr.status, 0);
+    assert_string_equal(sr.out, fr.out);
+    assert_true(strcmp(sr.out, dr.out) != 0); /* the file was read, not ignored */
+    run_free(&fr);
+    run_free(&sr);
+    run_free(&dr);
+    /* a bad line on standard input is named as such */
+    run_result br = run_rfbi_stdin((const char *[]){"sigma", "-c", "-", NULL}, "Ts = x\n");
+    assert_int_equal(br.status, 2);
+    assert_non_null(strstr(br.err, "<stdin>:1"));
+    run_free(&br);
+}
+
+static void test_a_key_the_command_does_not_use_exits_2_naming_it(void **state)
+{
+    (void)state;
+    expect_input_error((const char *[]){"sigma", "record=foo", NULL}, "'record'", "sigma");
+    expect_input_error((const char *[]){"sigma", "samples=20", NULL}, "'samples'", NULL);
+    expect_input_error((const char *[]){"sigma", "h=3", NULL}, "'h'", NULL);
+    expect_input_error((const char *[]){"psd", "threads=2", NULL}, "'threads'", "psd");
+    expect_input_error((const char *[]){"timehist", "record=sample", "xi_e=0.1", NULL}, "'xi_e'",
+                       "timehist");
+    expect_input_error((const char *[]){"montecarlo", "mu=0.05", "points=11", NULL}, "'points'",
+                       NULL);
+}
+
+static void test_a_format_the_command_does_not_write_exits_2(void **state)
+{
+    (void)state;
+    expect_input_error((const char *[]){"timehist", "record=sample", "--format", "json", NULL},
+                       "json", "timehist");
+    expect_input_error((const char *[]){"psd", "--format=json", NULL}, "json", "psd");
+    expect_input_error((const char *[]){"figures", "--format", "csv", "figures/fig2.ini", NULL},
+                       "--format", "figures");
+    /* the one it does write is accepted */
+    run_result r = run_rfbi((const char *[]){"timehist", "record=sample", "duration=1",
+                                             "--format", "csv", NULL});
+    assert_int_equal(r.status, 0);
+    run_free(&r);
+}
+
+static void test_a_key_given_twice_exits_2_as_a_value_or_as_a_sweep(void **state)
+{
+    (void)state;
+    expect_input_error((const char *[]){"sigma", "Ts=0.4", "Ts=0.5", NULL}, "'Ts'", "twice");
+    expect_input_error((const char *[]){"sigma", "Ts=0.1:0.5:0.1", "Ts=0.3", NULL}, "'Ts'",
+                       "twice");
+    expect_input_error((const char *[]){"sigma", "Ts=0.3", "Ts=0.1:0.5:0.1", NULL}, "'Ts'",
+                       "twice");
+    expect_input_error((const char *[]){"psd", "fmax=5", "fmax=6", NULL}, "'fmax'", "twice");
+}
+
+static void test_an_option_missing_its_value_is_named_as_such(void **state)
+{
+    (void)state;
+    expect_input_error((const char *[]){"report", "--out", NULL}, "--out", "needs a value");
+    expect_input_error((const char *[]){"sigma", "-c", NULL}, "-c", "needs a value");
+    expect_input_error((const char *[]){"sigma", "--format", NULL}, "--format", "needs a value");
+    expect_input_error((const char *[]){"figures", "--cache", NULL}, "--cache", "needs a value");
+    expect_input_error((const char *[]){"sigma", "--frobnicate", NULL}, "--frobnicate",
+                       "unknown option");
+}
+
+static void test_the_thread_count_changes_no_number(void **state)
+{
+    (void)state;
+    expect_same_output((const char *[]){"sigma", "Ts=0.1:2:0.05", "mu=0.02:0.1:0.04",
+                                        "threads=1", "--format", "csv", NULL},
+                       (const char *[]){"sigma", "Ts=0.1:2:0.05", "mu=0.02:0.1:0.04",
+                                        "threads=3", "--format", "csv", NULL});
+    expect_same_output((const char *[]){"montecarlo", "mu=0.05", "samples=12", "duration=4",
+                                        "threads=1", "--format", "csv", NULL},
+                       (const char *[]){"montecarlo", "mu=0.05", "samples=12", "duration=4",
+                                        "threads=3", "--format", "csv", NULL});
+}
+
+static void test_sweep_points_are_the_decimals_written_not_accumulated_sums(void **state)
+{
+    (void)state;
+    /* 0.1 + 2 x 0.1 is 0.30000000000000004 in floating point; the point is
+       0.3, so it equals the single run at Ts=0.3 to the last digit */
+    run_result sw = run_rfbi((const char *[]){"sigma", "Ts=0.1:0.5:0.1", "--format", "json", NULL});
+    run_result one = run_rfbi((const char *[]){"sigma", "Ts=0.3", "--format", "json", NULL});
+    assert_int_equal(sw.status, 0);
+    assert_non_null(strstr(sw.out, "\"Ts\": 0.29999999999999999,"));
+    const char *y = strstr(one.out, "\"y1\": ");
+    assert_non_null(y);
+    char want[64];
+    snprintf(want, sizeof want, "%.*s", (int)strcspn(y, ",\n"), y);
+    const char *row = strstr(sw.out, "\"Ts\": 0.29999999999999999,");
+    assert_non_null(strstr(row, want));
+    run_free(&sw);
+    run_free(&one);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -301,6 +469,17 @@ int main(void)
         cmocka_unit_test(test_bad_record_files_exit_2_with_one_line),
         cmocka_unit_test(test_montecarlo_csv_has_the_documented_header_and_the_el_sigma),
         cmocka_unit_test(test_help_lists_every_key),
+        cmocka_unit_test(test_every_command_prints_its_own_usage_on_help_and_exits_0),
+        cmocka_unit_test(test_version_prints_the_version_baked_in_at_build),
+        cmocka_unit_test(test_an_option_value_may_follow_an_equals_sign_or_a_space),
+        cmocka_unit_test(test_a_double_dash_ends_the_options),
+        cmocka_unit_test(test_dash_c_dash_reads_the_configuration_from_standard_input),
+        cmocka_unit_test(test_a_key_the_command_does_not_use_exits_2_naming_it),
+        cmocka_unit_test(test_a_format_the_command_does_not_write_exits_2),
+        cmocka_unit_test(test_a_key_given_twice_exits_2_as_a_value_or_as_a_sweep),
+        cmocka_unit_test(test_an_option_missing_its_value_is_named_as_such),
+        cmocka_unit_test(test_the_thread_count_changes_no_number),
+        cmocka_unit_test(test_sweep_points_are_the_decimals_written_not_accumulated_sums),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

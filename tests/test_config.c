@@ -2,8 +2,8 @@
  * test_config.c — configuration keys: defaults, values and their domains,
  * INI files with line numbers, and the whole-configuration checks.
  */
-#include "config.h"
-#include "rfbi.h"
+#include "input/config.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 static char errbuf[CONFIG_ERR_MAX];
@@ -25,10 +25,10 @@ static void test_the_defaults_are_the_figure_defaults(void **state)
     config c;
     config_default(&c);
     assert_int_equal(config_finish(&c, errbuf, sizeof errbuf), RFBI_OK);
-    assert_int_equal((int)c.model.n_stories, 5);
-    assert_true(c.model.Tb == 2.0 && c.model.alpha == 1.0 && c.model.xi[4] == 0.14);
+    assert_int_equal((int)c.prob.model.n_stories, 5);
+    assert_true(c.prob.model.Tb == 2.0 && c.prob.model.alpha == 1.0 && c.prob.model.xi[4] == 0.14);
     assert_string_equal(c.input, "M7.3");
-    assert_true(c.spectrum.kind == SPECTRUM_CP && c.spectrum.fg == 4.03);
+    assert_true(c.prob.spectrum.kind == SPECTRUM_CP && c.prob.spectrum.fg == 4.03);
 }
 
 static void test_a_comma_list_sets_one_ratio_per_mode(void **state)
@@ -39,10 +39,10 @@ static void test_a_comma_list_sets_one_ratio_per_mode(void **state)
     assert_int_equal(config_set(&c, "N", "3", "t", errbuf, sizeof errbuf), RFBI_OK);
     assert_int_equal(config_set(&c, "xi", "0.02,0.03,0.04", "t", errbuf, sizeof errbuf), RFBI_OK);
     assert_int_equal(config_finish(&c, errbuf, sizeof errbuf), RFBI_OK);
-    assert_true(c.model.xi[0] == 0.02 && c.model.xi[2] == 0.04);
+    assert_true(c.prob.model.xi[0] == 0.02 && c.prob.model.xi[2] == 0.04);
     assert_int_equal(config_set(&c, "xi", "0.05", "t", errbuf, sizeof errbuf), RFBI_OK);
     assert_int_equal(config_finish(&c, errbuf, sizeof errbuf), RFBI_OK);
-    assert_true(c.model.xi[1] == 0.05);
+    assert_true(c.prob.model.xi[1] == 0.05);
 }
 
 static void test_bad_values_name_their_key(void **state)
@@ -102,8 +102,8 @@ static void test_custom_clough_penzien_keys_default_to_M73(void **state)
     config_set(&c, "input", "cp", "t", errbuf, sizeof errbuf);
     config_set(&c, "fg", "2.5", "t", errbuf, sizeof errbuf);
     assert_int_equal(config_finish(&c, errbuf, sizeof errbuf), RFBI_OK);
-    assert_true(c.spectrum.fg == 2.5 && c.spectrum.fm == 3.56);
-    assert_rel(c.spectrum.S0, 865.80e-4, 1e-15, "S0");
+    assert_true(c.prob.spectrum.fg == 2.5 && c.prob.spectrum.fm == 3.56);
+    assert_rel(c.prob.spectrum.S0, 865.80e-4, 1e-15, "S0");
 }
 
 static void test_an_ini_file_sets_keys_and_reports_bad_lines(void **state)
@@ -114,7 +114,7 @@ static void test_an_ini_file_sets_keys_and_reports_bad_lines(void **state)
     config_default(&c);
     const char *p = write_tmp("; a comment\nTs = 1.5\n\n# another\nxi_b = 0.2\n");
     assert_int_equal(config_load_ini(&c, p, &line, errbuf, sizeof errbuf), RFBI_OK);
-    assert_true(c.model.Ts == 1.5 && c.model.xi_b == 0.2);
+    assert_true(c.prob.model.Ts == 1.5 && c.prob.model.xi_b == 0.2);
     unlink(p);
 
     config_default(&c);

@@ -15,10 +15,10 @@
  *    the Schur route; an undamped structure reported as unstable, not as a
  *    number.
  */
-#include "covariance.h"
-#include "model.h"
-#include "rfbi.h"
-#include "spectrum.h"
+#include "core/covariance.h"
+#include "core/model.h"
+#include "core/errors.h"
+#include "core/spectrum.h"
 #include "testutil.h"
 
 #include <float.h>

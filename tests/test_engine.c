@@ -7,15 +7,16 @@
  * change of N; the combined outputs (the shears V, Vb and the roof-to-ground
  * displacement yt) equal the forces that carry them (closed forms).
  */
-#include "config.h"
-#include "engine.h"
-#include "frf.h"
-#include "model.h"
-#include "spectrum.h"
+#include "input/config.h"
+#include "core/engine.h"
+#include "core/frf.h"
+#include "core/model.h"
+#include "core/spectrum.h"
 
 #include <complex.h>
-#include "rfbi.h"
+#include "core/errors.h"
 #include "testutil.h"
+#include "testengine.h"
 
 static config *cfg(const char *const *kv)
 {
@@ -33,12 +34,12 @@ static void test_a_locked_isolator_gives_the_fixed_base_building_on_a_moving_gro
     (void)state;
     engine *e;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    engine_result *lk = malloc(sizeof *lk), *fx = malloc(sizeof *fx);
+    full_result *lk = malloc(sizeof *lk), *fx = malloc(sizeof *fx);
     const char *lock[] = {"N", "3", "xi", "A", "Ts", "1.9", "Tb", "2.5", "xi_b", "0.04", "mu", "0.08", NULL};
-    assert_int_equal(engine_sigma(e, cfg(lock), lk), RFBI_OK);
+    assert_int_equal(full_sigma(e, cfg(lock), lk), RFBI_OK);
     assert_true(lk->locked && lk->nq == 18);
     const char *fixed[] = {"N", "3", "xi", "A", "Ts", "1.9", "base", "fixed", NULL};
-    assert_int_equal(engine_sigma(e, cfg(fixed), fx), RFBI_OK);
+    assert_int_equal(full_sigma(e, cfg(fixed), fx), RFBI_OK);
     for (size_t g = 0; g < 4; g++)
         for (size_t i = 0; i < 3; i++)
             assert_true(lk->sigma[g * 4 + i] == fx->sigma[g * 3 + i]);
@@ -54,13 +55,13 @@ static void test_psd_rows_integrate_to_the_variances(void **state)
     (void)state;
     engine *e;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    engine_result *r = malloc(sizeof *r);
+    full_result *r = malloc(sizeof *r);
     const char *kv[] = {"Ts", "0.8", "xi_b", "0.15", "xi_e", "0.05", NULL};
     config *c = cfg(kv);
-    assert_int_equal(engine_sigma(e, c, r), RFBI_OK);
+    assert_int_equal(full_sigma(e, c, r), RFBI_OK);
     double sig[26];
     memcpy(sig, r->sigma, sizeof sig);
-    assert_int_equal(engine_psd_prepare(e, c, r), RFBI_OK);
+    assert_int_equal(full_psd_prepare(e, c, r), RFBI_OK);
     /* trapezoid on 0..50 Hz, h = 2e-4 Hz: every resonance here has damping
        >= 0.05 at >= 0.5 Hz, so a half-power width >= 0.05 Hz spans >= 250
        steps (trapezoid error ~ (h / width)^2 < 1e-6); beyond 50 Hz Phi_g
@@ -85,15 +86,15 @@ static void test_mu_given_reports_the_solved_xi_e_and_its_iterations(void **stat
     (void)state;
     engine *e;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    engine_result *r = malloc(sizeof *r), *r2 = malloc(sizeof *r2);
+    full_result *r = malloc(sizeof *r), *r2 = malloc(sizeof *r2);
     const char *kv[] = {"mu", "0.02", NULL};
-    assert_int_equal(engine_sigma(e, cfg(kv), r), RFBI_OK);
+    assert_int_equal(full_sigma(e, cfg(kv), r), RFBI_OK);
     assert_true(r->have_mu && !r->locked && r->iterations > 0 && r->xi_e > 0.0);
     /* the same configuration with that xi_e given gives the same sigmas */
     char xe[64];
     snprintf(xe, sizeof xe, "%.17g", r->xi_e);
     const char *kv2[] = {"xi_e", xe, NULL};
-    assert_int_equal(engine_sigma(e, cfg(kv2), r2), RFBI_OK);
+    assert_int_equal(full_sigma(e, cfg(kv2), r2), RFBI_OK);
     for (size_t k = 0; k < r->nq; k++)
         assert_rel(r2->sigma[k], r->sigma[k], 1e-12, "sigma at the root");
     free(r);
@@ -106,12 +107,12 @@ static void test_an_engine_serves_configurations_of_different_N(void **state)
     (void)state;
     engine *e;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    engine_result *r = malloc(sizeof *r);
+    full_result *r = malloc(sizeof *r);
     const char *Ns[] = {"5", "12", "1", "5"};
     size_t want[] = {26, 54, 10, 26};
     for (size_t i = 0; i < 4; i++) {
         const char *kv[] = {"N", Ns[i], "xi", "0.05", NULL};
-        assert_int_equal(engine_sigma(e, cfg(kv), r), RFBI_OK);
+        assert_int_equal(full_sigma(e, cfg(kv), r), RFBI_OK);
         assert_int_equal(r->nq, want[i]);
         for (size_t k = 0; k < r->nq; k++)
             assert_true(r->sigma[k] > 0.0 && isfinite(r->sigma[k]));
@@ -122,7 +123,7 @@ static void test_an_engine_serves_configurations_of_different_N(void **state)
 }
 
 /* sigma of output name in r (N stories, base), by its label. */
-static double out_sigma(const engine_result *r, size_t N, model_base b, const char *name)
+static double out_sigma(const full_result *r, size_t N, model_base b, const char *name)
 {
     for (size_t k = 0; k < r->nq; k++) {
         char nm[16];
@@ -139,14 +140,14 @@ static void test_the_shears_equal_the_forces_that_carry_them_by_both_routes(void
     (void)state;
     engine *e;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    engine_result *r = malloc(sizeof *r);
+    full_result *r = malloc(sizeof *r);
     for (int route = 0; route < 2; route++) {
         const char *method = route ? "quadrature" : "lyapunov";
         /* the isolator's shear is -(k_b y_b + (c_b + c_e) y_b'), and y_b, y_b'
            are uncorrelated in a stationary response */
         const char *iso[] = {"Ts", "0.7", "xi_b", "0.08", "xi_e", "0.12", "alpha", "0.8",
                              "method", method, NULL};
-        assert_int_equal(engine_sigma(e, cfg(iso), r), RFBI_OK);
+        assert_int_equal(full_sigma(e, cfg(iso), r), RFBI_OK);
         const double Mt = 1.0 / 0.8 + 5.0, wb = 2.0 * M_PI / 2.0;
         const double kb = Mt * wb * wb, cb = 2.0 * (0.08 + 0.12) * wb * Mt;
         const double yb = out_sigma(r, 5, MODEL_BASE_ISOLATED, "yb");
@@ -157,11 +158,11 @@ static void test_the_shears_equal_the_forces_that_carry_them_by_both_routes(void
            story's force k y_1 + c_1 y_1' */
         const char *fix[] = {"Ts", "0.6", "base", "fixed", "damping", "story", "xi", "0.05",
                              "method", method, NULL};
-        assert_int_equal(engine_sigma(e, cfg(fix), r), RFBI_OK);
+        assert_int_equal(full_sigma(e, cfg(fix), r), RFBI_OK);
         /* k from Eq. (1): the fixed period of unit-stiffness K0 scaled to Ts */
         model *m;
         assert_int_equal(model_alloc(5, MODEL_BASE_FIXED, &m), RFBI_OK);
-        assert_int_equal(model_build(m, &cfg(fix)->model), RFBI_OK);
+        assert_int_equal(model_build(m, &cfg(fix)->prob.model), RFBI_OK);
         const double k = m->k, c1 = 2.0 * 0.05 * sqrt(k * m->m);
         model_free(m);
         const double y1 = out_sigma(r, 5, MODEL_BASE_FIXED, "y1");
@@ -185,12 +186,12 @@ static void test_the_roof_to_ground_sigma_is_the_cross_spectral_integral_not_a_s
     config *c = cfg(kv);
     engine *e;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    engine_result *r = malloc(sizeof *r);
-    assert_int_equal(engine_sigma(e, c, r), RFBI_OK);
+    full_result *r = malloc(sizeof *r);
+    assert_int_equal(full_sigma(e, c, r), RFBI_OK);
     model *m;
     frf_workspace *w;
     assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
-    assert_int_equal(model_build(m, &c->model), RFBI_OK);
+    assert_int_equal(model_build(m, &c->prob.model), RFBI_OK);
     assert_int_equal(frf_workspace_alloc(m->n, m->nq, &w), RFBI_OK);
     double complex *H = malloc(m->nq * sizeof *H);
     const double h = 2e-4, fmax = 50.0;
@@ -201,7 +202,7 @@ static void test_the_roof_to_ground_sigma_is_the_cross_spectral_integral_not_a_s
         assert_int_equal(frf_eval(w, m, 2.0 * M_PI * f, H, NULL), RFBI_OK);
         const double complex s = H[5] + H[4]; /* yb (output N) + y5 (output N - 1) */
         const double wt = (i == 0 || i == steps) ? 0.5 * h : h;
-        acc += wt * (creal(s) * creal(s) + cimag(s) * cimag(s)) * spectrum_phi(&c->spectrum, f);
+        acc += wt * (creal(s) * creal(s) + cimag(s) * cimag(s)) * spectrum_phi(&c->prob.spectrum, f);
     }
     const double yt = out_sigma(r, 5, MODEL_BASE_ISOLATED, "yt");
     assert_rel(yt, sqrt(acc), 1e-5, "sigma of y_b + y_5");

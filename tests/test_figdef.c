@@ -3,8 +3,8 @@
  * MODEL.md's panels (Fig. 2; 3a-b; 4a-d; 5a-f; 6a-b); bad definitions are
  * refused with the line and the key.
  */
-#include "figdef.h"
-#include "rfbi.h"
+#include "figures/figdef.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 static char err[1024];

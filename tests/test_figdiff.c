@@ -7,8 +7,8 @@
  * naming the panel, its data point and its RMS, when a curve parameter of
  * Fig. 3 changes (xi_b 0.10 -> 0.12), and passes as committed.
  */
-#include "figdiff.h"
-#include "rfbi.h"
+#include "figures/figdiff.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 #include <cairo.h>

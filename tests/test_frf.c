@@ -6,9 +6,9 @@
  * frequencies (MODEL.md's reading: story w_i, xi_i; mu_i = m_i / m_{i-1};
  * Eq. (20)'s w_2 read as w_b).
  */
-#include "frf.h"
-#include "model.h"
-#include "rfbi.h"
+#include "core/frf.h"
+#include "core/model.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 #include <complex.h>

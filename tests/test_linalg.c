@@ -4,8 +4,8 @@
  * (T X + X B' computed from a chosen X, then solved back), including 2x2
  * blocks (complex eigenvalue pairs) on both sides.
  */
-#include "linalg.h"
-#include "rfbi.h"
+#include "core/linalg.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 #include <float.h>

@@ -11,11 +11,11 @@
  *    xi_b = 0.04): a root for mu = 0.05, none for mu = 0.08, with the
  *    threshold in between; mu = 0 gives xi_e = 0.
  */
-#include "covariance.h"
-#include "linearize.h"
-#include "model.h"
-#include "rfbi.h"
-#include "spectrum.h"
+#include "core/covariance.h"
+#include "core/linearize.h"
+#include "core/model.h"
+#include "core/errors.h"
+#include "core/spectrum.h"
 #include "testutil.h"
 
 typedef struct {

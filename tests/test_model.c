@@ -7,8 +7,8 @@
  * 1e3 DBL_EPSILON times the matrix scale (LAPACK's dsyev/dsygv are backward
  * stable with errors of order n eps ||A||).
  */
-#include "model.h"
-#include "rfbi.h"
+#include "core/model.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 #include <float.h>

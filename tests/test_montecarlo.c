@@ -22,12 +22,13 @@
  *  - the numbers do not depend on the number of threads, bit for bit;
  *  - friction makes the base move less than the mu' = 0 ensemble does.
  */
-#include "config.h"
-#include "engine.h"
-#include "model.h"
-#include "montecarlo.h"
-#include "rfbi.h"
+#include "input/config.h"
+#include "core/engine.h"
+#include "core/model.h"
+#include "nonlinear/montecarlo.h"
+#include "core/errors.h"
 #include "testutil.h"
+#include "testengine.h"
 
 #include <float.h>
 
@@ -109,7 +110,7 @@ static void make_config(config *c, const char *const *kv)
 
 static model *nonlinear_model(const config *c)
 {
-    model_params p = c->model;
+    model_params p = c->prob.model;
     p.xi_e = 0.0;
     model *m;
     assert_int_equal(model_alloc(p.n_stories, p.base, &m), RFBI_OK);
@@ -150,7 +151,7 @@ static void ensemble(const config *c, double fmax, montecarlo_opts *o, model **m
     *pk = malloc(o->samples * nq * sizeof **pk);
     assert_non_null(*ms);
     assert_non_null(*pk);
-    assert_int_equal(montecarlo_run(*mdl, fmax, &c->spectrum, o, plan, NULL, NULL, *ms, *pk,
+    assert_int_equal(montecarlo_run(*mdl, fmax, &c->prob.spectrum, o, plan, NULL, NULL, *ms, *pk,
                                     NULL),
                      RFBI_OK);
 }
@@ -169,10 +170,10 @@ static void test_without_friction_the_ensemble_sigma_is_the_exact_sigma(void **s
     montecarlo_plan plan;
     ensemble(&c, 0.0, &o, &m, &ms, &pk, &plan);
     engine *e;
-    engine_result r, rp;
+    full_result r, rp;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    assert_int_equal(engine_sigma(e, &c, &r), RFBI_OK);
-    assert_int_equal(engine_psd_prepare(e, &c, &rp), RFBI_OK);
+    assert_int_equal(full_sigma(e, &c, &r), RFBI_OK);
+    assert_int_equal(full_psd_prepare(e, &c, &rp), RFBI_OK);
     const size_t nq = m->nq;
     double *row = malloc((nq + 1) * sizeof *row), *lam = malloc(3 * nq * sizeof *lam);
     assert_int_equal(montecarlo_moments(e, nq, plan.m, o.dt, row, lam), RFBI_OK);
@@ -205,9 +206,9 @@ static void test_the_95_percent_interval_covers_95_percent_of_the_time(void **st
     config c;
     make_config(&c, (const char *const[]){"N", "1", "base", "fixed", "xi", "0.05", NULL});
     engine *e;
-    engine_result r;
+    full_result r;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    assert_int_equal(engine_sigma(e, &c, &r), RFBI_OK);
+    assert_int_equal(full_sigma(e, &c, &r), RFBI_OK);
     montecarlo_opts o;
     montecarlo_opts_default(&o);
     enum { REPS = 400, PER = 10 };

@@ -5,8 +5,8 @@
  * the same folder only when it is intact and was written by this program
  * (a changed build id or a damaged file is a miss, never a stale value).
  */
-#include "qcache.h"
-#include "rfbi.h"
+#include "core/qcache.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 #include <dirent.h>

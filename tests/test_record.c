@@ -6,8 +6,8 @@
  * wrong counts, a non-number, an empty file, a non-uniform step, a missing
  * column) are refused with the line and the reason; units.
  */
-#include "record.h"
-#include "rfbi.h"
+#include "nonlinear/record.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 static char err[512];

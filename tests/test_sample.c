@@ -13,9 +13,9 @@
  *    process), and the fraction of |a| < sigma is 0.6827 within 4 standard
  *    errors of a proportion (Gaussian marginal).
  */
-#include "sample.h"
-#include "spectrum.h"
-#include "rfbi.h"
+#include "nonlinear/sample.h"
+#include "core/spectrum.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 #include <fftw3.h>

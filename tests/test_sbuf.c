@@ -2,8 +2,8 @@
  * test_sbuf.c — the string builder: appends, growth past its first block,
  * doubles that round-trip, and the sticky error.
  */
-#include "rfbi.h"
-#include "sbuf.h"
+#include "core/errors.h"
+#include "core/sbuf.h"
 #include "testutil.h"
 
 static void test_appends_accumulate_and_grow(void **state)

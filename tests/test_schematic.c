@@ -2,8 +2,8 @@
  * test_schematic.c — Fig. 1: a PNG of the documented size, the same bytes
  * on a second drawing, a PDF, and refused story counts.
  */
-#include "rfbi.h"
-#include "schematic.h"
+#include "core/errors.h"
+#include "figures/schematic.h"
 #include "testutil.h"
 
 #include <cairo.h>

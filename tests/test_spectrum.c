@@ -4,8 +4,8 @@
  * sanity figure, given to 4 digits); the 6-state shaping filter reproducing
  * Eq. (27) at sampled frequencies; white noise conventions.
  */
-#include "spectrum.h"
-#include "rfbi.h"
+#include "core/spectrum.h"
+#include "core/errors.h"
 #include "testutil.h"
 
 #include <complex.h>

@@ -18,11 +18,11 @@
  *    the error falls as h^4 with the integration substep, through
  *    stick-slip events (ratio >= 12 of the ideal 16 per halving).
  */
-#include "frf.h"
-#include "model.h"
-#include "rfbi.h"
+#include "core/frf.h"
+#include "core/model.h"
+#include "core/errors.h"
 #include "testutil.h"
-#include "timehist.h"
+#include "nonlinear/timehist.h"
 
 #include <complex.h>
 #include <float.h>

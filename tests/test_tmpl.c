@@ -9,7 +9,7 @@
  * and a new paragraph with a new number reaching the Markdown and the PDF's
  * text with no change to C, twice, byte for byte.
  */
-#include "spectrum.h"
+#include "core/spectrum.h"
 #include "testutil.h"
 
 #include <sys/stat.h>

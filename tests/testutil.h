@@ -54,16 +54,23 @@ static inline char *slurp_fd(int fd)
     return buf;
 }
 
-/* Run the rfbi program with argv (NULL-terminated, without argv[0]). */
-static inline run_result run_rfbi(const char *const *args)
+/* Run the rfbi program with argv (NULL-terminated, without argv[0]) and
+   input on its standard input (NULL: none, an empty stdin). */
+static inline run_result run_rfbi_stdin(const char *const *args, const char *input)
 {
     const char *bin = getenv("RFBI_BIN");
     if (!bin)
         bin = "build/rfbi";
     char outp[] = "/tmp/rfbi-test-outXXXXXX", errp[] = "/tmp/rfbi-test-errXXXXXX";
-    int fo = mkstemp(outp), fe = mkstemp(errp);
+    char inp[] = "/tmp/rfbi-test-inXXXXXX";
+    int fo = mkstemp(outp), fe = mkstemp(errp), fi = mkstemp(inp);
     unlink(outp);
     unlink(errp);
+    unlink(inp);
+    if (input && write(fi, input, strlen(input)) != (ssize_t)strlen(input))
+        fi = -1;
+    if (fi >= 0)
+        lseek(fi, 0, SEEK_SET);
     size_t n = 0;
     while (args[n])
         n++;
@@ -77,6 +84,8 @@ static inline run_result run_rfbi(const char *const *args)
     if (pid == 0) {
         dup2(fo, 1);
         dup2(fe, 2);
+        if (fi >= 0)
+            dup2(fi, 0);
         execv(bin, argv);
         _exit(127);
     }
@@ -88,8 +97,16 @@ static inline run_result run_rfbi(const char *const *args)
     r.err = slurp_fd(fe);
     close(fo);
     close(fe);
+    if (fi >= 0)
+        close(fi);
     free(argv);
     return r;
+}
+
+/* Run the rfbi program with argv (NULL-terminated, without argv[0]). */
+static inline run_result run_rfbi(const char *const *args)
+{
+    return run_rfbi_stdin(args, NULL);
 }
 
 static inline void run_free(run_result *r)

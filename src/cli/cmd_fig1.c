@@ -1,0 +1,56 @@
+/*
+ * cmd_fig1.c — rfbi fig1: the schematic of Fig. 1 (cairo), PNG and PDF.
+ */
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "core/errors.h"
+#include "figures/schematic.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const cli_command command = {
+    "fig1",
+    "usage: rfbi fig1 [--out DIR] [N=5]\n\n"
+    "Draws the schematic of Fig. 1, an N-story shear building (1..12 stories) on\n"
+    "the R-FBI, to DIR/fig1.png and DIR/fig1.pdf (default DIR report/figures).\n",
+    CLI_OPT_OUT,
+    0,
+    CLI_TABLE,
+    "",
+    0,
+};
+
+int cmd_fig1(int argc, char **argv)
+{
+    /* parse: the schematic's own N (1..12), not a configuration */
+    cli_args a;
+    cli_parse(&command, argc, argv, &a);
+    const char *out = a.out ? a.out : "report/figures";
+    long N = 5;
+    for (int i = 0; i < a.noperands; i++) {
+        const char *arg = a.operands[i];
+        if (strncmp(arg, "N=", 2) != 0)
+            cli_die("command line: argument '%s': rfbi fig1 takes --out DIR and N=", arg);
+        if (i > 0)
+            cli_die("command line: argument '%s': key 'N' is given twice", arg);
+        char *end;
+        N = strtol(arg + 2, &end, 10);
+        if (!arg[2] || *end || N < 1 || N > 12)
+            cli_die("command line: argument '%s': key 'N': the schematic draws 1..12 stories",
+                    arg);
+    }
+    cli_ensure_dir(out);
+
+    /* draw and write */
+    char png[4096], pdf[4096];
+    snprintf(png, sizeof png, "%s/fig1.png", out);
+    snprintf(pdf, sizeof pdf, "%s/fig1.pdf", out);
+    const double t0 = cli_seconds();
+    const int st = schematic_draw((size_t)N, png, pdf);
+    if (st != RFBI_OK)
+        return cli_fail("fig1: %s", rfbi_strerror(st));
+    fprintf(stderr, "rfbi: fig1: schematic in %.2f s\n", cli_seconds() - t0);
+    return 0;
+}

@@ -1,0 +1,111 @@
+/*
+ * cmd_figures.c — rfbi figures: every panel of each figure definition
+ * (figures/fig*.ini) to files: data, gnuplot script, PNG and PDF.  Each file is
+ * written under a temporary name and renamed when complete.
+ */
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "core/errors.h"
+#include "core/qcache.h"
+#include "figures/figdef.h"
+#include "figures/gnuplot.h"
+#include "figures/panel.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+static const cli_command command = {
+    "figures",
+    "usage: rfbi figures [--out DIR] [--cache DIR] [--threads N] FIGURE.ini ...\n\n"
+    "Computes every panel of each figure definition and writes, in DIR (default\n"
+    "report/figures), <panel>.dat (the data, every column named in its header),\n"
+    "<panel>.gp (the gnuplot script) and, by gnuplot, <panel>.png and <panel>.pdf.\n"
+    "--cache keeps the Monte Carlo and record statistics in DIR for the report;\n"
+    "--threads sets the sweeps' threads (0, the default: one per processor).\n",
+    CLI_OPT_OUT | CLI_OPT_CACHE | CLI_OPT_THREADS,
+    0,
+    CLI_TABLE,
+    "",
+    0,
+};
+
+/* One panel: data, script, then gnuplot's PNG and PDF, each renamed into
+   place when complete.  Returns an exit status. */
+static int panel_write(engine *e, qcache *qc, size_t threads, const char *out,
+                       const figdef_file *f, const figdef_panel *p)
+{
+    char err[2 * CONFIG_ERR_MAX], path[4096], tmpbase[128];
+    sbuf dat, gp;
+    sbuf_init(&dat);
+    sbuf_init(&gp);
+    int rc = 0;
+    int st = panel_data(e, qc, threads, f, p, &dat, err, sizeof err);
+    if (st != RFBI_OK) {
+        fprintf(stderr, "rfbi: %s: panel [%s]: %s%s%s\n", f->path, p->id, rfbi_strerror(st),
+                err[0] ? ": " : "", err);
+        rc = st == RFBI_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
+    }
+    if (rc == 0 && gnuplot_script(f, p, &gp) != RFBI_OK)
+        rc = cli_fail("%s", rfbi_strerror(RFBI_ENOMEM));
+    if (rc == 0) {
+        snprintf(path, sizeof path, "%s/%s.dat", out, p->id);
+        if (sbuf_write_file(&dat, path) == RFBI_OK) {
+            snprintf(path, sizeof path, "%s/%s.gp", out, p->id);
+            if (sbuf_write_file(&gp, path) != RFBI_OK)
+                rc = cli_fail("cannot write %s", path);
+        } else {
+            rc = cli_fail("cannot write %s", path);
+        }
+    }
+    if (rc == 0) {
+        snprintf(tmpbase, sizeof tmpbase, ".%s.tmp", p->id);
+        snprintf(path, sizeof path, "%s.gp", p->id);
+        if (gnuplot_run(out, path, tmpbase, err, sizeof err) != RFBI_OK)
+            rc = cli_fail("%s", err);
+    }
+    for (int x = 0; x < 2 && rc == 0; x++) {
+        const char *ext = x ? "pdf" : "png";
+        char from[4096];
+        snprintf(from, sizeof from, "%s/.%s.tmp.%s", out, p->id, ext);
+        snprintf(path, sizeof path, "%s/%s.%s", out, p->id, ext);
+        if (rename(from, path) != 0)
+            rc = cli_fail("cannot write %s", path);
+    }
+    sbuf_free(&dat);
+    sbuf_free(&gp);
+    return rc;
+}
+
+int cmd_figures(int argc, char **argv)
+{
+    /* parse */
+    cli_args a;
+    cli_parse(&command, argc, argv, &a);
+    const char *out = a.out ? a.out : "report/figures";
+    figdef_file *defs = cli_load_definitions(command.name, &a);
+    cli_ensure_dir(out);
+
+    /* compute and write, panel by panel */
+    engine *e = NULL;
+    qcache *qc = NULL;
+    if (engine_alloc(&e) != RFBI_OK || qcache_alloc(a.cache, &qc) != RFBI_OK) {
+        engine_free(e);
+        free(defs);
+        return cli_fail("cannot open the cache folder %s", a.cache ? a.cache : "");
+    }
+    int rc = 0;
+    for (int fi = 0; fi < a.noperands && rc == 0; fi++) {
+        const figdef_file *f = &defs[fi];
+        const double t0 = cli_seconds();
+        for (size_t pi = 0; pi < f->npanels && rc == 0; pi++)
+            rc = panel_write(e, qc, a.threads, out, f, &f->panels[pi]);
+        if (rc == 0)
+            fprintf(stderr, "rfbi: %s: %zu panel%s (%s .. %s) in %.2f s\n", f->id, f->npanels,
+                    f->npanels == 1 ? "" : "s", f->panels[0].id, f->panels[f->npanels - 1].id,
+                    cli_seconds() - t0);
+    }
+    engine_free(e);
+    qcache_free(qc);
+    free(defs);
+    return rc;
+}

@@ -1,0 +1,129 @@
+/*
+ * cmd_report.c — rfbi report: the one template (templates/report.md.in)
+ * evaluated into pandoc Markdown, every number an inline query answered by
+ * the engine; make report renders it with pandoc to report/report.md and,
+ * through LaTeX, to report/report.pdf.
+ */
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "core/errors.h"
+#include "report/provenance.h"
+#include "report/rquery.h"
+#include "report/tmpl.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const cli_command command = {
+    "report",
+    "usage: rfbi report [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR]\n"
+    "                   [--threads N] FIGURE.ini ...\n\n"
+    "Evaluates the template (default templates/report.md.in) into pandoc Markdown\n"
+    "(default build/report/report.md), the figures' panels found in DIR (default\n"
+    "figures).  Every point of every sweep panel is first computed by both exact\n"
+    "routes on N threads (0, the default: one per processor); --cache shares the\n"
+    "Monte Carlo and record statistics with rfbi figures.  A template error is one\n"
+    "line naming template:line:column, exit 2, and no output written.\n",
+    CLI_OPT_OUT | CLI_OPT_CACHE | CLI_OPT_TEMPLATE | CLI_OPT_FIGDIR | CLI_OPT_THREADS,
+    0,
+    CLI_TABLE,
+    "",
+    0,
+};
+
+/* The whole file at path (the caller frees it), or NULL. */
+static char *read_text(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    sbuf sb;
+    sbuf_init(&sb);
+    const int bad = sbuf_read(&sb, fp) != RFBI_OK;
+    fclose(fp);
+    if (bad) {
+        sbuf_free(&sb);
+        return NULL;
+    }
+    if (!sb.text)
+        sbuf_puts(&sb, "");
+    return sb.text;
+}
+
+/* The template rendered twice: the first pass computes every value (so the
+   verification's counts and largest difference are final wherever the text
+   quotes them), the second, all from the cache, is the document. */
+static int render(rquery *q, const char *text, const char *path, const figdef_file *defs,
+                  size_t n, const char *figdir, sbuf *doc, char *err, size_t errlen)
+{
+    int st = tmpl_render(q, text, path, defs, n, figdir, doc, err, errlen);
+    if (st == RFBI_OK) {
+        sbuf_free(doc);
+        sbuf_init(doc);
+        st = tmpl_render(q, text, path, defs, n, figdir, doc, err, errlen);
+    }
+    return st;
+}
+
+int cmd_report(int argc, char **argv)
+{
+    /* parse */
+    cli_args a;
+    cli_parse(&command, argc, argv, &a);
+    const char *tmplpath = a.template_path ? a.template_path : "templates/report.md.in";
+    const char *out = a.out ? a.out : "build/report/report.md";
+    const char *figdir = a.figdir ? a.figdir : "figures";
+    figdef_file *defs = cli_load_definitions(command.name, &a);
+    const size_t nfiles = (size_t)a.noperands;
+    char *text = read_text(tmplpath);
+    if (!text)
+        cli_die("%s: cannot read the template", tmplpath);
+
+    /* compute: the verification of every sweep point, then the document */
+    char err[4096] = "";
+    rquery *q = NULL;
+    sbuf doc;
+    sbuf_init(&doc);
+    int rc = 0;
+    const rquery_opts o = {a.cache, defs, nfiles, a.threads};
+    int st = rquery_alloc(&o, &q);
+    if (st == RFBI_OK)
+        st = provenance_set(q, cli_version);
+    if (st != RFBI_OK)
+        rc = cli_fail("report: %s", rfbi_strerror(st));
+    if (rc == 0 && (st = rquery_verify_panels(q, err, sizeof err)) != RFBI_OK) {
+        cli_fail("report: verification: %s", err);
+        rc = st == RFBI_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
+    }
+    if (rc == 0 &&
+        (st = render(q, text, tmplpath, defs, nfiles, figdir, &doc, err, sizeof err)) != RFBI_OK) {
+        cli_fail("%s", err);
+        rc = st == RFBI_EFORMAT || st == RFBI_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
+    }
+
+    /* write: the output's folder, then the output under a temporary name */
+    if (rc == 0) {
+        char dir[4096];
+        snprintf(dir, sizeof dir, "%s", out);
+        char *slash = strrchr(dir, '/');
+        if (slash) {
+            *slash = '\0';
+            cli_ensure_dir(dir);
+        }
+        if (sbuf_write_file(&doc, out) != RFBI_OK)
+            rc = cli_fail("cannot write %s", out);
+    }
+    if (rc == 0) {
+        size_t computed, served;
+        rquery_counts(q, &computed, &served);
+        fprintf(stderr, "rfbi: report: %s (%zu configurations computed by both routes, %zu "
+                        "answers from the cache)\n",
+                out, computed, served);
+    }
+    rquery_free(q);
+    sbuf_free(&doc);
+    free(text);
+    free(defs);
+    return rc;
+}

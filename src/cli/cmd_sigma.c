@@ -1,0 +1,215 @@
+/*
+ * cmd_sigma.c — rfbi sigma: the standard deviation of every response of one
+ * configuration, or of every point of a sweep (one or two keys given as
+ * KEY=start:stop:step), as a table, csv or json.
+ */
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "core/engine.h"
+#include "core/errors.h"
+#include "core/sweep.h"
+
+#include <stdlib.h>
+
+static const cli_command command = {
+    "sigma",
+    "usage: rfbi sigma [-c FILE.ini|-] [KEY=VALUE ...] [--format table|csv|json]\n\n"
+    "Prints the standard deviation (SI units) of y1..yN, yb (m), v1..vN, vb (m/s),\n"
+    "a1..aN, ab (absolute, m/s^2), the drifts d1..dN (m), the base shear V and the\n"
+    "isolator shear Vb (N, per unit floor mass) and the roof yt (m); fixed base has\n"
+    "no yb, vb, ab, Vb.  With mu given, also xi_e and the iterations of its solve,\n"
+    "or the locked outcome.  A real-valued key given as KEY=start:stop:step (one or\n"
+    "two such keys: a grid) prints one row per point, computed on threads= threads\n"
+    "(0: one per processor); the numbers do not depend on the count.\n",
+    CLI_OPT_CONFIG | CLI_OPT_FORMAT,
+    1u << CLI_TABLE | 1u << CLI_CSV | 1u << CLI_JSON,
+    CLI_TABLE,
+    CLI_KEYS_BUILDING " xi_e mu " CLI_KEYS_INPUT " method threads",
+    1,
+};
+
+/* One configuration: a row per output. */
+static void write_one(const config *c, const engine_result *r, const double *sigma,
+                      cli_format fmt, sbuf *sb)
+{
+    const size_t N = c->prob.model.n_stories;
+    const model_base base = c->prob.model.base;
+    char name[32];
+    const char *unit;
+    if (fmt == CLI_CSV)
+        sbuf_puts(sb, "quantity,sigma\n");
+    else if (fmt == CLI_JSON)
+        sbuf_puts(sb, "{\n  \"sigma\": {");
+    else
+        sbuf_printf(sb, "%-10s %17s  %s\n", "quantity", "sigma", "unit");
+    for (size_t k = 0; k < r->nq; k++) {
+        model_output_label(N, base, k, name, sizeof name, &unit);
+        if (fmt == CLI_CSV) {
+            sbuf_printf(sb, "%s,", name);
+            cli_num(sb, sigma[k]);
+            sbuf_puts(sb, "\n");
+        } else if (fmt == CLI_JSON) {
+            sbuf_printf(sb, "%s\n    \"%s\": ", k ? "," : "", name);
+            cli_json_num(sb, sigma[k]);
+        } else {
+            sbuf_printf(sb, "%-10s %17.10e  %s\n", name, sigma[k], unit);
+        }
+    }
+    if (fmt == CLI_JSON) {
+        sbuf_puts(sb, "\n  },\n  \"units\": {");
+        for (size_t k = 0; k < r->nq; k++) {
+            model_output_label(N, base, k, name, sizeof name, &unit);
+            sbuf_printf(sb, "%s\"%s\": \"%s\"", k ? ", " : "", name, unit);
+        }
+        sbuf_puts(sb, "}");
+        if (r->have_mu) {
+            sbuf_puts(sb, ",\n  \"xi_e\": ");
+            cli_json_num(sb, r->xi_e);
+            sbuf_printf(sb, ",\n  \"iterations\": %u,\n  \"locked\": %s,\n  \"mu_lock\": ",
+                        r->iterations, r->locked ? "true" : "false");
+            cli_json_num(sb, r->mu_lock);
+        }
+        sbuf_puts(sb, "\n}\n");
+    } else if (r->have_mu) {
+        if (fmt == CLI_CSV) {
+            sbuf_puts(sb, "xi_e,");
+            cli_num(sb, r->xi_e);
+            sbuf_printf(sb, "\niterations,%u\nlocked,%d\nmu_lock,", r->iterations, r->locked);
+            cli_num(sb, r->mu_lock);
+            sbuf_puts(sb, "\n");
+        } else {
+            sbuf_printf(sb, "%-10s %17.10e\n%-10s %17u\n%-10s %17s\n%-10s %17.10e\n", "xi_e",
+                        r->xi_e, "iterations", r->iterations, "locked",
+                        r->locked ? "yes" : "no", "mu_lock", r->mu_lock);
+        }
+    }
+}
+
+/* A sweep: a row (json: an object) per point. */
+static void write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t np,
+                        const engine_result *info, const double *sigma, cli_format fmt,
+                        sbuf *sb)
+{
+    const size_t N = c->prob.model.n_stories;
+    const model_base base = c->prob.model.base;
+    const size_t nq = model_nq(N, base);
+    const int have_mu = info[0].have_mu;
+    char name[32];
+    const char *unit;
+    double x[SWEEP_AXES_MAX];
+    problem p;
+    if (fmt == CLI_JSON) {
+        sbuf_puts(sb, "{\n  \"keys\": [");
+        for (size_t s = 0; s < nax; s++)
+            sbuf_printf(sb, "%s\"%s\"", s ? ", " : "", problem_param_name(ax[s].param));
+        sbuf_puts(sb, "],\n  \"rows\": [");
+        for (size_t k = 0; k < np; k++) {
+            sweep_grid_problem(&c->prob, ax, nax, k, &p, x);
+            sbuf_printf(sb, "%s\n    {", k ? "," : "");
+            for (size_t s = 0; s < nax; s++) {
+                sbuf_printf(sb, "\"%s\": ", problem_param_name(ax[s].param));
+                cli_json_num(sb, x[s]);
+                sbuf_puts(sb, ", ");
+            }
+            if (have_mu) {
+                sbuf_puts(sb, "\"xi_e\": ");
+                cli_json_num(sb, info[k].xi_e);
+                sbuf_printf(sb, ", \"iterations\": %u, \"locked\": %s, \"mu_lock\": ",
+                            info[k].iterations, info[k].locked ? "true" : "false");
+                cli_json_num(sb, info[k].mu_lock);
+                sbuf_puts(sb, ", ");
+            }
+            sbuf_puts(sb, "\"sigma\": {");
+            for (size_t q = 0; q < nq; q++) {
+                model_output_label(N, base, q, name, sizeof name, &unit);
+                sbuf_printf(sb, "%s\"%s\": ", q ? ", " : "", name);
+                cli_json_num(sb, sigma[k * nq + q]);
+            }
+            sbuf_puts(sb, "}}");
+        }
+        sbuf_puts(sb, "\n  ]\n}\n");
+        return;
+    }
+    const char *sep = fmt == CLI_CSV ? "," : " ";
+    if (fmt == CLI_TABLE)
+        sbuf_puts(sb, "# ");
+    for (size_t s = 0; s < nax; s++)
+        sbuf_printf(sb, "%s%s", s ? sep : "", problem_param_name(ax[s].param));
+    if (have_mu)
+        sbuf_puts(sb, fmt == CLI_CSV ? ",xi_e,iterations,locked,mu_lock"
+                                     : " xi_e iterations locked mu_lock");
+    for (size_t q = 0; q < nq; q++) {
+        model_output_label(N, base, q, name, sizeof name, &unit);
+        sbuf_printf(sb, "%s%s", sep, name);
+    }
+    sbuf_puts(sb, "\n");
+    for (size_t k = 0; k < np; k++) {
+        sweep_grid_problem(&c->prob, ax, nax, k, &p, x);
+        for (size_t s = 0; s < nax; s++)
+            sbuf_printf(sb, "%s%.15g", s ? sep : "", x[s]);
+        if (have_mu) {
+            sbuf_puts(sb, sep);
+            cli_num(sb, info[k].xi_e);
+            sbuf_printf(sb, "%s%u%s%d%s", sep, info[k].iterations, sep, info[k].locked, sep);
+            cli_num(sb, info[k].mu_lock);
+        }
+        for (size_t q = 0; q < nq; q++) {
+            sbuf_puts(sb, sep);
+            cli_num(sb, sigma[k * nq + q]);
+        }
+        sbuf_puts(sb, "\n");
+    }
+}
+
+int cmd_sigma(int argc, char **argv)
+{
+    /* parse */
+    cli_args a;
+    cli_parse(&command, argc, argv, &a);
+    sweep_axis ax[SWEEP_AXES_MAX];
+    size_t nax = 0;
+    config *c = cli_config(&command, &a, ax, &nax);
+
+    /* compute: a single configuration is the grid of no axes, one point */
+    const size_t np = sweep_grid_points(ax, nax);
+    const size_t nq = model_nq(c->prob.model.n_stories, c->prob.model.base);
+    double *sigma = malloc(np * nq * sizeof *sigma);
+    engine_result *info = malloc(np * sizeof *info);
+    size_t bad = 0;
+    int st = sigma && info ? sweep_sigma(&c->prob, ax, nax, c->threads, sigma, info, &bad)
+                           : RFBI_ENOMEM;
+    int rc = 0;
+    if (st != RFBI_OK && nax == 0) {
+        rc = cli_fail("sigma: %s", rfbi_strerror(st));
+    } else if (st != RFBI_OK) {
+        double x[SWEEP_AXES_MAX];
+        problem p;
+        sweep_grid_problem(&c->prob, ax, nax, bad, &p, x);
+        fprintf(stderr, "rfbi: sigma: at sweep point %zu (", bad + 1);
+        for (size_t s = 0; s < nax; s++)
+            fprintf(stderr, "%s%s=%.15g", s ? ", " : "", problem_param_name(ax[s].param), x[s]);
+        fprintf(stderr, "): %s\n", rfbi_strerror(st));
+        rc = CLI_EXIT_NUMERIC;
+    }
+
+    /* write */
+    if (rc == 0) {
+        sbuf sb;
+        sbuf_init(&sb);
+        if (nax == 0)
+            write_one(c, &info[0], sigma, a.format, &sb);
+        else
+            write_sweep(c, ax, nax, np, info, sigma, a.format, &sb);
+        if (nax == 0 && info[0].locked)
+            fprintf(stderr,
+                    "rfbi: note: mu = %g >= mu_lock = %.6g: the linearized isolator locks; "
+                    "the building responds as fixed-base\n",
+                    c->prob.mu, info[0].mu_lock);
+        rc = cli_emit(&sb);
+        sbuf_free(&sb);
+    }
+    free(sigma);
+    free(info);
+    free(c);
+    return rc;
+}

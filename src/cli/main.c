@@ -1,0 +1,74 @@
+/*
+ * main.c — the rfbi program: one command per file (commands.h), one parser
+ * (args.h).
+ *
+ *   rfbi sigma | psd | timehist | montecarlo [-c FILE.ini|-] [KEY=VALUE ...] [--format FMT]
+ *   rfbi figures [--out DIR] [--cache DIR] [--threads N] FIGURE.ini ...
+ *   rfbi fig1    [--out DIR] [N=5]
+ *   rfbi report  [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR] FIGURE.ini ...
+ *   rfbi --help | --version
+ *
+ * Only this layer prints and exits.  Exit status: 0 success; 1 numerical
+ * failure (its cause said); 2 bad input or usage (one line naming the
+ * argument or file:line and the key).  All output is assembled in a string
+ * builder and written only when complete, so no failure leaves a partial
+ * result on stdout.
+ */
+#include "cli/args.h"
+#include "cli/commands.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#ifndef RFBI_VERSION
+#define RFBI_VERSION "unknown"
+#endif
+
+const char *const cli_version = RFBI_VERSION;
+
+static const struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *what;
+} commands[] = {
+    {"sigma", cmd_sigma, "standard deviation of every response (table, csv or json); sweeps"},
+    {"psd", cmd_psd, "input PSD and every response PSD over frequency"},
+    {"timehist", cmd_timehist, "nonlinear stick-slip history under a record or a sample (csv)"},
+    {"montecarlo", cmd_montecarlo, "ensemble sigma of the nonlinear model beside the linearization"},
+    {"figures", cmd_figures, "every panel of figure definitions: data, gnuplot script, PNG, PDF"},
+    {"fig1", cmd_fig1, "the schematic of Fig. 1 (cairo), PNG and PDF"},
+    {"report", cmd_report, "the template evaluated into pandoc Markdown (make report renders it)"},
+};
+
+static void usage(FILE *fp)
+{
+    fputs("rfbi: stochastic response of N-story shear buildings, fixed-base or on a\n"
+          "resilient-friction base isolator (R-FBI), by equivalent linearization.\n\n"
+          "usage: rfbi <command> [options] [KEY=VALUE ...]\n"
+          "       rfbi --help | --version\n\ncommands:\n",
+          fp);
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(fp, "  %-11s %s\n", commands[i].name, commands[i].what);
+    fputs("\n'rfbi <command> --help' shows a command's options and keys.\n", fp);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_EXIT_INPUT;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "--version")) {
+        printf("rfbi %s\n", cli_version);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(cmd, commands[i].name))
+            return commands[i].run(argc - 1, argv + 1);
+    cli_die("unknown command '%s' (try 'rfbi --help')", cmd);
+}

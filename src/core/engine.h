@@ -1,0 +1,56 @@
+/*
+ * engine.h — one problem (problem.h), end to end: the models, the cached
+ * input filter, the equivalent linearization when mu is given, the
+ * locked-isolator outcome, and the sigma (or PSD) of every output by the
+ * chosen route.
+ * An engine owns workspaces sized for one N and reallocates them only when
+ * N changes, so a sweep over any other key allocates nothing per point.
+ * One engine per thread.
+ */
+#ifndef ENGINE_H
+#define ENGINE_H
+
+#include "core/problem.h"
+#include "core/model.h"
+
+#include <stddef.h>
+
+typedef struct engine engine;
+
+/* What an engine found besides the sigmas, which go to the caller's array. */
+typedef struct {
+    size_t nq;                 /* outputs: model_nq(N, base) (model.h order) */
+    int have_mu;               /* xi_e was solved from mu */
+    double xi_e;               /* the xi_e used (INFINITY when locked) */
+    unsigned iterations;       /* sigma evaluations of the xi_e solve */
+    int locked;                /* the linearized isolator locks (mu >= mu_lock) */
+    double mu_lock;            /* locking threshold (INFINITY: never) */
+    double sigma_g;            /* RMS ground acceleration, m/s^2 (INFINITY: white) */
+} engine_result;
+
+/* Errors: RFBI_ENOMEM. */
+int engine_alloc(engine **out);
+/* NULL-safe. */
+void engine_free(engine *e);
+
+/*
+ * The sigma of every output of problem p: sigma is the caller's array of
+ * model_nq(p->model.n_stories, p->model.base) doubles (SI units); info
+ * receives the linearization's facts.  Errors: RFBI_EINVAL (NULL), and
+ * those of model_build, covariance_*, linearize_solve.
+ */
+int engine_sigma(engine *e, const problem *p, engine_result *info, double *sigma);
+
+/*
+ * Prepare p for PSD rows (solving xi_e when mu is given; info as for
+ * engine_sigma), then engine_psd_row gives, at f Hz,
+ * row[0] = Phi_g(f) and row[1 + k] = |H_k(2 pi f)|^2 Phi_g(f), k < res->nq
+ * (one-sided per Hz; units of output k squared per Hz).
+ */
+int engine_psd_prepare(engine *e, const problem *p, engine_result *info);
+int engine_psd_row(engine *e, double f, double *row);
+
+/* Name and unit of output k of the last prepared configuration. */
+int engine_output_name(const engine *e, size_t k, char *name, size_t size, const char **unit);
+
+#endif

@@ -1,0 +1,68 @@
+/*
+ * linearize.h — equivalent linearization of the R-FBI friction force
+ * (the paper's Eqs. 4-7; MODEL.md "Equivalent linearization").
+ *
+ * The friction force mu' M_t g sgn(yb') is replaced by c_e yb' with
+ * c_e = 2 xi_e w_b m_ref, and for a Gaussian zero-mean yb'
+ *
+ *     xi_e = (M_t / m_ref) mu' g / (sqrt(2 pi) w_b sigma_vb(xi_e)).      (7)
+ *
+ * Since sigma_vb depends on xi_e, (7) is solved as h(xi_e) = K with
+ * h(x) = x sigma_vb(x), K = (M_t / m_ref) mu' g / (sqrt(2 pi) w_b), by a
+ * bracketing root solve (Brent, Algorithms for Minimization without
+ * Derivatives, 1973, ch. 4).  As xi_e -> inf, h -> sigma_F / (2 w_b m_ref),
+ * sigma_F the RMS force that a locked base transmits; when K reaches that
+ * limit, i.e. sqrt(2/pi) mu' M_t g >= sigma_F, there is no root: the
+ * linearized isolator LOCKS and the building responds as fixed-base.  That
+ * is an outcome (result.locked = 1, with the threshold mu_lock), not an
+ * error.
+ */
+#ifndef LINEARIZE_H
+#define LINEARIZE_H
+
+#include "core/covariance.h"
+#include "core/model.h"
+#include "core/spectrum.h"
+
+typedef enum { LINEARIZE_LYAPUNOV = 0, LINEARIZE_QUADRATURE } linearize_method;
+
+typedef struct {
+    double xtol;          /* |delta xi_e| at convergence (default 1e-10) */
+    unsigned max_iter;    /* root-solver iteration limit (default 200) */
+    double xi_max;        /* largest xi_e searched for a bracket (default 1e8) */
+    linearize_method method;  /* route for sigma_vb(xi_e) */
+    covariance_quad_opts quad;
+} linearize_opts;
+
+typedef struct {
+    int locked;           /* 1: no root, the isolator locks */
+    double xi_e;          /* the root (locked: INFINITY) */
+    double sigma_vb;      /* sigma of yb' at the root, m/s (locked: 0) */
+    double mu_lock;       /* friction coefficient at which locking begins
+                             (INFINITY under white noise: never locks) */
+    unsigned iterations;  /* sigma evaluations in the root solve */
+} linearize_result;
+
+void linearize_opts_default(linearize_opts *o);
+
+/*
+ * Solve (7) for xi_e given mu (>= 0).
+ *   iso:   an isolated model allocated for p->n_stories; rebuilt here with
+ *          each trial xi_e and left built with the root (or the last trial
+ *          when locked).
+ *   fixed: a fixed-base model of the same N (for the locking limit).
+ *   w:     a covariance workspace for iso (n = N + 1); it also serves fixed.
+ *   p:     the configuration; p->xi_e is ignored.
+ *   sp, f: the input and its filter.
+ *   var:   [iso->nq] out: the variances of every output at the root (by
+ *          the chosen route); unspecified when locked.
+ * Never allocates.
+ * Errors: RFBI_EINVAL, RFBI_ENOCONV (no convergence within max_iter, or a
+ * root beyond xi_max although the isolator does not lock), and any error of
+ * the covariance routes.
+ */
+int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const model_params *p,
+                    const spectrum_params *sp, const spectrum_filter *f, double mu,
+                    const linearize_opts *opts, double *var, linearize_result *out);
+
+#endif

@@ -1,0 +1,100 @@
+/*
+ * problem.c — the typed problem's sweepable fields; see problem.h.
+ */
+#include "core/problem.h"
+#include "core/errors.h"
+
+#include <math.h>
+#include <string.h>
+
+/* S0 is keyed in Table 1's cm^2/s^3; the spectrum holds m^2/s^3 */
+#define CM2_TO_M2 1e-4
+
+enum { POS, NONNEG };
+
+static const struct {
+    const char *name;
+    int domain;
+} params[PROBLEM_NPARAMS] = {
+    [PROBLEM_TS] = {"Ts", POS},       [PROBLEM_TB] = {"Tb", POS},
+    [PROBLEM_XI_B] = {"xi_b", NONNEG}, [PROBLEM_XI_E] = {"xi_e", NONNEG},
+    [PROBLEM_MU] = {"mu", NONNEG},    [PROBLEM_ALPHA] = {"alpha", POS},
+    [PROBLEM_G0] = {"G0", POS},       [PROBLEM_S0] = {"S0", POS},
+    [PROBLEM_FC] = {"fc", POS},       [PROBLEM_XI_C] = {"xi_c", POS},
+    [PROBLEM_FG] = {"fg", POS},       [PROBLEM_XI_G] = {"xi_g", NONNEG},
+    [PROBLEM_FM] = {"fm", POS},       [PROBLEM_XI_M] = {"xi_m", POS},
+};
+
+const char *problem_param_name(problem_param param)
+{
+    return (unsigned)param < PROBLEM_NPARAMS ? params[param].name : NULL;
+}
+
+int problem_param_find(const char *name, problem_param *out)
+{
+    for (int k = 0; name && k < PROBLEM_NPARAMS; k++)
+        if (strcmp(params[k].name, name) == 0) {
+            if (out)
+                *out = (problem_param)k;
+            return RFBI_OK;
+        }
+    return RFBI_EINVAL;
+}
+
+/* The field param lives in (S0 is scaled by the callers). */
+static double *field(problem *p, problem_param param)
+{
+    switch (param) {
+    case PROBLEM_TS: return &p->model.Ts;
+    case PROBLEM_TB: return &p->model.Tb;
+    case PROBLEM_XI_B: return &p->model.xi_b;
+    case PROBLEM_XI_E: return &p->model.xi_e;
+    case PROBLEM_MU: return &p->mu;
+    case PROBLEM_ALPHA: return &p->model.alpha;
+    case PROBLEM_G0: return &p->spectrum.G0;
+    case PROBLEM_S0: return &p->spectrum.S0;
+    case PROBLEM_FC: return &p->spectrum.fc;
+    case PROBLEM_XI_C: return &p->spectrum.xi_c;
+    case PROBLEM_FG: return &p->spectrum.fg;
+    case PROBLEM_XI_G: return &p->spectrum.xi_g;
+    case PROBLEM_FM: return &p->spectrum.fm;
+    case PROBLEM_XI_M: return &p->spectrum.xi_m;
+    default: return NULL;
+    }
+}
+
+int problem_set(problem *p, problem_param param, double value)
+{
+    double *f = p ? field(p, param) : NULL;
+    if (!f || !isfinite(value))
+        return RFBI_EINVAL;
+    if (params[param].domain == POS ? !(value > 0.0) : !(value >= 0.0))
+        return RFBI_EINVAL;
+    *f = param == PROBLEM_S0 ? value * CM2_TO_M2 : value;
+    if (param == PROBLEM_MU)
+        p->have_mu = 1;
+    return RFBI_OK;
+}
+
+double problem_get(const problem *p, problem_param param)
+{
+    double *f = p ? field((problem *)p, param) : NULL;
+    if (!f)
+        return NAN;
+    return param == PROBLEM_S0 ? *f / CM2_TO_M2 : *f;
+}
+
+int problem_canonical(const problem *p, sbuf *out)
+{
+    const model_params *m = &p->model;
+    const spectrum_params *s = &p->spectrum;
+    sbuf_printf(out, "N=%zu Ts=%.17g Tb=%.17g xi=", m->n_stories, m->Ts, m->Tb);
+    for (size_t i = 0; i < m->n_stories && i < MODEL_N_MAX; i++)
+        sbuf_printf(out, "%s%.17g", i ? "," : "", m->xi[i]);
+    sbuf_printf(out, " xi_b=%.17g xi_e=%.17g alpha=%.17g damping=%d mref=%d base=%d",
+                m->xi_b, m->xi_e, m->alpha, (int)m->damping, (int)m->mref, (int)m->base);
+    sbuf_printf(out, " mu=%s%.17g spectrum=%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+                p->have_mu ? "" : "none:", p->have_mu ? p->mu : 0.0, (int)s->kind, s->S0, s->fc,
+                s->xi_c, s->fg, s->xi_g, s->fm, s->xi_m, s->G0);
+    return sbuf_status(out);
+}

@@ -1,0 +1,49 @@
+/*
+ * sbuf.h — a growable string builder with a sticky error (after SQLite's
+ * StrAccum).  Every text output of rfbi (tables, CSV, JSON, scripts,
+ * reports) is assembled in an sbuf and written out only when complete, so a
+ * failure never leaves half-written output.  After the first failed append
+ * the builder refuses further text and sbuf_status() reports the error.
+ */
+#ifndef SBUF_H
+#define SBUF_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+typedef struct {
+    char *text;   /* NUL-terminated contents, or NULL when empty */
+    size_t len;   /* bytes used, excluding the NUL */
+    size_t cap;   /* bytes allocated */
+    int status;   /* RFBI_OK, or the first error (RFBI_ENOMEM) */
+} sbuf;
+
+/* Initialise an empty builder; no allocation. */
+void sbuf_init(sbuf *sb);
+/* Release the text; the builder may be reused after sbuf_init. NULL-safe. */
+void sbuf_free(sbuf *sb);
+/* Append printf-formatted text.  Returns the sticky status. */
+int sbuf_printf(sbuf *sb, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* Append n bytes of s (no NUL needed).  Returns the sticky status. */
+int sbuf_append(sbuf *sb, const char *s, size_t n);
+/* Append a NUL-terminated string.  Returns the sticky status. */
+int sbuf_puts(sbuf *sb, const char *s);
+/* Append a double that round-trips exactly (%.17g; "nan"/"inf" as C prints). */
+int sbuf_double(sbuf *sb, double x);
+/* Append the rest of stream fp (binary-safe).  Returns the sticky status, or
+   RFBI_EIO when the stream reports an error. */
+int sbuf_read(sbuf *sb, FILE *fp);
+/* The text so far ("" when empty); valid until the next append or free. */
+const char *sbuf_text(const sbuf *sb);
+/* The sticky status: RFBI_OK or the first error. */
+int sbuf_status(const sbuf *sb);
+/* Write the text to path whole or not at all: through path.tmp, then a
+   rename, so an interrupted run leaves the last good file in place.
+   Errors: the builder's sticky status, RFBI_EIO. */
+int sbuf_write_file(const sbuf *sb, const char *path);
+
+#endif

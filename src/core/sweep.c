@@ -1,0 +1,138 @@
+/*
+ * sweep.c — sweep axes and the sweep runner; see sweep.h.
+ */
+#include "core/sweep.h"
+#include "core/errors.h"
+#include "core/pool.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+
+/* 10^d as a double, exact for d <= 22 */
+static double pow10i(int d)
+{
+    double p = 1.0;
+    while (d-- > 0)
+        p *= 10.0;
+    return p;
+}
+
+/* x * 10^d as an integer when x is the double nearest to that decimal
+   (the division back gives x exactly), 0 when not. */
+static int decimal(double x, double scale, double *out)
+{
+    const double n = nearbyint(x * scale);
+    if (!(fabs(n) < 0x1p53) || n / scale != x)
+        return 0;
+    *out = n;
+    return 1;
+}
+
+int sweep_axis_init(problem_param param, double start, double stop, double step,
+                    size_t max_points, sweep_axis *out)
+{
+    if (!out || !problem_param_name(param) || !isfinite(start) || !isfinite(stop) ||
+        !isfinite(step) || !(step > 0.0) || stop < start)
+        return RFBI_EINVAL;
+    const double n = floor((stop - start) / step * (1.0 + 64.0 * DBL_EPSILON)) + 1.0;
+    if (!(n >= 1.0) || n > (double)max_points)
+        return RFBI_EINVAL;
+    *out = (sweep_axis){param, start, stop, step, (size_t)n, 0, start, step, 1.0};
+    for (int d = 0; d <= SWEEP_DIGITS_MAX; d++) {
+        const double scale = pow10i(d);
+        double a, s;
+        if (decimal(start, scale, &a) && decimal(step, scale, &s) &&
+            fabs(a) + (n - 1.0) * fabs(s) < 0x1p53) {
+            out->exact = 1;
+            out->a = a;
+            out->s = s;
+            out->scale = scale;
+            break;
+        }
+    }
+    return RFBI_OK;
+}
+
+double sweep_axis_value(const sweep_axis *ax, size_t i)
+{
+    if (ax->exact)
+        return (ax->a + (double)i * ax->s) / ax->scale;
+    return ax->start + (double)i * ax->step;
+}
+
+size_t sweep_grid_points(const sweep_axis *axes, size_t n)
+{
+    size_t np = 1;
+    for (size_t s = 0; s < n; s++)
+        np *= axes[s].count;
+    return np;
+}
+
+int sweep_grid_problem(const problem *base, const sweep_axis *axes, size_t n, size_t k,
+                       problem *out, double *values)
+{
+    if (!base || !out || (n && !axes) || k >= sweep_grid_points(axes, n))
+        return RFBI_EINVAL;
+    *out = *base;
+    for (size_t s = n; s-- > 0;) {
+        const size_t i = k % axes[s].count;
+        k /= axes[s].count;
+        const double v = sweep_axis_value(&axes[s], i);
+        if (values)
+            values[s] = v;
+        if (problem_set(out, axes[s].param, v) != RFBI_OK)
+            return RFBI_EINVAL;
+    }
+    return RFBI_OK;
+}
+
+/* ---- the runner ----------------------------------------------------------- */
+
+typedef struct {
+    const problem *base;
+    const sweep_axis *axes;
+    size_t n, nq;
+    double *sigma;
+    engine_result *info;
+} sweep_job;
+
+static int sweep_task(void *ctx, void *ws, size_t k)
+{
+    const sweep_job *j = ctx;
+    problem p;
+    engine_result r;
+    int st = sweep_grid_problem(j->base, j->axes, j->n, k, &p, NULL);
+    if (st == RFBI_OK)
+        st = engine_sigma(ws, &p, &r, j->sigma + k * j->nq);
+    if (st == RFBI_OK && j->info)
+        j->info[k] = r;
+    return st;
+}
+
+int sweep_sigma(const problem *base, const sweep_axis *axes, size_t n, size_t threads,
+                double *sigma, engine_result *info, size_t *bad)
+{
+    if (!base || !sigma || n > SWEEP_AXES_MAX || (n && !axes))
+        return RFBI_EINVAL;
+    const size_t np = sweep_grid_points(axes, n);
+    const size_t nt = pool_threads(threads, np);
+    sweep_job j = {base, axes, n, model_nq(base->model.n_stories, base->model.base), sigma,
+                   info};
+    /* one engine a thread: its workspaces and cached filter */
+    void **es = calloc(nt, sizeof *es);
+    int st = es ? RFBI_OK : RFBI_ENOMEM;
+    for (size_t t = 0; t < nt && st == RFBI_OK; t++) {
+        engine *e = NULL;
+        st = engine_alloc(&e);
+        es[t] = e;
+    }
+    if (st == RFBI_OK) {
+        const pool_job job = {nt, np, sweep_task, &j, es, NULL};
+        st = pool_run(&job, bad);
+    }
+    for (size_t t = 0; es && t < nt; t++)
+        engine_free(es[t]);
+    free(es);
+    return st;
+}

@@ -1,0 +1,352 @@
+/*
+ * figdef.c — reading figure definitions; see figdef.h.
+ */
+#include "figures/figdef.h"
+#include "input/config.h"
+#include "core/errors.h"
+
+#include <errno.h>
+#include <float.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int figdef_apply(config *c, const char *keys, const char *where, char *err, size_t errlen)
+{
+    char buf[FIGDEF_TEXT];
+    snprintf(buf, sizeof buf, "%s", keys);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+        char *eq = strchr(tok, '=');
+        if (!eq || eq == tok) {
+            snprintf(err, errlen, "'%s' is not KEY=VALUE", tok);
+            return RFBI_EINVAL;
+        }
+        *eq = '\0';
+        int st = config_set(c, tok, eq + 1, where, err, errlen);
+        if (st != RFBI_OK)
+            return st;
+    }
+    return RFBI_OK;
+}
+
+typedef struct {
+    config_line_reader rd;
+    figdef_file *f;
+    figdef_panel *cur;     /* NULL in [figure] */
+    int in_figure;
+    int err_line, err_status;
+    char *err;
+    size_t errlen;
+} figdef_ctx;
+
+static int figdef_fail(figdef_ctx *x, int status, const char *fmt, ...)
+{
+    if (x->err_line)
+        return 0;
+    char msg[1024]; /* the arguments may include x->err itself */
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    snprintf(x->err, x->errlen, "%s", msg);
+    x->err_line = x->rd.line;
+    x->err_status = status;
+    return 0;
+}
+
+static int copy_text(figdef_ctx *x, char *dst, size_t size, const char *key, const char *value)
+{
+    if (strlen(value) >= size)
+        return figdef_fail(x, RFBI_EFORMAT, "key '%s': value longer than %zu characters", key,
+                           size - 1);
+    snprintf(dst, size, "%s", value);
+    return 1;
+}
+
+static int parse_range(const char *s, double *a, double *b, double *c)
+{
+    char *e1, *e2, *e3;
+    *a = strtod(s, &e1);
+    if (e1 == s || *e1 != ':')
+        return 0;
+    *b = strtod(e1 + 1, &e2);
+    if (e2 == e1 + 1 || *e2 != ':')
+        return 0;
+    *c = strtod(e2 + 1, &e3);
+    if (e3 == e2 + 1 || *e3 != '\0')
+        return 0;
+    return isfinite(*a) && isfinite(*b) && isfinite(*c) && *c > 0.0 && *b > *a;
+}
+
+static int figdef_entry(void *user, const char *section, const char *name, const char *value)
+{
+    figdef_ctx *x = user;
+    if (x->err_line)
+        return 0;
+    figdef_file *f = x->f;
+    if (strcmp(section, "figure") == 0) {
+        if (strcmp(name, "id") == 0)
+            return copy_text(x, f->id, sizeof f->id, name, value);
+        if (strcmp(name, "title") == 0)
+            return copy_text(x, f->title, sizeof f->title, name, value);
+        if (strcmp(name, "defaults") == 0) {
+            config c;
+            config_default(&c);
+            char where[FIGDEF_TEXT + 16];
+            snprintf(where, sizeof where, "%s:%d", f->path, x->rd.line);
+            if (figdef_apply(&c, value, where, x->err, x->errlen) != RFBI_OK)
+                return figdef_fail(x, RFBI_EINVAL, "key 'defaults': %s", x->err);
+            return copy_text(x, f->defaults, sizeof f->defaults, name, value);
+        }
+        return figdef_fail(x, RFBI_EFORMAT, "unknown key '%s' in [figure] (id, title, defaults)",
+                           name);
+    }
+    if (!section[0])
+        return figdef_fail(x, RFBI_EFORMAT, "key '%s' outside any section", name);
+    /* a panel section: a new one when the name changes */
+    if (!x->cur || strcmp(x->cur->id, section) != 0) {
+        for (size_t i = 0; i < f->npanels; i++)
+            if (strcmp(f->panels[i].id, section) == 0)
+                return figdef_fail(x, RFBI_EFORMAT, "panel [%s] is defined twice", section);
+        if (f->npanels == FIGDEF_MAX_PANELS)
+            return figdef_fail(x, RFBI_EFORMAT, "more than %d panels", FIGDEF_MAX_PANELS);
+        if (strlen(section) >= sizeof x->cur->id)
+            return figdef_fail(x, RFBI_EFORMAT, "panel name [%s] is too long", section);
+        x->cur = &f->panels[f->npanels++];
+        memset(x->cur, 0, sizeof *x->cur);
+        snprintf(x->cur->id, sizeof x->cur->id, "%s", section);
+        x->cur->scale = 1.0;
+        x->cur->line = x->rd.line;
+    }
+    figdef_panel *p = x->cur;
+    if (strcmp(name, "title") == 0)
+        return copy_text(x, p->title, sizeof p->title, name, value);
+    if (strcmp(name, "xlabel") == 0)
+        return copy_text(x, p->xlabel, sizeof p->xlabel, name, value);
+    if (strcmp(name, "ylabel") == 0)
+        return copy_text(x, p->ylabel, sizeof p->ylabel, name, value);
+    if (strcmp(name, "over") == 0)
+        return copy_text(x, p->over, sizeof p->over, name, value);
+    if (strcmp(name, "ratio") == 0) {
+        config c;
+        config_default(&c);
+        if (figdef_apply(&c, value, "", x->err, x->errlen) != RFBI_OK)
+            return figdef_fail(x, RFBI_EINVAL, "key 'ratio': %s", x->err);
+        return copy_text(x, p->ratio, sizeof p->ratio, name, value);
+    }
+    if (strcmp(name, "kind") == 0) {
+        static const char *const kinds[] = {"sweep", "psd", "montecarlo", "history", "peaks"};
+        for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
+            if (strcmp(value, kinds[i]) == 0) {
+                p->kind = (figdef_kind)i;
+                return 1;
+            }
+        return figdef_fail(x, RFBI_EFORMAT,
+                           "key 'kind': '%s' is not sweep, psd, montecarlo, history or peaks",
+                           value);
+    }
+    if (strcmp(name, "x") == 0) {
+        if (problem_param_find(value, NULL) != RFBI_OK)
+            return figdef_fail(x, RFBI_EINVAL, "key 'x': '%s' is not a key a sweep may range over",
+                               value);
+        return copy_text(x, p->x, sizeof p->x, name, value);
+    }
+    if (strcmp(name, "range") == 0) {
+        if (!parse_range(value, &p->start, &p->stop, &p->step))
+            return figdef_fail(x, RFBI_EFORMAT,
+                               "key 'range': '%s' is not start:stop:step with stop > start, step > 0",
+                               value);
+        const double n = floor((p->stop - p->start) / p->step * (1.0 + 64.0 * DBL_EPSILON)) + 1.0;
+        if (n < 2 || n > FIGDEF_MAX_POINTS)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'range': %g points (2 to %d)", n,
+                               FIGDEF_MAX_POINTS);
+        p->npoints = (size_t)n;
+        return 1;
+    }
+    if (strcmp(name, "quantity") == 0) {
+        char buf[FIGDEF_TEXT];
+        snprintf(buf, sizeof buf, "%s", value);
+        p->nq = 0;
+        char *save = NULL;
+        for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
+            if (p->nq == FIGDEF_MAX_Q)
+                return figdef_fail(x, RFBI_EFORMAT, "key 'quantity': more than %d", FIGDEF_MAX_Q);
+            if (strlen(t) >= sizeof p->q[0])
+                return figdef_fail(x, RFBI_EFORMAT, "key 'quantity': '%s' is too long", t);
+            snprintf(p->q[p->nq++], sizeof p->q[0], "%s", t);
+        }
+        return p->nq ? 1 : figdef_fail(x, RFBI_EFORMAT, "key 'quantity' is empty");
+    }
+    if (strcmp(name, "scale") == 0) {
+        char *end;
+        errno = 0;
+        p->scale = strtod(value, &end);
+        if (end == value || *end || !isfinite(p->scale) || p->scale == 0.0)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'scale': '%s' is not a non-zero number", value);
+        return 1;
+    }
+    if (strcmp(name, "normalize") == 0) {
+        if (strcmp(value, "0") && strcmp(value, "1"))
+            return figdef_fail(x, RFBI_EFORMAT, "key 'normalize': '%s' is not 0 or 1", value);
+        p->normalize = value[0] == '1';
+        return 1;
+    }
+    if (strcmp(name, "xlog") == 0) {
+        if (strcmp(value, "0") != 0 && strcmp(value, "1") != 0)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'xlog': '%s' is not 0 or 1", value);
+        p->xlog = value[0] == '1';
+        return 1;
+    }
+    if (strcmp(name, "ylog") == 0) {
+        if (strcmp(value, "0") && strcmp(value, "1"))
+            return figdef_fail(x, RFBI_EFORMAT, "key 'ylog': '%s' is not 0 or 1", value);
+        p->ylog = value[0] == '1';
+        return 1;
+    }
+    if (strcmp(name, "curve") == 0) {
+        if (p->ncurves == FIGDEF_MAX_CURVES)
+            return figdef_fail(x, RFBI_EFORMAT, "more than %d curves", FIGDEF_MAX_CURVES);
+        figdef_curve *c = &p->curves[p->ncurves];
+        const char *bar = strchr(value, '|');
+        size_t kl = bar ? (size_t)(bar - value) : strlen(value);
+        if (kl >= sizeof c->keys)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'curve': keys too long");
+        memcpy(c->keys, value, kl);
+        c->keys[kl] = '\0';
+        while (kl > 0 && (c->keys[kl - 1] == ' ' || c->keys[kl - 1] == '\t'))
+            c->keys[--kl] = '\0';
+        const char *leg = bar ? bar + 1 : "";
+        while (*leg == ' ' || *leg == '\t')
+            leg++;
+        if (!copy_text(x, c->legend, sizeof c->legend, name, leg))
+            return 0;
+        c->line = x->rd.line;
+        /* the curve's whole configuration must be valid */
+        config cf;
+        config_default(&cf);
+        char where[FIGDEF_TEXT + 16];
+        snprintf(where, sizeof where, "%s:%d", f->path, x->rd.line);
+        if (figdef_apply(&cf, f->defaults, where, x->err, x->errlen) != RFBI_OK ||
+            figdef_apply(&cf, c->keys, where, x->err, x->errlen) != RFBI_OK ||
+            config_finish(&cf, x->err, x->errlen) != RFBI_OK)
+            return figdef_fail(x, RFBI_EINVAL, "curve: %s", x->err);
+        p->ncurves++;
+        return 1;
+    }
+    return figdef_fail(x, RFBI_EFORMAT, "unknown panel key '%s'", name);
+}
+
+/* The axis of a swept panel, and each curve's configuration checked for
+   it: the key fits (config_check_sweep) and both ends lie in its domain. */
+static int sweep_check(const figdef_file *f, figdef_panel *p, char *err, size_t errlen)
+{
+    problem_param param;
+    problem_param_find(p->x, &param); /* checked when read */
+    if (sweep_axis_init(param, p->start, p->stop, p->step, FIGDEF_MAX_POINTS, &p->axis) !=
+        RFBI_OK) {
+        snprintf(err, errlen, "panel [%s]: key 'range' does not fit a sweep of %s", p->id, p->x);
+        return RFBI_EINVAL;
+    }
+    for (size_t ci = 0; ci < p->ncurves; ci++) {
+        config c;
+        config_default(&c);
+        char e2[CONFIG_ERR_MAX] = "";
+        int st = figdef_apply(&c, f->defaults, f->path, e2, sizeof e2);
+        if (st == RFBI_OK)
+            st = figdef_apply(&c, p->curves[ci].keys, f->path, e2, sizeof e2);
+        if (st == RFBI_OK)
+            st = config_finish(&c, e2, sizeof e2);
+        if (st == RFBI_OK)
+            st = config_check_sweep(&c, param, e2, sizeof e2);
+        problem q = c.prob;
+        if (st == RFBI_OK && (problem_set(&q, param, sweep_axis_value(&p->axis, 0)) != RFBI_OK ||
+                              problem_set(&q, param, sweep_axis_value(&p->axis, p->axis.count - 1)) !=
+                                  RFBI_OK)) {
+            snprintf(e2, sizeof e2, "key 'range': %s = %g .. %g leaves the domain of %s", p->x,
+                     p->start, p->stop, p->x);
+            st = RFBI_EINVAL;
+        }
+        if (st != RFBI_OK) {
+            snprintf(err, errlen, "panel [%s]: curve %zu: %s", p->id, ci + 1, e2);
+            return RFBI_EINVAL;
+        }
+    }
+    return RFBI_OK;
+}
+
+int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t errlen)
+{
+    if (!path || !out || !line)
+        return RFBI_EINVAL;
+    *line = 0;
+    memset(out, 0, sizeof *out);
+    if (strlen(path) >= sizeof out->path) {
+        snprintf(err, errlen, "path too long");
+        return RFBI_EINVAL;
+    }
+    snprintf(out->path, sizeof out->path, "%s", path);
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        snprintf(err, errlen, "cannot open figure definition: %s", strerror(errno));
+        return RFBI_EIO;
+    }
+    figdef_ctx x = {{fp, 0}, out, NULL, 0, 0, RFBI_OK, err, errlen};
+    int r = ini_parse_stream(config_line_read, &x.rd, figdef_entry, &x);
+    int rd = ferror(fp);
+    fclose(fp);
+    if (rd) {
+        snprintf(err, errlen, "cannot read figure definition");
+        return RFBI_EIO;
+    }
+    if (r > 0 && (x.err_line == 0 || r < x.err_line)) {
+        *line = r;
+        snprintf(err, errlen, "malformed line (expected KEY = VALUE or [section])");
+        return RFBI_EFORMAT;
+    }
+    if (x.err_line) {
+        *line = x.err_line;
+        return x.err_status;
+    }
+    if (!out->id[0]) {
+        snprintf(err, errlen, "no [figure] id");
+        return RFBI_EFORMAT;
+    }
+    for (size_t i = 0; i < out->npanels; i++) {
+        figdef_panel *p = &out->panels[i];
+        *line = p->line;
+        if (!p->npoints) {
+            snprintf(err, errlen, "panel [%s]: no 'range'", p->id);
+            return RFBI_EFORMAT;
+        }
+        if (!p->nq) {
+            snprintf(err, errlen, "panel [%s]: no 'quantity'", p->id);
+            return RFBI_EFORMAT;
+        }
+        if (!p->ncurves) {
+            snprintf(err, errlen, "panel [%s]: no 'curve'", p->id);
+            return RFBI_EFORMAT;
+        }
+        const int swept = p->kind == FIGDEF_SWEEP || p->kind == FIGDEF_MONTECARLO ||
+                          p->kind == FIGDEF_PEAKS;
+        if (swept && !p->x[0]) {
+            snprintf(err, errlen, "panel [%s]: a sweep needs 'x'", p->id);
+            return RFBI_EFORMAT;
+        }
+        if (swept && sweep_check(out, p, err, errlen) != RFBI_OK)
+            return RFBI_EINVAL;
+        if (p->kind == FIGDEF_PSD)
+            snprintf(p->x, sizeof p->x, "f");
+        if (p->kind == FIGDEF_HISTORY)
+            snprintf(p->x, sizeof p->x, "t");
+    }
+    *line = 0;
+    if (out->npanels == 0) {
+        snprintf(err, errlen, "no panels");
+        return RFBI_EFORMAT;
+    }
+    return RFBI_OK;
+}

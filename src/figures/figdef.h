@@ -1,0 +1,117 @@
+/*
+ * figdef.h — figure definitions: one INI file per figure of the paper
+ * (figures/figN.ini), panel by panel, each curve a configuration in the
+ * engine's keys (config.h).  Adding a figure is adding a file; no C changes.
+ *
+ *   [figure]
+ *   id       = fig5
+ *   title    = Fig. 5: ...
+ *   defaults = xi=A Tb=2.0 input=M7.3        ; keys shared by every curve
+ *
+ *   [fig5a]                                  ; a panel, named by its section
+ *   title    = Standard deviation of ...     ; the caption
+ *   kind     = sweep                         ; sweep (sigma over a key) | psd |
+ *                                            ; montecarlo | history | peaks (below)
+ *   x        = Ts                            ; sweep: the swept key
+ *   range    = 0.1:2.0:0.05                  ; start:stop:step (psd: in Hz)
+ *   quantity = y5 yb                         ; outputs (psd: PSD of it; 'input' = Phi_g)
+ *   ratio    = base=fixed                    ; optional: divide by the same curve with these keys
+ *   over     = yb                            ; optional (sweep): divide by this output of the
+ *                                            ; same configuration (y5 over yb: 5th floor to isolator)
+ *   scale    = 1                             ; multiply every value (e.g. 1e4: m^2 -> cm^2)
+ *   xlabel   = T_s (s)
+ *   ylabel   = {/Symbol s}_{y5} (m)          ; gnuplot enhanced text
+ *   ylog     = 0                             ; 1: logarithmic y axis
+ *   xlog     = 0                             ; 1: logarithmic x axis
+ *   curve    = xi_b=0.05 xi_e=0.05 | {/Symbol x}_b = {/Symbol x}_e = 0.05
+ *   curve    = base=fixed | fixed base       ; one line per curve: keys | legend
+ *
+ *   normalize = 1                            ; montecarlo: plot sigma_mc / sigma_el
+ *
+ * montecarlo: at each x, rfbi montecarlo of the curve (its samples=,
+ * duration=, seed= keys): sigma_el as a line, sigma_mc with its 95 %
+ * interval as points with bars.  history: the curve's record= through the
+ * nonlinear model, t over range (step: the plotting interval, rounded to a
+ * multiple of the record step).  peaks: at each x, the peak of |quantity|
+ * under the curve's record= beside the peak predicted from the EL sigma of
+ * the curve's input= (Der Kiureghian's peak factor over the record's
+ * significant duration D_5-95, record.h).
+ *
+ * Every key of every curve (defaults + curve + ratio + the swept key) is
+ * checked against config.h when the file is read, so a bad definition is an
+ * error naming file:line and the key, before anything is computed.
+ */
+#ifndef FIGDEF_H
+#define FIGDEF_H
+
+#include "core/sweep.h"
+#include "input/config.h"
+
+#include <stddef.h>
+
+#define FIGDEF_MAX_PANELS 8
+#define FIGDEF_MAX_CURVES 12
+#define FIGDEF_MAX_Q 3
+#define FIGDEF_TEXT 256
+#define FIGDEF_MAX_POINTS 100000  /* points of a range */
+
+typedef enum {
+    FIGDEF_SWEEP = 0,  /* sigma over a key */
+    FIGDEF_PSD,        /* PSD over f */
+    FIGDEF_MONTECARLO, /* EL sigma and the Monte Carlo sigma with its interval over a key */
+    FIGDEF_HISTORY,    /* nonlinear response to each curve's record over t in range */
+    FIGDEF_PEAKS       /* peak under the record and the predicted peak over a key */
+} figdef_kind;
+
+typedef struct {
+    char keys[FIGDEF_TEXT];    /* "KEY=VALUE KEY=VALUE" */
+    char legend[FIGDEF_TEXT];
+    int line;                  /* where it was defined */
+} figdef_curve;
+
+typedef struct {
+    char id[32];
+    char title[FIGDEF_TEXT];
+    figdef_kind kind;
+    char x[32];                /* sweep key; "f" for psd */
+    double start, stop, step;
+    size_t npoints;            /* derived from range */
+    sweep_axis axis;           /* sweep, montecarlo, peaks: x over range (core/sweep.h) */
+    size_t nq;
+    char q[FIGDEF_MAX_Q][16];
+    char ratio[FIGDEF_TEXT];   /* "" = none */
+    char over[16];             /* sweep: divide by this output of the same configuration ("" = none) */
+    double scale;
+    char xlabel[FIGDEF_TEXT], ylabel[FIGDEF_TEXT];
+    int ylog;
+    int xlog;                  /* 1: logarithmic x axis (a psd panel's range must start above 0) */
+    int normalize;             /* montecarlo: plot sigma_mc / sigma_el */
+    size_t ncurves;
+    figdef_curve curves[FIGDEF_MAX_CURVES];
+    int line;                  /* line of the panel's first key */
+} figdef_panel;
+
+typedef struct {
+    char path[FIGDEF_TEXT];
+    char id[32];
+    char title[FIGDEF_TEXT];
+    char defaults[FIGDEF_TEXT];
+    size_t npanels;
+    figdef_panel panels[FIGDEF_MAX_PANELS];
+} figdef_file;
+
+/*
+ * Read and check a definition file.  On error *line is the offending line
+ * (0 when it is the file as a whole) and err says what and which key.
+ * Errors: RFBI_EIO (missing or unreadable), RFBI_EFORMAT (not INI, unknown
+ * figure or panel key, missing key, too many panels or curves), RFBI_EINVAL
+ * (a configuration key or value the engine refuses).
+ */
+int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t errlen);
+
+/* Apply a "KEY=VALUE KEY=VALUE" list of a definition to c (the figure's
+   text, parsed here once).  where names the source.  Errors: RFBI_EINVAL
+   with err filled. */
+int figdef_apply(config *c, const char *keys, const char *where, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,560 @@
+/*
+ * config.c — configuration keys; see config.h.
+ */
+#include "input/config.h"
+#include "nonlinear/record.h"
+#include "core/errors.h"
+
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum {
+    K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
+    K_INPUT, K_G0, K_S0, K_FC, K_XI_C, K_FG, K_XI_G, K_FM, K_XI_M, K_METHOD, K_FMIN,
+    K_FMAX, K_POINTS, K_RECORD, K_RECORDS, K_COLUMN, K_UNITS, K_SEED, K_DURATION, K_DT,
+    K_SUBSTEPS, K_SAMPLES, K_TRANSIENT, K_THREADS, K_H, K_COUNT
+};
+
+_Static_assert(K_COUNT <= CONFIG_KEYS_MAX, "config.h: raise CONFIG_KEYS_MAX");
+
+static const struct {
+    const char *name;
+    int numeric; /* a sweep may range over it (N, fmin, fmax, points may not) */
+    const char *help;
+} keys[K_COUNT] = {
+    [K_N] = {"N", 0, "number of stories (1..500; default 5)"},
+    [K_TS] = {"Ts", 1, "fixed-base fundamental period, s (default 0.5)"},
+    [K_TB] = {"Tb", 1, "isolator period 2 pi / w_b, s (default 2.0)"},
+    [K_XI] = {"xi", 0, "superstructure damping: A, B (Table 2) or a comma list of N ratios, "
+                       "or one ratio for all (default A)"},
+    [K_XI_B] = {"xi_b", 1, "rubber damping ratio (default 0.10)"},
+    [K_XI_E] = {"xi_e", 1, "equivalent friction damping ratio (default 0.10; exclusive with mu)"},
+    [K_MU] = {"mu", 1, "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
+    [K_ALPHA] = {"alpha", 1, "m_1 / m_b (default 1)"},
+    [K_DAMPING] = {"damping", 0, "modal | story (default modal)"},
+    [K_MREF] = {"mref", 0, "isolator reference mass: total | base (default total)"},
+    [K_BASE] = {"base", 0, "isolated | fixed (default isolated)"},
+    [K_INPUT] = {"input", 0, "M7.3 | M6.7 | M6.0 | white | cp (default M7.3)"},
+    [K_G0] = {"G0", 1, "white noise PSD, two-sided per rad/s, m^2/s^3 (input=white)"},
+    [K_S0] = {"S0", 1, "custom Clough-Penzien S0, cm^2/s^3 (input=cp; default M7.3's)"},
+    [K_FC] = {"fc", 1, "custom CP high-pass corner, Hz"},
+    [K_XI_C] = {"xi_c", 1, "custom CP high-pass ratio"},
+    [K_FG] = {"fg", 1, "custom CP Kanai-Tajimi frequency, Hz"},
+    [K_XI_G] = {"xi_g", 1, "custom CP Kanai-Tajimi ratio"},
+    [K_FM] = {"fm", 1, "custom CP low-pass corner, Hz"},
+    [K_XI_M] = {"xi_m", 1, "custom CP low-pass ratio"},
+    [K_METHOD] = {"method", 0, "lyapunov | quadrature (default lyapunov)"},
+    [K_FMIN] = {"fmin", 0, "psd: lowest frequency, Hz (default 0)"},
+    [K_FMAX] = {"fmax", 0, "psd: highest frequency, Hz (default 10)"},
+    [K_POINTS] = {"points", 0, "psd: number of frequencies (default 1001)"},
+    [K_RECORD] = {"record", 0, "timehist: a record file (AT2 or columns), or 'sample'"},
+    [K_RECORDS] = {"records", 0, "timehist: folder of records named without a '/' "
+                                 "(default ../shared/data/records)"},
+    [K_COLUMN] = {"column", 0, "timehist: the acceleration column of a columns record (default 2)"},
+    [K_UNITS] = {"units", 0, "timehist: record units g | m/s2 | cm/s2 | gal (default g)"},
+    [K_SEED] = {"seed", 0, "timehist, montecarlo: seed of the samples (default 1)"},
+    [K_DURATION] = {"duration", 0, "timehist: length of record=sample; montecarlo: the "
+                                   "averaging window after the transient, s (default 20)"},
+    [K_DT] = {"dt", 0, "timehist, montecarlo: step of the samples, s (default 0.01)"},
+    [K_SUBSTEPS] = {"substeps", 0, "timehist: integration steps per record step (default 4); "
+                                   "montecarlo: at least this many (default: omega_max h <= 0.25)"},
+    [K_SAMPLES] = {"samples", 0, "montecarlo: ensemble size (>= 10; default 200)"},
+    [K_TRANSIENT] = {"transient", 0, "montecarlo: discarded start, s, or auto (default auto: "
+                                     "ln(1e6) / (2 x slowest decay rate))"},
+    [K_THREADS] = {"threads", 0, "montecarlo: threads, 0 = one per processor (default 0)"},
+    [K_H] = {"h", 1, "story height, m, for drift ratios d_i / h (default 3.0; no other "
+                     "output depends on it)"},
+};
+
+static int key_index(const char *key)
+{
+    for (int i = 0; i < K_COUNT; i++)
+        if (strcmp(keys[i].name, key) == 0)
+            return i;
+    return -1;
+}
+
+int config_key_known(const char *key) { return key_index(key) >= 0; }
+
+int config_key_numeric(const char *key)
+{
+    int i = key_index(key);
+    return i >= 0 && keys[i].numeric;
+}
+
+const char *config_help(void)
+{
+    static char buf[8192];
+    if (buf[0])
+        return buf;
+    size_t off = 0;
+    for (int i = 0; i < K_COUNT && off < sizeof buf; i++) {
+        int w = snprintf(buf + off, sizeof buf - off, "  %-8s %s\n", keys[i].name, keys[i].help);
+        if (w < 0)
+            break;
+        off += (size_t)w;
+    }
+    return buf;
+}
+
+const char *config_key_help(const char *key)
+{
+    const int i = key ? key_index(key) : -1;
+    return i >= 0 ? keys[i].help : NULL;
+}
+
+void config_default(config *c)
+{
+    memset(c, 0, sizeof *c);
+    model_params_default(&c->prob.model);
+    c->xi_set = 'A';
+    strcpy(c->input, "M7.3");
+    spectrum_params m73;
+    spectrum_table1("M7.3", &m73);
+    c->cp[0] = m73.S0 * 1e4;
+    c->cp[1] = m73.fc;
+    c->cp[2] = m73.xi_c;
+    c->cp[3] = m73.fg;
+    c->cp[4] = m73.xi_g;
+    c->cp[5] = m73.fm;
+    c->cp[6] = m73.xi_m;
+    c->prob.method = PROBLEM_LYAPUNOV;
+    c->fmin = 0.0;
+    c->fmax = 10.0;
+    c->points = 1001;
+    strcpy(c->records, "../shared/data/records");
+    c->column = 2;
+    c->units = RFBI_G;
+    c->seed = 1;
+    c->duration = 20.0;
+    c->story_h = 3.0;
+    c->dt = 0.01;
+    c->substeps = 4;
+    c->samples = 200;
+    c->transient = -1.0;
+    c->threads = 0;
+}
+
+int config_key_set(const config *c, const char *key)
+{
+    const int i = key_index(key);
+    return c && i >= 0 && c->where[i][0] != '\0';
+}
+
+static int fail(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (err && errlen)
+        vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+    return RFBI_EINVAL;
+}
+
+/* Parse a finite double filling the whole string. */
+static int parse_double(const char *s, double *x)
+{
+    if (!*s)
+        return 0;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return 0;
+    *x = v;
+    return 1;
+}
+
+enum { POS, NONNEG };
+
+static int num(const char *key, const char *value, int domain, double *out, char *err,
+               size_t errlen)
+{
+    double x;
+    if (!parse_double(value, &x))
+        return fail(err, errlen, "key '%s': value '%s' is not a number", key, value);
+    if (domain == POS && !(x > 0.0))
+        return fail(err, errlen, "key '%s': value '%s' must be > 0", key, value);
+    if (domain == NONNEG && !(x >= 0.0))
+        return fail(err, errlen, "key '%s': value '%s' must be >= 0", key, value);
+    *out = x;
+    return RFBI_OK;
+}
+
+static int integer(const char *key, const char *value, long lo, long hi, size_t *out, char *err,
+                   size_t errlen)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(value, &end, 10);
+    if (!*value || *end != '\0' || errno == ERANGE)
+        return fail(err, errlen, "key '%s': value '%s' is not an integer", key, value);
+    if (v < lo || v > hi)
+        return fail(err, errlen, "key '%s': value '%s' is out of range %ld..%ld", key, value,
+                    lo, hi);
+    *out = (size_t)v;
+    return RFBI_OK;
+}
+
+static int parse_xi(config *c, const char *value, char *err, size_t errlen)
+{
+    if (strcmp(value, "A") == 0 || strcmp(value, "B") == 0) {
+        c->xi_set = value[0];
+        c->xi_count = 0;
+        return RFBI_OK;
+    }
+    size_t n = 0;
+    const char *p = value;
+    char tok[64];
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        if (len == 0 || len >= sizeof tok)
+            return fail(err, errlen, "key 'xi': value '%s' is not A, B or a comma list of ratios",
+                        value);
+        memcpy(tok, p, len);
+        tok[len] = '\0';
+        double x;
+        if (!parse_double(tok, &x))
+            return fail(err, errlen, "key 'xi': '%s' is not a number", tok);
+        if (!(x >= 0.0))
+            return fail(err, errlen, "key 'xi': damping ratio '%s' must be >= 0", tok);
+        if (n >= MODEL_N_MAX)
+            return fail(err, errlen, "key 'xi': more than %d ratios", MODEL_N_MAX);
+        c->xi_list[n++] = x;
+        if (!comma)
+            break;
+        p = comma + 1;
+    }
+    c->xi_set = 0;
+    c->xi_count = n;
+    return RFBI_OK;
+}
+
+int config_set(config *c, const char *key, const char *value, const char *where, char *err,
+               size_t errlen)
+{
+    if (!c || !key || !value)
+        return RFBI_EINVAL;
+    int k = key_index(key);
+    if (k < 0)
+        return fail(err, errlen, "unknown key '%s'", key);
+    int st = RFBI_OK;
+    switch (k) {
+    case K_N:
+        st = integer(key, value, 1, MODEL_N_MAX, &c->prob.model.n_stories, err, errlen);
+        break;
+    case K_TS: st = num(key, value, POS, &c->prob.model.Ts, err, errlen); break;
+    case K_TB: st = num(key, value, POS, &c->prob.model.Tb, err, errlen); break;
+    case K_XI: st = parse_xi(c, value, err, errlen); break;
+    case K_XI_B: st = num(key, value, NONNEG, &c->prob.model.xi_b, err, errlen); break;
+    case K_XI_E: st = num(key, value, NONNEG, &c->prob.model.xi_e, err, errlen); break;
+    case K_MU:
+        st = num(key, value, NONNEG, &c->prob.mu, err, errlen);
+        if (st == RFBI_OK)
+            c->prob.have_mu = 1;
+        break;
+    case K_ALPHA: st = num(key, value, POS, &c->prob.model.alpha, err, errlen); break;
+    case K_DAMPING:
+        if (strcmp(value, "modal") == 0)
+            c->prob.model.damping = MODEL_DAMPING_MODAL;
+        else if (strcmp(value, "story") == 0)
+            c->prob.model.damping = MODEL_DAMPING_STORY;
+        else
+            st = fail(err, errlen, "key 'damping': value '%s' is not modal or story", value);
+        break;
+    case K_MREF:
+        if (strcmp(value, "total") == 0)
+            c->prob.model.mref = MODEL_MREF_TOTAL;
+        else if (strcmp(value, "base") == 0)
+            c->prob.model.mref = MODEL_MREF_BASE;
+        else
+            st = fail(err, errlen, "key 'mref': value '%s' is not total or base", value);
+        break;
+    case K_BASE:
+        if (strcmp(value, "isolated") == 0)
+            c->prob.model.base = MODEL_BASE_ISOLATED;
+        else if (strcmp(value, "fixed") == 0)
+            c->prob.model.base = MODEL_BASE_FIXED;
+        else
+            st = fail(err, errlen, "key 'base': value '%s' is not isolated or fixed", value);
+        break;
+    case K_INPUT:
+        if (strcmp(value, "M7.3") && strcmp(value, "M6.7") && strcmp(value, "M6.0") &&
+            strcmp(value, "white") && strcmp(value, "cp"))
+            st = fail(err, errlen, "key 'input': value '%s' is not M7.3, M6.7, M6.0, white or cp",
+                      value);
+        else
+            snprintf(c->input, sizeof c->input, "%s", value);
+        break;
+    case K_G0: st = num(key, value, POS, &c->G0, err, errlen); break;
+    case K_S0: st = num(key, value, POS, &c->cp[0], err, errlen); break;
+    case K_FC: st = num(key, value, POS, &c->cp[1], err, errlen); break;
+    case K_XI_C: st = num(key, value, POS, &c->cp[2], err, errlen); break;
+    case K_FG: st = num(key, value, POS, &c->cp[3], err, errlen); break;
+    case K_XI_G: st = num(key, value, NONNEG, &c->cp[4], err, errlen); break;
+    case K_FM: st = num(key, value, POS, &c->cp[5], err, errlen); break;
+    case K_XI_M: st = num(key, value, POS, &c->cp[6], err, errlen); break;
+    case K_METHOD:
+        if (strcmp(value, "lyapunov") == 0)
+            c->prob.method = PROBLEM_LYAPUNOV;
+        else if (strcmp(value, "quadrature") == 0)
+            c->prob.method = PROBLEM_QUADRATURE;
+        else
+            st = fail(err, errlen, "key 'method': value '%s' is not lyapunov or quadrature",
+                      value);
+        break;
+    case K_FMIN: st = num(key, value, NONNEG, &c->fmin, err, errlen); break;
+    case K_FMAX: st = num(key, value, POS, &c->fmax, err, errlen); break;
+    case K_POINTS: st = integer(key, value, 2, 1000000, &c->points, err, errlen); break;
+    case K_RECORD:
+    case K_RECORDS:
+        if (!*value || strlen(value) >= sizeof c->record)
+            st = fail(err, errlen, "key '%s': value '%s' is empty or too long", key, value);
+        else
+            snprintf(k == K_RECORD ? c->record : c->records, sizeof c->record, "%s", value);
+        break;
+    case K_COLUMN: st = integer(key, value, 2, 64, &c->column, err, errlen); break;
+    case K_UNITS:
+        if (record_units(value, &c->units) != RFBI_OK)
+            st = fail(err, errlen, "key 'units': value '%s' is not g, m/s2, cm/s2 or gal", value);
+        break;
+    case K_SEED: st = integer(key, value, 0, 2147483647L, &c->seed, err, errlen); break;
+    case K_DURATION: st = num(key, value, POS, &c->duration, err, errlen); break;
+    case K_DT: st = num(key, value, POS, &c->dt, err, errlen); break;
+    case K_SUBSTEPS: st = integer(key, value, 1, 1000, &c->substeps, err, errlen); break;
+    case K_SAMPLES: st = integer(key, value, 10, 100000000L, &c->samples, err, errlen); break;
+    case K_TRANSIENT:
+        if (strcmp(value, "auto") == 0)
+            c->transient = -1.0;
+        else
+            st = num(key, value, NONNEG, &c->transient, err, errlen);
+        break;
+    case K_THREADS: st = integer(key, value, 0, 64, &c->threads, err, errlen); break;
+    case K_H: st = num(key, value, POS, &c->story_h, err, errlen); break;
+    default: st = fail(err, errlen, "unknown key '%s'", key); break;
+    }
+    if (st == RFBI_OK)
+        snprintf(c->where[k], CONFIG_WHERE_MAX, "%s", where ? where : "");
+    return st;
+}
+
+/* ---- INI ---------------------------------------------------------------- */
+
+char *config_line_read(char *str, int num, void *stream)
+{
+    config_line_reader *rd = stream;
+    char *r = fgets(str, num, rd->fp);
+    if (r)
+        rd->line++;
+    return r;
+}
+
+typedef struct {
+    config_line_reader rd;
+    config *c;
+    const char *path;
+    int err_line;    /* first handler error, 0 if none */
+    int err_status;
+    char *err;
+    size_t errlen;
+} config_ini_ctx;
+
+static int config_ini_entry(void *user, const char *section, const char *name, const char *value)
+{
+    config_ini_ctx *x = user;
+    if (x->err_line)
+        return 0;
+    if (section && section[0]) {
+        x->err_line = x->rd.line;
+        x->err_status = RFBI_EFORMAT;
+        snprintf(x->err, x->errlen, "section [%s]: a config file has no sections", section);
+        return 0;
+    }
+    char where[CONFIG_WHERE_MAX];
+    snprintf(where, sizeof where, "%s:%d", x->path, x->rd.line);
+    if (!value) {
+        x->err_line = x->rd.line;
+        x->err_status = RFBI_EFORMAT;
+        snprintf(x->err, x->errlen, "key '%s' has no value", name);
+        return 0;
+    }
+    int st = config_set(x->c, name, value, where, x->err, x->errlen);
+    if (st != RFBI_OK) {
+        x->err_line = x->rd.line;
+        x->err_status = st;
+        return 0;
+    }
+    return 1;
+}
+
+int config_load_ini(config *c, const char *path, int *line, char *err, size_t errlen)
+{
+    if (!c || !path || !line)
+        return RFBI_EINVAL;
+    *line = 0;
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        snprintf(err, errlen, "cannot open config file: %s", strerror(errno));
+        return RFBI_EIO;
+    }
+    const int st = config_load_ini_stream(c, fp, path, line, err, errlen);
+    fclose(fp);
+    return st;
+}
+
+int config_load_ini_stream(config *c, FILE *fp, const char *name, int *line, char *err,
+                           size_t errlen)
+{
+    if (!c || !fp || !name || !line)
+        return RFBI_EINVAL;
+    *line = 0;
+    config_ini_ctx x = {{fp, 0}, c, name, 0, RFBI_OK, err, errlen};
+    int r = ini_parse_stream(config_line_read, &x.rd, config_ini_entry, &x);
+    if (ferror(fp)) {
+        snprintf(err, errlen, "cannot read config file");
+        return RFBI_EIO;
+    }
+    if (r == 0)
+        return RFBI_OK;
+    if (r > 0 && (x.err_line == 0 || r < x.err_line)) {
+        *line = r;
+        snprintf(err, errlen, "malformed line (expected KEY = VALUE)");
+        return RFBI_EFORMAT;
+    }
+    if (x.err_line) {
+        *line = x.err_line;
+        return x.err_status;
+    }
+    snprintf(err, errlen, "cannot parse config file");
+    return RFBI_EFORMAT;
+}
+
+/* ---- whole-configuration checks ----------------------------------------- */
+
+static const char *loc(const config *c, int k)
+{
+    return c->where[k][0] ? c->where[k] : "default";
+}
+
+int config_finish(config *c, char *err, size_t errlen)
+{
+    if (!c)
+        return RFBI_EINVAL;
+    const size_t N = c->prob.model.n_stories;
+    if (c->prob.have_mu && c->where[K_XI_E][0])
+        return fail(err, errlen, "%s: key 'mu' (set at %s) and key 'xi_e' (set at %s) are exclusive",
+                    loc(c, K_MU), loc(c, K_MU), loc(c, K_XI_E));
+    if (c->xi_set) {
+        model_damping_set(c->xi_set, N, c->prob.model.xi);
+    } else if (c->xi_count == 1) {
+        for (size_t j = 0; j < N; j++)
+            c->prob.model.xi[j] = c->xi_list[0];
+    } else if (c->xi_count == N) {
+        memcpy(c->prob.model.xi, c->xi_list, N * sizeof(double));
+    } else {
+        return fail(err, errlen, "%s: key 'xi': %zu ratios given but N = %zu (%s%s)",
+                    loc(c, K_XI), c->xi_count, N, c->where[K_N][0] ? "set at " : "",
+                    loc(c, K_N));
+    }
+    const int is_cp = strcmp(c->input, "cp") == 0, is_white = strcmp(c->input, "white") == 0;
+    for (int k = K_S0; k <= K_XI_M; k++)
+        if (c->where[k][0] && !is_cp)
+            return fail(err, errlen, "%s: key '%s' needs input=cp (input is %s)", loc(c, k),
+                        keys[k].name, c->input);
+    if (c->where[K_G0][0] && !is_white)
+        return fail(err, errlen, "%s: key 'G0' needs input=white (input is %s)", loc(c, K_G0),
+                    c->input);
+    memset(&c->prob.spectrum, 0, sizeof c->prob.spectrum);
+    if (is_white) {
+        if (!c->where[K_G0][0])
+            return fail(err, errlen, "%s: key 'input': input=white needs G0", loc(c, K_INPUT));
+        c->prob.spectrum.kind = SPECTRUM_WHITE;
+        c->prob.spectrum.G0 = c->G0;
+    } else if (is_cp) {
+        c->prob.spectrum.kind = SPECTRUM_CP;
+        c->prob.spectrum.S0 = c->cp[0] * 1e-4;
+        c->prob.spectrum.fc = c->cp[1];
+        c->prob.spectrum.xi_c = c->cp[2];
+        c->prob.spectrum.fg = c->cp[3];
+        c->prob.spectrum.xi_g = c->cp[4];
+        c->prob.spectrum.fm = c->cp[5];
+        c->prob.spectrum.xi_m = c->cp[6];
+    } else {
+        spectrum_table1(c->input, &c->prob.spectrum);
+    }
+    if (!(c->fmax > c->fmin))
+        return fail(err, errlen, "%s: key 'fmax': %g must exceed fmin = %g", loc(c, K_FMAX),
+                    c->fmax, c->fmin);
+    return RFBI_OK;
+}
+
+int config_canonical(const config *c, sbuf *out)
+{
+    problem_canonical(&c->prob, out);
+    sbuf_printf(out, " record=%s records=%s column=%zu units=%.17g seed=%zu duration=%.17g "
+                     "dt=%.17g substeps=%zu samples=%zu transient=%.17g",
+                c->record, c->records, c->column, c->units, c->seed, c->duration, c->dt,
+                c->substeps, c->samples, c->transient);
+    return sbuf_status(out);
+}
+
+void config_montecarlo_opts(const config *c, montecarlo_opts *o)
+{
+    montecarlo_opts_default(o);
+    o->samples = c->samples;
+    o->seed = (uint64_t)c->seed;
+    o->duration = c->duration;
+    o->transient = c->transient;
+    o->dt = c->dt;
+    o->substeps = config_key_set(c, "substeps") ? c->substeps : 1;
+    o->threads = c->threads;
+}
+
+int config_record_read(const config *c, record **out, char *key, size_t keysize, char *err,
+                       size_t errlen)
+{
+    char path[1100], why[CONFIG_ERR_MAX];
+    *out = NULL;
+    if (!c->record[0] || strcmp(c->record, "sample") == 0)
+        return fail(err, errlen, "needs record=FILE");
+    int line = 0;
+    if (record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
+        return fail(err, errlen, "record %s: the path is too long", c->record);
+    if (record_read(path, RECORD_AUTO, c->column, c->units, out, &line, why, sizeof why) !=
+        RFBI_OK)
+        return fail(err, errlen, "record %s%s%.0d: %s", path, line ? ":" : "", line, why);
+    return config_record_key(c, key, keysize);
+}
+
+int config_record_key(const config *c, char *key, size_t keysize)
+{
+    char path[1100];
+    if (!c->record[0] || record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
+        return RFBI_EINVAL;
+    const int w = snprintf(key, keysize, "%s column=%zu units=%.17g", path, c->column, c->units);
+    return w >= 0 && (size_t)w < keysize ? RFBI_OK : RFBI_EINVAL;
+}
+
+int config_check_sweep(const config *c, problem_param param, char *err, size_t errlen)
+{
+    const char *name = problem_param_name(param);
+    if (!c || !name)
+        return fail(err, errlen, "no such sweep key");
+    const int k = key_index(name);
+    if (k >= K_S0 && k <= K_XI_M && strcmp(c->input, "cp") != 0)
+        return fail(err, errlen, "key '%s' needs input=cp (input is %s)", name, c->input);
+    if (k == K_G0 && strcmp(c->input, "white") != 0)
+        return fail(err, errlen, "key 'G0' needs input=white (input is %s)", c->input);
+    if (k == K_XI_E && c->prob.have_mu)
+        return fail(err, errlen, "key 'xi_e' is exclusive with mu (set at %s)", loc(c, K_MU));
+    if (k == K_MU && c->where[K_XI_E][0])
+        return fail(err, errlen, "key 'mu' is exclusive with xi_e (set at %s)", loc(c, K_XI_E));
+    return RFBI_OK;
+}

@@ -1,0 +1,150 @@
+/*
+ * config.h — the keys of an rfbi configuration (MODEL.md's options), set
+ * one at a time from KEY=VALUE arguments or an INI file (libinih), then
+ * checked as a whole.  The same keys serve the config file and the command
+ * line; the command line is applied last, so it wins.
+ *
+ * Errors carry a one-line message in the caller's buffer: the key, the
+ * offending value and why.  The caller adds the location (file:line or
+ * "command line") and prints it; this module never prints.
+ */
+#ifndef CONFIG_H
+#define CONFIG_H
+
+#include "core/problem.h"
+#include "nonlinear/montecarlo.h"
+#include "nonlinear/record.h"
+#include "core/sbuf.h"
+#include "core/spectrum.h"
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define CONFIG_ERR_MAX 512
+#define CONFIG_WHERE_MAX 160
+#define CONFIG_KEYS_MAX 48
+
+typedef struct {
+    /* the typed problem (core/problem.h): the structure, the spectrum, mu'
+       and the route; prob.model.xi and prob.spectrum are derived by
+       config_finish from the keys below */
+    problem prob;
+    char xi_set;               /* 'A', 'B', or 0: xi_list holds the values */
+    size_t xi_count;           /* values in xi_list (1 = one ratio for all) */
+    double xi_list[MODEL_N_MAX];
+    char input[8];             /* "M7.3", "M6.7", "M6.0", "white", "cp" */
+    double cp[7];              /* S0 (Table 1 units, cm^2/s^3), fc, xi_c, fg, xi_g, fm, xi_m */
+    double G0;                 /* white noise, two-sided per rad/s, m^2/s^3 */
+    double fmin, fmax;         /* psd grid, Hz */
+    size_t points;
+    char record[512];          /* timehist: record file or "sample" ("" = none) */
+    char records[512];         /* folder for record names without '/' */
+    size_t column;             /* acceleration column of a columns record */
+    double units;              /* record units to m/s^2 */
+    size_t seed;               /* record=sample */
+    double duration, dt;       /* record=sample, s */
+    size_t substeps;           /* integration steps per record step */
+    size_t samples;            /* montecarlo: ensemble size */
+    double transient;          /* montecarlo: discarded start, s (< 0: automatic) */
+    size_t threads;            /* montecarlo: 0 = one per processor */
+    double story_h;            /* story height, m: drift ratios d_i / h (key h, default 3) */
+    /* where each key was last set ("" = default), for cross-key messages */
+    char where[CONFIG_KEYS_MAX][CONFIG_WHERE_MAX];
+} config;
+
+/* The figure defaults of MODEL.md (see model_params_default), input M7.3,
+   Lyapunov, psd grid 0-10 Hz with 1001 points. */
+void config_default(config *c);
+
+/*
+ * Apply key = value.  where names the source for later cross-key messages
+ * ("cfg.ini:3", "command line").  Errors: RFBI_EINVAL with err filled
+ * ("key 'Ts': value 'abc' is not a number", "unknown key 'foo'").
+ */
+int config_set(config *c, const char *key, const char *value, const char *where, char *err,
+               size_t errlen);
+
+/*
+ * Read an INI file of KEY = VALUE lines (';' or '#' comments; no sections).
+ * Errors: RFBI_EIO (missing or unreadable: err says so), RFBI_EFORMAT
+ * (a line that is not KEY = VALUE, or a section), RFBI_EINVAL (a bad key or
+ * value); *line receives the offending line number (0 for RFBI_EIO).
+ */
+int config_load_ini(config *c, const char *path, int *line, char *err, size_t errlen);
+
+/* The same from an open stream (standard input for `-c -`); name is what
+   messages call it.  The caller closes fp. */
+int config_load_ini_stream(config *c, FILE *fp, const char *name, int *line, char *err,
+                           size_t errlen);
+
+/* An inih reader (ini_parse_stream) that counts the lines it reads, so that
+   handlers can name the line of an entry: pass a config_line_reader * as the
+   stream. */
+typedef struct {
+    FILE *fp;
+    int line;  /* lines read so far */
+} config_line_reader;
+char *config_line_read(char *str, int num, void *stream);
+
+/*
+ * Check the keys together and derive model.xi and spectrum: a damping list
+ * of the wrong length, mu with xi_e, white without G0, custom Clough-Penzien
+ * keys without input=cp, ...  On error, err starts with the location of the
+ * key at fault.  Errors: RFBI_EINVAL.
+ */
+int config_finish(config *c, char *err, size_t errlen);
+
+/*
+ * The canonical text of a finished configuration (after config_finish): every
+ * field that bears on a result, in a fixed order, doubles as %.17g, so two
+ * configurations give the same text exactly when they compute the same thing
+ * (the locations in `where` and the thread count are left out).  The key of
+ * every cache (qcache.h).  Errors: those of the builder (RFBI_ENOMEM).
+ */
+int config_canonical(const config *c, sbuf *out);
+
+/* The Monte Carlo options of a finished configuration: samples, seed,
+   duration, transient, dt, threads, and substeps when set (else 1: the
+   run's own rule, omega_max h <= 0.25, decides).  Never fails. */
+void config_montecarlo_opts(const config *c, montecarlo_opts *o);
+
+/*
+ * Read the record of c (record=, records=, column=, units=) into *out
+ * (free with record_free); key receives its identity for a cache,
+ * "PATH column=C units=U".  Errors: RFBI_EINVAL (no record= or
+ * record=sample: err says "needs record=FILE"; a bad file: err is
+ * "record PATH[:LINE]: why").
+ */
+int config_record_read(const config *c, record **out, char *key, size_t keysize, char *err,
+                       size_t errlen);
+
+/* The identity of c's record, as config_record_read gives it.  Errors:
+   RFBI_EINVAL (no record, or a key that does not fit). */
+int config_record_key(const config *c, char *key, size_t keysize);
+
+/*
+ * Whether a sweep of param may range over the finished configuration c: the
+ * cross-key rules of config_finish for that key (S0, fc, xi_c, fg, xi_g,
+ * fm, xi_m need input=cp; G0 needs input=white; xi_e and mu are
+ * exclusive).  Each point is then set on c->prob by problem_set, typed.
+ * Errors: RFBI_EINVAL with err naming the key.
+ */
+int config_check_sweep(const config *c, problem_param param, char *err, size_t errlen);
+
+/* 1 if a sweep may range over key: the real-valued model and input keys
+   (not N, whose change changes the outputs, nor the psd grid keys). */
+int config_key_numeric(const char *key);
+
+/* 1 if key was set (by a file or the command line), not left at its default. */
+int config_key_set(const config *c, const char *key);
+
+/* 1 if key is a known key. */
+int config_key_known(const char *key);
+
+/* A help text listing every key with its meaning and default (static). */
+const char *config_help(void);
+
+/* The meaning and default of one key (static), or NULL for no such key. */
+const char *config_key_help(const char *key);
+
+#endif

@@ -1,0 +1,208 @@
+/*
+ * montecarlo.h — the Monte Carlo check of equivalent linearization
+ * (MODEL.md, "Validation the paper only sketches"): an ensemble of
+ * stationary ground-motion samples drawn from Phi_g (sample.h), each run
+ * through the nonlinear stick-slip equations of motion (timehist.h), and the
+ * ensemble statistics of every output set beside the linearized ones.
+ *
+ * One sample.  Sample i of the stream `seed` is m points at step dt (its
+ * period P = m dt), integrated from rest with the step h = dt / substeps;
+ * the first `transient` seconds are discarded and over the next `duration`
+ * seconds (the window) each output x gives its mean square
+ * ms_i = mean of x(t_j)^2 over the window's points and its peak max |x(t_j)|.
+ * Outputs are those of model.h (model_state_outputs), absolute accelerations
+ * including the friction force.
+ *
+ * The ensemble.  The ms_i are independent and identically distributed with
+ * mean sigma^2 (the response is zero-mean by the symmetry of the input), so
+ *     sigma_mc = sqrt(mean ms_i),
+ * and the 95 % interval of the mean, mean +- t s / sqrt(n) (Student t on
+ * n - 1 degrees of freedom, s the sample standard deviation of ms_i),
+ * mapped through the square root, is the interval of sigma.  Mean peaks get
+ * the same interval on the peaks.  Samples are independent of the order and
+ * the thread that draws them, and the reductions run in sample order, so a
+ * run gives the same numbers on any number of threads.
+ *
+ * The plan.  Where the options leave them automatic, the transient is
+ * ln(1 / decay) / (2 rho), rho the slowest decay rate of the linear parts
+ * (the structure without friction and, with friction, the stuck building),
+ * so the start-from-rest error in the variance, ~exp(-2 rho t), is below
+ * `decay`; the integration step keeps omega_max h <= omega_h (RK4 then adds
+ * a numerical damping ratio of about (omega h)^5 / 144 <= 7e-6 at 0.25);
+ * the period P is at least the simulated length and at least
+ * ln(1 / decay) / rho, so that the frequency spacing 1 / P resolves every
+ * resonance (the sampled spectrum's variance differs from the integral by
+ * about exp(-rho P), Poisson summation on the resonance's Lorentzian).
+ *
+ * The peak factor.  Davenport (1964), for the largest |x| over T:
+ *     E[max |x|] / sigma = sqrt(2 ln(nu T)) + 0.5772 / sqrt(2 ln(nu T)),
+ * nu = (1 / pi) sqrt(lambda_2 / lambda_0) the mean rate of zero crossings
+ * (both directions), lambda_k = int (2 pi f)^k Phi_x(f) df.  Davenport
+ * counts crossings as independent, which overestimates the peaks of a
+ * narrow-band response (its crossings come in clumps); Der Kiureghian
+ * (J. Eng. Mech. Div. ASCE 106, 1980) replaces nu by the effective rate
+ *     nu_e = (1.63 delta^0.45 - 0.38) nu  for delta < 0.69, else nu,
+ * delta = sqrt(1 - lambda_1^2 / (lambda_0 lambda_2)) the bandwidth.
+ */
+#ifndef MONTECARLO_H
+#define MONTECARLO_H
+
+#include "core/engine.h"
+#include "core/problem.h"
+#include "core/model.h"
+#include "core/spectrum.h"
+#include "nonlinear/timehist.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define MONTECARLO_SAMPLES_MIN 10  /* the t quantile below is accurate from 9 dof */
+
+typedef struct {
+    size_t samples;      /* ensemble size, >= MONTECARLO_SAMPLES_MIN */
+    uint64_t seed;       /* sample i is sample_draw(seed, i) */
+    double duration;     /* the window, s (> 0) */
+    double transient;    /* discarded start, s; < 0: automatic (above) */
+    double dt;           /* sample step, s */
+    size_t substeps;     /* at least this many integration steps per dt */
+    double omega_h;      /* largest omega_max h (default TIMEHIST_OMEGA_H, 0.25) */
+    double decay;        /* automatic transient and period (default 1e-6) */
+    double confidence;   /* of the intervals (default 0.95) */
+    size_t threads;      /* 0: one per online processor */
+} montecarlo_opts;
+
+/* The threads a run of o uses: o->threads, or one per online processor
+   when 0, at most 64 and at most o->samples. */
+size_t montecarlo_threads(const montecarlo_opts *o);
+
+/* samples 200, seed 1, duration 20 s, transient automatic, dt 0.01 s,
+   substeps 1, omega_h 0.25, decay 1e-6, confidence 0.95, threads 0. */
+void montecarlo_opts_default(montecarlo_opts *o);
+
+/* What a run will do, from montecarlo_plan_init. */
+typedef struct {
+    size_t m;            /* points per sample (a power of two) */
+    double period;       /* m dt, s */
+    size_t substeps;     /* integration steps per dt */
+    double h;            /* integration step, s */
+    double transient;    /* s, a whole number of dt */
+    double window;       /* averaged seconds: n_window dt */
+    size_t n_transient;  /* points discarded */
+    size_t n_window;     /* points averaged */
+    double omega_max;    /* rad/s */
+    double rho;          /* slowest decay rate, 1/s */
+} montecarlo_plan;
+
+/*
+ * The plan for the nonlinear system mdl (built with c_e = 0: the friction
+ * itself replaces the damper) and, when it has friction, the fixed-base
+ * model `stuck` of the same building (NULL: none).  Allocates only LAPACK
+ * work it frees.  Errors: RFBI_EINVAL (options out of range, or more than
+ * 2^26 points a sample), RFBI_EUNSTABLE (an undamped mode: no stationary
+ * state to converge to), RFBI_ENOMEM, RFBI_ELAPACK.
+ */
+int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_opts *o,
+                         montecarlo_plan *out);
+
+/* Called after each finished sample with the number done so far; from any
+   thread, serialized by the run (one call at a time). */
+typedef void (*montecarlo_progress)(size_t done, size_t total, void *ctx);
+
+/*
+ * Run the ensemble: samples i = 0..o->samples-1 on o->threads threads (the
+ * FFT plans are made before the threads start), friction capacity fmax (N;
+ * 0: none) on DOF 0.  ms and peak are the caller's [samples x nq] arrays,
+ * row i (row-major by sample: ms[i * nq + k]) for sample i.  progress may
+ * be NULL.  On failure *bad (may be NULL) receives the lowest failing
+ * sample.  Errors: RFBI_EINVAL, RFBI_ENOMEM, RFBI_ESING, RFBI_ENOCONV (a
+ * stick-slip transition could not be located).
+ */
+int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
+                   const montecarlo_opts *o, const montecarlo_plan *plan,
+                   montecarlo_progress progress, void *ctx, double *ms, double *peak,
+                   size_t *bad);
+
+/* The ensemble statistics of one output. */
+typedef struct {
+    double sigma, sigma_lo, sigma_hi;  /* sigma_mc and its interval */
+    double cv;                         /* s / mean of the ms_i: sets the n for a target */
+    double peak, peak_lo, peak_hi;     /* mean peak and its interval */
+} montecarlo_stat;
+
+/*
+ * Statistics of output k over the n rows of ms and peak (stride nq), at the
+ * given two-sided confidence.  Errors: RFBI_EINVAL (n < 2, k >= nq,
+ * confidence outside (0, 1)).
+ */
+int montecarlo_summarize(size_t n, size_t nq, size_t k, const double *ms, const double *peak,
+                         double confidence, montecarlo_stat *out);
+
+/*
+ * The (1 + confidence) / 2 quantile of Student's t on dof degrees of
+ * freedom: the normal quantile by Newton on erfc, then the Cornish-Fisher
+ * expansion of Abramowitz & Stegun 26.7.5 to the fourth order in 1 / dof
+ * (relative error < 1e-5 for dof >= 9 at 95 %).  Errors: RFBI_EINVAL
+ * (dof < 1, confidence outside (0, 1)).
+ */
+int montecarlo_t_quantile(double confidence, double dof, double *out);
+
+/*
+ * The spectral moments of the sampled spectrum of every output of the
+ * configuration prepared in e (engine_psd_prepare): lambda[3 k + i],
+ * i = 0, 1, 2, the sums over the frequencies f_j = j / P of samples of m
+ * points at step dt (P = m dt), 0 < j < m / 2, of (2 pi f_j)^i Phi_k(f_j) / P: lambda_0 is exactly the
+ * variance the samples can reach, lambda_2 that of the derivative.  nq
+ * outputs; row is scratch of nq + 1.  Never allocates.  Errors: those of
+ * engine_psd_row.
+ */
+int montecarlo_moments(engine *e, size_t nq, size_t m, double dt, double *row, double *lambda);
+
+/*
+ * The peak factor E[max |x|] / sigma over T (s) from the moments l0, l1, l2
+ * of x: Davenport's when bandwidth is 0, Der Kiureghian's when 1 (above).
+ * Errors: RFBI_EINVAL (moments not positive, or nu_e T < 2, where the
+ * asymptotic formula no longer describes a peak).
+ */
+int montecarlo_peak_factor(double l0, double l1, double l2, double T, int bandwidth,
+                           double *out);
+
+/* One problem end to end (what rfbi montecarlo and the figures run). */
+typedef struct {
+    montecarlo_opts opts;      /* as run (threads resolved by montecarlo_threads) */
+    montecarlo_plan plan;
+    size_t nq;                 /* outputs (model.h order) */
+    engine_result el;          /* the equivalent linearization of the same mu */
+    double *el_sigma;          /* [nq] its sigmas, owned */
+    double *ms, *peak;         /* [samples x nq], owned */
+    double *lambda;            /* [3 nq] sampled-spectrum moments of the EL outputs */
+    double seconds_el, seconds_mc; /* wall time of each */
+    double steps;              /* RK4 steps of the whole ensemble */
+    size_t bad;                /* the lowest failing sample; SIZE_MAX when none failed */
+} montecarlo_result;
+
+/*
+ * Run problem p with options o (input/config.h's config_montecarlo_opts
+ * maps the keys samples, seed, duration, transient, dt, threads and
+ * substeps): the friction mu' M_t g on the isolated base (p must have mu;
+ * the fixed base has none).  e is the caller's engine for the linearized
+ * side.  out is filled (free it with montecarlo_result_free, also after a
+ * failure); out->opts is o with the threads resolved.  Errors: RFBI_EINVAL
+ * (an isolated p without mu, or options montecarlo_plan_init refuses), and
+ * those of model_build, engine_sigma, montecarlo_plan_init, montecarlo_run.
+ */
+int montecarlo_problem_run(engine *e, const problem *p, const montecarlo_opts *o,
+                           montecarlo_progress progress, void *ctx, montecarlo_result *out);
+
+/* NULL-safe; frees what montecarlo_problem_run allocated. */
+void montecarlo_result_free(montecarlo_result *r);
+
+/*
+ * The statistics of output k of a result, and the predicted peak over the
+ * window: peak_factor (Davenport or, bandwidth = 1, Der Kiureghian) times
+ * the EL sigma (0 for an output the linearization holds at 0).  Errors:
+ * RFBI_EINVAL (k out of range, or a window too short for the factor).
+ */
+int montecarlo_result_stat(const montecarlo_result *r, size_t k, int bandwidth,
+                           montecarlo_stat *s, double *peak_el);
+
+#endif

@@ -1,0 +1,48 @@
+/*
+ * sample.h — stationary ground-acceleration samples whose one-sided PSD is
+ * Phi_g (spectrum.h), by the spectral representation with random phases
+ * (Shinozuka & Deodatis, Appl. Mech. Rev. 44, 1991):
+ *
+ *     a(t_j) = sum_{k=1}^{M/2-1} A_k cos(2 pi f_k t_j + phi_k),
+ *     A_k = sqrt(2 Phi_g(f_k) df),  f_k = k df,  t_j = j dt,  df = 1 / (M dt),
+ *
+ * the phases phi_k independent and uniform on [0, 2 pi) from a seeded
+ * generator (splitmix64: the same seed gives the same sample on any
+ * machine).  The sum is one inverse real FFT (FFTW3).  Each sample is
+ * periodic with period M dt, its mean square over a period is exactly
+ * sum A_k^2 / 2 = sum Phi_g(f_k) df, and it is Gaussian in the limit of
+ * many terms.
+ */
+#ifndef SAMPLE_H
+#define SAMPLE_H
+
+#include "core/spectrum.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct sample_workspace sample_workspace;
+
+/*
+ * A workspace for samples of m points (m even, >= 16) at step dt (s) of
+ * spectrum sp; plans the FFT once.  FFTW's planner is not thread-safe:
+ * allocate workspaces from one thread (drawing is safe in parallel, one
+ * workspace per thread).  Errors: RFBI_EINVAL, RFBI_ENOMEM.
+ */
+int sample_workspace_alloc(const spectrum_params *sp, size_t m, double dt,
+                           sample_workspace **out);
+/* NULL-safe. */
+void sample_workspace_free(sample_workspace *w);
+
+/* The amplitude A_k of term k (0 <= k <= m/2): 0 for k = 0 and k = m/2. */
+double sample_amplitude(const sample_workspace *w, size_t k);
+
+/*
+ * Sample number `index` of the stream `seed` into a[0..m-1] (m/s^2).  The
+ * phases of sample i come from splitmix64 seeded with (seed, i), so samples
+ * may be drawn in any order or in parallel and stay the same.  Never
+ * allocates; one workspace per thread.  Errors: RFBI_EINVAL.
+ */
+int sample_draw(sample_workspace *w, uint64_t seed, uint64_t index, double *a);
+
+#endif

@@ -1,0 +1,86 @@
+/*
+ * provenance.c — the report's provenance; see provenance.h.
+ */
+#define _GNU_SOURCE /* dladdr, RTLD_DEFAULT: the provenance names the libraries linked */
+#include "report/provenance.h"
+#include "core/errors.h"
+
+#include <cairo.h>
+#include <dlfcn.h>
+#include <fftw3.h>
+#include <lapacke.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* The first line a command prints, or "(not found)". */
+static void tool_version(const char *cmd, char *out, size_t size)
+{
+    snprintf(out, size, "(not found)");
+    FILE *pp = popen(cmd, "r");
+    if (!pp)
+        return;
+    char line[256];
+    if (fgets(line, sizeof line, pp)) {
+        line[strcspn(line, "\r\n")] = '\0';
+        snprintf(out, size, "%s", line);
+    }
+    pclose(pp);
+}
+
+/* The shared object that defines symbol sym, resolved through links. */
+static void library_of(void *sym, char *out, size_t size)
+{
+    Dl_info info;
+    snprintf(out, size, "(statically linked)");
+    if (sym && dladdr(sym, &info) && info.dli_fname) {
+        char real[4096];
+        if (realpath(info.dli_fname, real))
+            snprintf(out, size, "%s", real);
+        else
+            snprintf(out, size, "%s", info.dli_fname);
+    }
+}
+
+/* The report's provenance: what was linked and found now, never the clock. */
+int provenance_set(rquery *q, const char *version)
+{
+    char buf[8192];
+    int st = rquery_set_meta(q, "version", version);
+    const char *sde = getenv("SOURCE_DATE_EPOCH");
+    time_t t = sde && *sde ? (time_t)strtoll(sde, NULL, 10) : 0;
+    struct tm tm;
+    if (gmtime_r(&t, &tm))
+        strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "commit_date", sde && *sde ? buf : "(SOURCE_DATE_EPOCH unset)");
+    int maj, min, pat;
+    LAPACKE_ilaver(&maj, &min, &pat);
+    char lib[4096];
+    library_of(dlsym(RTLD_DEFAULT, "dgeev_"), lib, sizeof lib);
+    snprintf(buf, sizeof buf, "LAPACK %d.%d.%d (%s)", maj, min, pat, lib);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "lapack", buf);
+    library_of(dlsym(RTLD_DEFAULT, "dgemm_"), lib, sizeof lib);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "blas", lib);
+    snprintf(buf, sizeof buf, "cairo %s", cairo_version_string());
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "cairo", buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "fftw", fftw_version);
+    tool_version("gnuplot --version 2>/dev/null", buf, sizeof buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "gnuplot", buf);
+    tool_version("pandoc --version 2>/dev/null", buf, sizeof buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "pandoc", buf);
+    tool_version("pdflatex --version 2>/dev/null", buf, sizeof buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "pdflatex", buf);
+    if (st == RFBI_OK)
+        st = rquery_set_meta(q, "cc", "gcc " __VERSION__);
+    return st;
+}
+

@@ -1,0 +1,78 @@
+/*
+ * rquery.h — the values a report template may ask for (tmpl.h), computed
+ * with the engine and cached by configuration (qcache.h): each distinct
+ * configuration is computed once per build, by both exact routes (Lyapunov
+ * and quadrature), and the largest difference between the routes over every
+ * configuration computed is kept as the report's verification.  Monte Carlo
+ * and record statistics come from nlstats.h, through the cache folder that
+ * `rfbi figures` filled when the two share it.
+ *
+ * A query is a function name, up to two words (a quantity, a statistic, a
+ * key name) and a key string in the CLI's key language ("Ts=0.5 xi=A");
+ * the keys are applied over rfbi's defaults, exactly as `rfbi sigma KEYS`
+ * would apply them.  rquery_functions lists every function with its words.
+ */
+#ifndef RQUERY_H
+#define RQUERY_H
+
+#include "figures/figdef.h"
+
+#include <stddef.h>
+
+typedef struct rquery rquery;
+
+typedef struct {
+    const char *cachedir;     /* persisted Monte Carlo / record entries; NULL: none */
+    const figdef_file *figs;  /* the figure definitions (for verify_panels) */
+    size_t nfigs;
+    size_t threads;           /* for the panel verification; 0: one per processor */
+} rquery_opts;
+
+/* Errors: RFBI_ENOMEM, RFBI_EIO (cache folder). */
+int rquery_alloc(const rquery_opts *o, rquery **out);
+/* NULL-safe. */
+void rquery_free(rquery *q);
+
+/* A function's signature: how many words precede its keys, whether it takes
+   keys at all, and whether it yields text (not a number). */
+typedef struct {
+    const char *name;
+    unsigned words;
+    int keys;       /* 1: takes KEY=VALUE arguments */
+    int text;       /* 1: a text value (rquery_text), else a number */
+    const char *doc;
+} rquery_function;
+
+/* The table of functions, terminated by a NULL name. */
+const rquery_function *rquery_functions(void);
+/* The entry of name, or NULL. */
+const rquery_function *rquery_find(const char *name);
+
+/*
+ * Evaluate numeric function fn with words w (NULL-terminated array of its
+ * `words` words) over keys.  err receives the fault (a bad key, an unknown
+ * quantity, a numerical failure with its cause).  Errors: RFBI_EINVAL (bad
+ * input: keys, words), and the engine's numerical codes.
+ */
+int rquery_number(rquery *q, const char *fn, const char *const *w, const char *keys, double *out,
+                  char *err, size_t errlen);
+
+/* A text function (meta NAME, worst_where): *out points to text owned by q. */
+int rquery_text(rquery *q, const char *fn, const char *const *w, const char *keys,
+                const char **out, char *err, size_t errlen);
+
+/* Provenance strings set by the caller (meta NAME): version, commit_date, ... */
+int rquery_set_meta(rquery *q, const char *name, const char *value);
+
+/*
+ * Every point of every sweep panel of the figures (and each ratio panel's
+ * denominator), computed by both routes into the cache, on opts.threads
+ * threads; the count and the largest difference join the verification.
+ */
+int rquery_verify_panels(rquery *q, char *err, size_t errlen);
+
+/* Counters: distinct configurations computed by both routes, and the
+   queries answered from the cache. */
+void rquery_counts(const rquery *q, size_t *computed, size_t *served);
+
+#endif

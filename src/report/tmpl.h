@@ -1,0 +1,55 @@
+/*
+ * tmpl.h — the report's template language: Markdown with inline queries.
+ * The template is copied to the output with every placeholder {{ ... }}
+ * replaced by what it evaluates to; the values come from rquery.h.  The
+ * forms (README, "The report template", has the reference table):
+ *
+ *   {{EXPR}}  {{EXPR | FILTER ...}}    a number: EXPR over queries, with
+ *                                      filters mm cm pct g abs and a printf
+ *                                      conversion (%.3f, %.2e, %d ...)
+ *   {{sigma y5 Ts=0.5 base=fixed | %.3g}}   a query: FUNCTION WORDS KEY=VALUE...
+ *   {{COND ? "text" : "text"}}         text chosen by a comparison
+ *   {{let NAME = EXPR | FILTER...}}    a named value (and its shown text)
+ *   {{keys NAME = KEY=VALUE ...}}      a named key set, used as @NAME
+ *   {{verdict COND}}                   "holds" / "does not hold", with the
+ *                                      criterion shown in its numbers
+ *   {{criterion COND}}                 the criterion alone, in its numbers
+ *   {{min|max|argmin|argmax|mean|count|all|any|increasing|decreasing|upfrac
+ *        KEY=RANGE (EXPR)}}            over a sweep: every query in EXPR
+ *                                      gets KEY=value; RANGE a:b:step or v1,v2,...
+ *   {{table ... }}                     a table: `row LABEL :: KEYS`,
+ *                                      `rows KEY=RANGE :: KEYS`, `col HEAD :: EXPR | ...`,
+ *                                      `caption TEXT` lines
+ *   {{figure ID ... [cols=N] [width=W]}}  a figure (or chosen panels) by id, with
+ *                                      captions from its definition
+ *   {{provenance}}                     the commands behind every value
+ *   {{# comment}}                      nothing
+ *
+ * Errors name template:line:column and the fault; nothing is written.
+ */
+#ifndef TMPL_H
+#define TMPL_H
+
+#include "figures/figdef.h"
+#include "report/rquery.h"
+#include "core/sbuf.h"
+
+#include <stddef.h>
+
+/*
+ * Evaluate template text (named name in messages) into out.  figs are the
+ * figure definitions {{figure}} may name; figdir the folder of the panels'
+ * images relative to the output.  Errors: RFBI_EFORMAT (a syntax fault),
+ * RFBI_EINVAL (a bad key, function or value), the engine's codes; err holds
+ * "name:line:column: fault".
+ */
+int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file *figs,
+                size_t nfigs, const char *figdir, sbuf *out, char *err, size_t errlen);
+
+/*
+ * Convert a caption of a figure definition (gnuplot enhanced text: Greek
+ * letters in UTF-8, x_{sub}, x^{sup}) to Markdown with $math$.
+ */
+int tmpl_caption(const char *s, sbuf *out);
+
+#endif

@@ -1,0 +1,239 @@
+/*
+ * test_panel.c — panels to files: a sweep point, a ratio point and a PSD
+ * point in the data equal the engine's own numbers for that configuration;
+ * `rfbi figures` writes the data, script, PNG (1200 x 800) and PDF of every
+ * panel, byte-identical data and PNG on a second run; a bad definition
+ * exits 2 naming file:line and writes nothing.
+ */
+#include "input/config.h"
+#include "core/engine.h"
+#include "figures/figdef.h"
+#include "figures/panel.h"
+#include "core/errors.h"
+#include "testutil.h"
+#include "testengine.h"
+
+#include <cairo.h>
+#include <sys/stat.h>
+
+static char err[1024];
+
+static const char *DEF =
+    "[figure]\nid = figt\ntitle = test figure\ndefaults = xi=A Tb=2.0\n"
+    "[figta]\ntitle = sweep\nkind = sweep\nx = Ts\nrange = 0.2:1.0:0.4\nquantity = y5 ab\n"
+    "xlabel = T_s (s)\nylabel = σ (m)\ncurve = xi_b=0.1 xi_e=0.1 | one\n"
+    "curve = xi_b=0.2 xi_e=0.05 | two\n"
+    "[figtb]\ntitle = ratio\nkind = sweep\nx = xi_b\nrange = 0.1:0.3:0.1\nquantity = a5\n"
+    "ratio = base=fixed\nylabel = r\ncurve = Ts=0.7 | r\n"
+    "[figtc]\ntitle = psd\nkind = psd\nrange = 0.5:10:0.5\nquantity = y5 input\nylog = 1\n"
+    "ylabel = S\ncurve = Ts=0.5 | p\n";
+
+static const char *write_def(const char *dir)
+{
+    static char path[256];
+    snprintf(path, sizeof path, "%s/figt.ini", dir);
+    FILE *fp = fopen(path, "w");
+    fputs(DEF, fp);
+    fclose(fp);
+    return path;
+}
+
+/* Value of row r (0-based, after the comments) and column c (0-based) of a data text. */
+static double data_at(const char *text, size_t r, size_t c)
+{
+    const char *p = text;
+    while (*p == '#')
+        p = strchr(p, '\n') + 1;
+    for (size_t i = 0; i < r; i++)
+        p = strchr(p, '\n') + 1;
+    char *end;
+    double v = strtod(p, &end);
+    for (size_t j = 0; j < c; j++)
+        v = strtod(end, &end);
+    return v;
+}
+
+static double sigma_of(engine *e, const char *keys, const char *name)
+{
+    config c;
+    config_default(&c);
+    assert_int_equal(figdef_apply(&c, keys, "test", err, sizeof err), RFBI_OK);
+    assert_int_equal(config_finish(&c, err, sizeof err), RFBI_OK);
+    full_result *r = malloc(sizeof *r);
+    assert_int_equal(full_sigma(e, &c, r), RFBI_OK);
+    double v = NAN;
+    for (size_t k = 0; k < r->nq; k++) {
+        char nm[16];
+        model_output_label(c.prob.model.n_stories, c.prob.model.base, k, nm, sizeof nm, NULL);
+        if (strcmp(nm, name) == 0)
+            v = r->sigma[k];
+    }
+    free(r);
+    return v;
+}
+
+static void test_panel_data_equal_the_engine_for_the_same_configuration(void **state)
+{
+    (void)state;
+    const char *path = write_def("/tmp");
+    figdef_file *f = malloc(sizeof *f);
+    int line;
+    assert_int_equal(figdef_load(path, f, &line, err, sizeof err), RFBI_OK);
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    sbuf dat;
+    /* sweep: row 1 is Ts = 0.6; columns x, c1_y5, c1_ab, c2_y5, c2_ab */
+    sbuf_init(&dat);
+    assert_int_equal(panel_data(e, NULL, 1, f, &f->panels[0], &dat, err, sizeof err), RFBI_OK);
+    assert_non_null(strstr(sbuf_text(&dat), "# curve 2 \"two\": xi=A Tb=2.0 xi_b=0.2 xi_e=0.05"));
+    assert_true(data_at(sbuf_text(&dat), 1, 0) == 0.6);
+    assert_true(data_at(sbuf_text(&dat), 1, 3) ==
+                sigma_of(e, "xi=A Tb=2.0 xi_b=0.2 xi_e=0.05 Ts=0.6", "y5"));
+    assert_true(data_at(sbuf_text(&dat), 1, 2) ==
+                sigma_of(e, "xi=A Tb=2.0 xi_b=0.1 xi_e=0.1 Ts=0.6", "ab"));
+    sbuf_free(&dat);
+    /* ratio: row 2 is xi_b = 0.3 */
+    sbuf_init(&dat);
+    assert_int_equal(panel_data(e, NULL, 1, f, &f->panels[1], &dat, err, sizeof err), RFBI_OK);
+    const double iso = sigma_of(e, "xi=A Tb=2.0 Ts=0.7 xi_b=0.3", "a5");
+    const double fix = sigma_of(e, "xi=A Tb=2.0 Ts=0.7 xi_b=0.3 base=fixed", "a5");
+    assert_true(data_at(sbuf_text(&dat), 2, 1) == iso / fix);
+    sbuf_free(&dat);
+    /* psd: row 3 is f = 2 Hz; columns f, S_y5, Phi_g */
+    sbuf_init(&dat);
+    assert_int_equal(panel_data(e, NULL, 1, f, &f->panels[2], &dat, err, sizeof err), RFBI_OK);
+    config c;
+    config_default(&c);
+    figdef_apply(&c, "xi=A Tb=2.0 Ts=0.5", "test", err, sizeof err);
+    config_finish(&c, err, sizeof err);
+    full_result *r = malloc(sizeof *r);
+    double row[64];
+    assert_int_equal(full_psd_prepare(e, &c, r), RFBI_OK);
+    assert_int_equal(engine_psd_row(e, 2.0, row), RFBI_OK);
+    assert_true(data_at(sbuf_text(&dat), 3, 0) == 2.0);
+    assert_true(data_at(sbuf_text(&dat), 3, 1) == row[1 + 4]);
+    assert_true(data_at(sbuf_text(&dat), 3, 2) == row[0]);
+    sbuf_free(&dat);
+    free(r);
+    engine_free(e);
+    free(f);
+    unlink(path);
+}
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    *len = fread(b, 1, (size_t)n, fp);
+    b[*len] = '\0';
+    fclose(fp);
+    return b;
+}
+
+static void test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rfbi-figs-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *def = write_def(dir);
+    char out[300];
+    snprintf(out, sizeof out, "%s/out", dir);
+    run_result r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    if (r.status != 0)
+        fail_msg("rfbi figures: status %d: %s", r.status, r.err);
+    assert_non_null(strstr(r.err, "figt: 3 panels"));
+    run_free(&r);
+    const char *ids[] = {"figta", "figtb", "figtc"};
+    char *first[3][2];
+    size_t flen[3][2];
+    for (size_t i = 0; i < 3; i++) {
+        const char *ext[] = {"dat", "gp", "png", "pdf"};
+        for (size_t x = 0; x < 4; x++) {
+            char p[400];
+            snprintf(p, sizeof p, "%s/%s.%s", out, ids[i], ext[x]);
+            struct stat sb;
+            if (stat(p, &sb) != 0 || sb.st_size == 0)
+                fail_msg("missing or empty %s", p);
+        }
+        char p[400];
+        snprintf(p, sizeof p, "%s/%s.png", out, ids[i]);
+        cairo_surface_t *s = cairo_image_surface_create_from_png(p);
+        assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+        assert_int_equal(cairo_image_surface_get_width(s), 1200);
+        assert_int_equal(cairo_image_surface_get_height(s), 800);
+        cairo_surface_destroy(s);
+        snprintf(p, sizeof p, "%s/%s.pdf", out, ids[i]);
+        size_t n;
+        char *pdf = slurp(p, &n);
+        assert_true(n > 4 && strncmp(pdf, "%PDF", 4) == 0);
+        free(pdf);
+        snprintf(p, sizeof p, "%s/%s.dat", out, ids[i]);
+        first[i][0] = slurp(p, &flen[i][0]);
+        snprintf(p, sizeof p, "%s/%s.png", out, ids[i]);
+        first[i][1] = slurp(p, &flen[i][1]);
+    }
+    r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    assert_int_equal(r.status, 0);
+    run_free(&r);
+    for (size_t i = 0; i < 3; i++) {
+        const char *ext[] = {"dat", "png"};
+        for (size_t x = 0; x < 2; x++) {
+            char p[400];
+            snprintf(p, sizeof p, "%s/%s.%s", out, ids[i], ext[x]);
+            size_t n;
+            char *again = slurp(p, &n);
+            if (n != flen[i][x] || memcmp(again, first[i][x], n) != 0)
+                fail_msg("%s differs on a second run", p);
+            free(again);
+            free(first[i][x]);
+        }
+    }
+    /* no temporary files are left behind */
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "ls -a %s | grep -q tmp", out);
+    assert_int_not_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+static void test_a_bad_definition_exits_2_and_writes_nothing(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rfbi-figs-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char def[300], out[300];
+    snprintf(def, sizeof def, "%s/bad.ini", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    FILE *fp = fopen(def, "w");
+    fputs("[figure]\nid = b\n[p]\nkind = sweep\nx = Ts\nrange = 0.1:1:0.1\nquantity = y5\n"
+          "curve = xi_b=-1 | bad\n", fp);
+    fclose(fp);
+    run_result r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    char where[320];
+    snprintf(where, sizeof where, "%s:8", def);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, where));
+    assert_non_null(strstr(r.err, "'xi_b'"));
+    assert_int_equal(count_lines(r.err), 1);
+    struct stat sb;
+    assert_int_not_equal(stat(out, &sb), 0); /* not even the output folder */
+    run_free(&r);
+    char cmd[320];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_panel_data_equal_the_engine_for_the_same_configuration),
+        cmocka_unit_test(test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte),
+        cmocka_unit_test(test_a_bad_definition_exits_2_and_writes_nothing),
+    };
+    return cmocka_run_group_tests_name("panel", tests, NULL, NULL);
+}
