@@ -9,6 +9,7 @@
  */
 #include "input/config.h"
 #include "core/engine.h"
+#include "core/covariance.h"
 #include "core/frf.h"
 #include "core/model.h"
 #include "core/spectrum.h"
@@ -105,21 +106,137 @@ static void test_mu_given_reports_the_solved_xi_e_and_its_iterations(void **stat
 static void test_an_engine_serves_configurations_of_different_N(void **state)
 {
     (void)state;
+    /* one engine through N = 5, 12, 1, 5 (its workspaces resized each time)
+       gives exactly what a fresh engine gives for each */
     engine *e;
     assert_int_equal(engine_alloc(&e), RFBI_OK);
-    full_result *r = malloc(sizeof *r);
+    full_result *r = malloc(sizeof *r), *f = malloc(sizeof *f);
     const char *Ns[] = {"5", "12", "1", "5"};
     size_t want[] = {26, 54, 10, 26};
     for (size_t i = 0; i < 4; i++) {
         const char *kv[] = {"N", Ns[i], "xi", "0.05", NULL};
         assert_int_equal(full_sigma(e, cfg(kv), r), RFBI_OK);
         assert_int_equal(r->nq, want[i]);
-        for (size_t k = 0; k < r->nq; k++)
-            assert_true(r->sigma[k] > 0.0 && isfinite(r->sigma[k]));
+        engine *fresh;
+        assert_int_equal(engine_alloc(&fresh), RFBI_OK);
+        assert_int_equal(full_sigma(fresh, cfg(kv), f), RFBI_OK);
+        engine_free(fresh);
+        assert_memory_equal(r->sigma, f->sigma, r->nq * sizeof(double));
+    }
+    free(r);
+    free(f);
+    engine_free(e);
+    engine_free(NULL);
+}
+
+static void test_the_engine_s_sigma_equals_the_modules_called_by_hand(void **state)
+{
+    (void)state;
+    /* model_build, spectrum_filter_init and covariance_lyapunov by hand, for
+       an isolated and a fixed base: the same numbers, bit for bit */
+    const char *iso[] = {"Ts", "0.6", "xi_b", "0.07", "xi_e", "0.09", "input", "M6.7", NULL};
+    const char *fix[] = {"Ts", "0.6", "base", "fixed", "damping", "story", NULL};
+    const char *const *cases[] = {iso, fix};
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    full_result *r = malloc(sizeof *r);
+    for (size_t c = 0; c < 2; c++) {
+        const config *cf = cfg(cases[c]);
+        assert_int_equal(full_sigma(e, cf, r), RFBI_OK);
+        const model_params *mp = &cf->prob.model;
+        model *m;
+        assert_int_equal(model_alloc(mp->n_stories, mp->base, &m), RFBI_OK);
+        assert_int_equal(model_build(m, mp), RFBI_OK);
+        spectrum_filter flt;
+        assert_int_equal(spectrum_filter_init(&cf->prob.spectrum, &flt), RFBI_OK);
+        covariance_workspace *w;
+        assert_int_equal(covariance_workspace_alloc(mp->n_stories + 1,
+                                                    model_nq(mp->n_stories, MODEL_BASE_ISOLATED),
+                                                    0, &w),
+                         RFBI_OK);
+        double *var = malloc(m->nq * sizeof *var);
+        assert_int_equal(covariance_lyapunov(w, m, &flt, var), RFBI_OK);
+        assert_int_equal(r->nq, m->nq);
+        for (size_t k = 0; k < m->nq; k++)
+            assert_true(r->sigma[k] == sqrt(var[k]));
+        free(var);
+        covariance_workspace_free(w);
+        model_free(m);
     }
     free(r);
     engine_free(e);
-    engine_free(NULL);
+}
+
+/* The keys of a configuration and the values a sweep takes: every input key
+   of the engine, the spectrum's included. */
+typedef struct {
+    const char *key;
+    const char *base[8];   /* the keys the sweep needs (NULL-ended) */
+    const char *values[3];
+    int changes;           /* 1: every value gives other sigmas */
+} key_sweep;
+
+static void test_a_reused_engine_gives_what_a_fresh_engine_gives_for_every_input_key(void **state)
+{
+    (void)state;
+    /* One engine runs every sweep of every key in turn, so any cached input
+       (the filter, the workspaces, a linearization's start) that outlived
+       its configuration would show as a difference from a fresh engine; and
+       each sweep must change the outputs, or the key never reached them. */
+    static const key_sweep sweeps[] = {
+        {"N", {NULL}, {"3", "5", "4"}, 1},
+        {"Ts", {NULL}, {"0.3", "0.6", "1.2"}, 1},
+        {"Tb", {NULL}, {"1.5", "2.5", "3"}, 1},
+        {"xi", {NULL}, {"A", "B", "0.04"}, 1},
+        {"xi_b", {NULL}, {"0.05", "0.1", "0.2"}, 1},
+        {"xi_e", {NULL}, {"0.02", "0.1", "0.3"}, 1},
+        {"mu", {NULL}, {"0.01", "0.03", "0.06"}, 1},
+        {"alpha", {NULL}, {"0.5", "1", "2"}, 1},
+        {"damping", {NULL}, {"modal", "story", "modal"}, 0},
+        {"mref", {"mu", "0.03", NULL}, {"total", "base", "total"}, 0},
+        {"base", {NULL}, {"isolated", "fixed", "isolated"}, 0},
+        {"input", {NULL}, {"M7.3", "M6.7", "M6.0"}, 1},
+        {"G0", {"input", "white", NULL}, {"0.01", "0.02", "0.05"}, 1},
+        {"S0", {"input", "cp", NULL}, {"500", "800", "1200"}, 1},
+        {"fc", {"input", "cp", NULL}, {"0.1", "0.2", "0.4"}, 1},
+        {"xi_c", {"input", "cp", NULL}, {"0.4", "0.6", "0.9"}, 1},
+        {"fg", {"input", "cp", NULL}, {"1.5", "3", "5"}, 1},
+        {"xi_g", {"input", "cp", NULL}, {"0.3", "0.6", "1.2"}, 1},
+        {"fm", {"input", "cp", NULL}, {"1", "2", "4"}, 1},
+        {"xi_m", {"input", "cp", NULL}, {"0.3", "0.5", "0.8"}, 1},
+        {"method", {NULL}, {"lyapunov", "quadrature", "lyapunov"}, 0},
+    };
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    full_result *r = malloc(sizeof *r), *f = malloc(sizeof *f), *prev = malloc(sizeof *prev);
+    for (size_t s = 0; s < sizeof sweeps / sizeof sweeps[0]; s++)
+        for (size_t v = 0; v < 3; v++) {
+            const char *kv[16];
+            size_t n = 0;
+            for (size_t b = 0; sweeps[s].base[b]; b++)
+                kv[n++] = sweeps[s].base[b];
+            kv[n++] = sweeps[s].key;
+            kv[n++] = sweeps[s].values[v];
+            kv[n] = NULL;
+            assert_int_equal(full_sigma(e, cfg(kv), r), RFBI_OK);
+            engine *fresh;
+            assert_int_equal(engine_alloc(&fresh), RFBI_OK);
+            assert_int_equal(full_sigma(fresh, cfg(kv), f), RFBI_OK);
+            engine_free(fresh);
+            if (r->nq != f->nq || memcmp(r->sigma, f->sigma, r->nq * sizeof(double)) != 0)
+                fail_msg("%s=%s: the reused engine differs from a fresh one", sweeps[s].key,
+                         sweeps[s].values[v]);
+            if (v > 0 && sweeps[s].changes && r->nq == prev->nq &&
+                memcmp(r->sigma, prev->sigma, r->nq * sizeof(double)) == 0)
+                fail_msg("%s=%s gives the sigmas of %s=%s: the key does not reach the outputs",
+                         sweeps[s].key, sweeps[s].values[v], sweeps[s].key,
+                         sweeps[s].values[v - 1]);
+            *prev = *r;
+        }
+    free(r);
+    free(f);
+    free(prev);
+    engine_free(e);
 }
 
 /* sigma of output name in r (N stories, base), by its label. */
@@ -225,6 +342,8 @@ int main(void)
         cmocka_unit_test(test_psd_rows_integrate_to_the_variances),
         cmocka_unit_test(test_mu_given_reports_the_solved_xi_e_and_its_iterations),
         cmocka_unit_test(test_an_engine_serves_configurations_of_different_N),
+        cmocka_unit_test(test_the_engine_s_sigma_equals_the_modules_called_by_hand),
+        cmocka_unit_test(test_a_reused_engine_gives_what_a_fresh_engine_gives_for_every_input_key),
     };
     return cmocka_run_group_tests_name("engine", tests, NULL, NULL);
 }

@@ -303,6 +303,30 @@ static void test_each_template_error_names_line_and_column_and_writes_nothing(vo
     bad("{{1 +}}", 1, 6, "expected a value");
     bad("{{min Ts=0.1:2:0.1 sigma y5}}", 1, 20, "expected '('");
     bad("{{sigma y5 @nothere}}", 1, 12, "unknown key set '@nothere'");
+    bad("{{max N=1:3:1 (sigma y1)}}", 1, 7, "list the values of 'N'");
+    bad("{{max S0=100:200:50 (sigma y1)}}", 1, 22, "needs input=cp");
+}
+
+static void test_a_range_sets_typed_points_that_the_call_s_own_keys_override(void **state)
+{
+    (void)state;
+    char *doc = NULL;
+    /* 0.1 + 0.1 + 0.1 is not 0.3 in floating point; the third point of the
+       range is the decimal 0.3 itself, the same problem as Ts=0.3 */
+    run_result r = render("EX1: {{min Ts=0.1:0.3:0.1 (abs(val Ts - 0.3)) | %.3e}}\n"
+                          "EX2: {{max Ts=0.1:0.3:0.1 (val Ts Ts=0.7) | %.3f}}\n"
+                          "EX3: {{argmax Ts=0.1:0.3:0.1 (sigma y5) | %.17g}}\n"
+                          "EX4: {{max Ts=0.1:0.3:0.1 (sigma y5) | %.10e}}\n"
+                          "EX5: {{sigma y5 Ts=0.3 | %.10e}}\n",
+                          "/tmp/rfbi-tmpl-typed.md", &doc);
+    if (r.status != 0)
+        fail_msg("%s", r.err);
+    assert_true(ex_num(doc, 1) == 0.0);
+    assert_true(ex_num(doc, 2) == 0.7); /* the call's Ts wins over the range's */
+    assert_true(ex_num(doc, 3) == 0.3);
+    assert_true(ex_num(doc, 4) == ex_num(doc, 5));
+    run_free(&r);
+    free(doc);
 }
 
 /* "(N configurations computed by both routes" in rfbi report's stderr */
@@ -429,6 +453,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_readme_example_gives_what_the_cli_prints),
         cmocka_unit_test(test_each_template_error_names_line_and_column_and_writes_nothing),
+        cmocka_unit_test(test_a_range_sets_typed_points_that_the_call_s_own_keys_override),
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),
         cmocka_unit_test(test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike),
         cmocka_unit_test(test_the_design_quantities_match_their_independent_computations),

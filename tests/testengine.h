@@ -9,6 +9,8 @@
 #include "core/engine.h"
 #include "input/config.h"
 
+#include <string.h>
+
 typedef struct {
     size_t nq;
     int have_mu;
@@ -49,6 +51,18 @@ static inline int full_psd_prepare(engine *e, const config *c, full_result *out)
     if (st == 0)
         full_result_take(&r, out);
     return st;
+}
+
+/* MODEL.md's figure defaults as a typed problem (N = 5, set A, Ts = 0.5 s,
+   Tb = 2 s, xi_b = xi_e = 0.10, M 7.3), as config_default would give it */
+static inline problem test_problem_default(void)
+{
+    problem p;
+    memset(&p, 0, sizeof p);
+    model_params_default(&p.model);
+    model_damping_set('A', p.model.n_stories, p.model.xi);
+    spectrum_table1("M7.3", &p.spectrum);
+    return p;
 }
 
 #endif

@@ -15,6 +15,7 @@
 #ifndef RQUERY_H
 #define RQUERY_H
 
+#include "core/problem.h"
 #include "figures/figdef.h"
 
 #include <stddef.h>
@@ -48,18 +49,31 @@ const rquery_function *rquery_functions(void);
 /* The entry of name, or NULL. */
 const rquery_function *rquery_find(const char *name);
 
+/* A sweep's point: typed fields set on the problem of a query after its
+   keys are parsed (core/problem.h), so that a swept value is never printed
+   to be parsed again.  At most RQUERY_POINT_MAX fields; n = 0: none. */
+#define RQUERY_POINT_MAX 8
+typedef struct {
+    size_t n;
+    problem_param param[RQUERY_POINT_MAX];
+    double value[RQUERY_POINT_MAX];
+} rquery_point;
+
 /*
  * Evaluate numeric function fn with words w (NULL-terminated array of its
- * `words` words) over keys.  err receives the fault (a bad key, an unknown
+ * `words` words) over keys (a template's "KEY=VALUE ..." text, parsed here
+ * once), then the point pt (NULL: none; each field checked to fit the keys,
+ * config_check_sweep).  err receives the fault (a bad key, an unknown
  * quantity, a numerical failure with its cause).  Errors: RFBI_EINVAL (bad
- * input: keys, words), and the engine's numerical codes.
+ * input: keys, words, a point outside a field's domain), and the engine's
+ * numerical codes.
  */
-int rquery_number(rquery *q, const char *fn, const char *const *w, const char *keys, double *out,
-                  char *err, size_t errlen);
+int rquery_number(rquery *q, const char *fn, const char *const *w, const char *keys,
+                  const rquery_point *pt, double *out, char *err, size_t errlen);
 
 /* A text function (meta NAME, worst_where): *out points to text owned by q. */
 int rquery_text(rquery *q, const char *fn, const char *const *w, const char *keys,
-                const char **out, char *err, size_t errlen);
+                const rquery_point *pt, const char **out, char *err, size_t errlen);
 
 /* Provenance strings set by the caller (meta NAME): version, commit_date, ... */
 int rquery_set_meta(rquery *q, const char *name, const char *value);

@@ -1,0 +1,583 @@
+/*
+ * covariance_modal.c — the modal route of the Lyapunov equation (a
+ * classically damped superstructure, the base coupled in with rank one);
+ * see covariance.h and the comment below.
+ */
+#include "core/covariance.h"
+#include "core/covariance_ws.h"
+#include "core/errors.h"
+#include "core/linalg.h"
+
+#include <float.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- modal route ---------------------------------------------------------
+ *
+ * For a classically (modally) damped superstructure, in the coordinates
+ * x = (x_0, x_1, ..., x_N), x_0 = (y_b, y_b') (isolated only) and
+ * x_j = (eta_j, eta_j') the fixed-base modal coordinates (y = Phi eta), the
+ * equations of model.h become, with a_b = -h' x_0 + sum_j g_j' x_j the
+ * absolute base acceleration (h = (k_b, c_b + c_e) / m_b,
+ * g_j = gamma_j (w_j^2, 2 xi_j w_j) / m_b, using 1' M 1 - gamma' gamma = 0):
+ *     x_0' = B_0 x_0 + e sum_j g_j' x_j - e yg''
+ *     x_j' = B_j x_j - gamma_j e a_b
+ * with e = (0, 1) and the companion blocks B_0 = [0 1; -k_b/m_b -(c_b+c_e)/m_b],
+ * B_j = [0 1; -w_j^2 -2 xi_j w_j].  So A = A1 + u v', where A1 is block lower
+ * triangular (B_a on the diagonal, F_j = gamma_j e h' in block (j, 0)),
+ * u = (e, -gamma_j e), v = (0, g_j): a rank-one coupling.  The Lyapunov
+ * operator of A1 is inverted block by block (4 x 4 systems), and
+ *     A P + P A' + R = 0  <=>  P = P0 - L1^-1(u z' + z u'),  z = P v,
+ * with P0 = L1^-1(-R) and (I + T) z = P0 v, T z = L1^-1(u z' + z u') v:
+ * Sherman-Morrison-Woodbury on the Lyapunov operator, one dense solve of
+ * size 2N + 2 whose matrix is assembled in O(N^2) block solves.  The
+ * filter's cross-covariance is handled the same way (a 6 x 6 system).
+ * Fixed base: no x_0, u = 0, A = A1 block diagonal.
+ */
+
+/* 2 x 2 blocks are column-major: X[0] = x11, X[1] = x21, X[2] = x12, X[3] = x22. */
+static void blk_get(const double *M, size_t ld, size_t a, size_t b, double *X)
+{
+    const double *p = M + 2 * a + 2 * b * ld;
+    X[0] = p[0];
+    X[1] = p[1];
+    X[2] = p[ld];
+    X[3] = p[ld + 1];
+}
+
+static void blk_set(double *M, size_t ld, size_t a, size_t b, const double *X)
+{
+    double *p = M + 2 * a + 2 * b * ld;
+    p[0] = X[0];
+    p[1] = X[1];
+    p[ld] = X[2];
+    p[ld + 1] = X[3];
+}
+
+static void blk_set_t(double *M, size_t ld, size_t a, size_t b, const double *X)
+{
+    const double T[4] = {X[0], X[2], X[1], X[3]};
+    blk_set(M, ld, a, b, T);
+}
+
+/* Kinv = (I (x) Ba + Bb (x) I)^-1 by Gauss-Jordan with partial pivoting:
+   B_a X + X B_b' = Y  <=>  vec X = Kinv vec Y.  A hand-written 4 x 4 inverse:
+   LAPACK's per-call overhead would dominate the (N + 1)^2 of them. */
+static int k4_inverse(const double *Ba, const double *Bb, double *Kinv)
+{
+    double K[4][8] = {{0}};
+    for (size_t j = 0; j < 2; j++)
+        for (size_t i = 0; i < 2; i++)
+            for (size_t l = 0; l < 2; l++) {
+                K[i + 2 * j][l + 2 * j] += Ba[i + 2 * l];
+                K[i + 2 * j][i + 2 * l] += Bb[j + 2 * l];
+            }
+    double scale = 0.0;
+    for (size_t r = 0; r < 4; r++) {
+        K[r][4 + r] = 1.0;
+        for (size_t c = 0; c < 4; c++)
+            scale = fmax(scale, fabs(K[r][c]));
+    }
+    for (size_t c = 0; c < 4; c++) {
+        size_t p = c;
+        for (size_t r = c + 1; r < 4; r++)
+            if (fabs(K[r][c]) > fabs(K[p][c]))
+                p = r;
+        if (!(fabs(K[p][c]) > 64 * DBL_EPSILON * scale))
+            return RFBI_ESING;
+        if (p != c)
+            for (size_t k = 0; k < 8; k++) {
+                const double t = K[c][k];
+                K[c][k] = K[p][k];
+                K[p][k] = t;
+            }
+        const double d = 1.0 / K[c][c];
+        for (size_t k = 0; k < 8; k++)
+            K[c][k] *= d;
+        for (size_t r = 0; r < 4; r++)
+            if (r != c && K[r][c] != 0.0) {
+                const double f = K[r][c];
+                for (size_t k = 0; k < 8; k++)
+                    K[r][k] -= f * K[c][k];
+            }
+    }
+    for (size_t r = 0; r < 4; r++)
+        for (size_t c = 0; c < 4; c++)
+            Kinv[r + 4 * c] = K[r][4 + c];
+    return RFBI_OK;
+}
+
+/* acc += X g for a 2 x 2 block X and a 2-vector g. */
+static void blk_mulvec_add(const double *X, const double *g, double *acc)
+{
+    acc[0] += X[0] * g[0] + X[2] * g[1];
+    acc[1] += X[1] * g[0] + X[3] * g[1];
+}
+
+static void k4_apply(const double *Kinv, const double *Y, double *X)
+{
+    for (size_t r = 0; r < 4; r++)
+        X[r] = Kinv[r] * Y[0] + Kinv[r + 4] * Y[1] + Kinv[r + 8] * Y[2] + Kinv[r + 12] * Y[3];
+}
+
+typedef struct {
+    size_t nb, ns, o;        /* blocks, states, offset of the first mode block */
+    int iso;
+    double h[2];             /* base feedback row of a_b */
+    const double *gam;       /* [N] */
+    covariance_workspace *w;
+} modal_ctx;
+
+#define KINV(c, a, b) ((c)->w->Kinv + 16 * ((a) + (b) * (c)->nb))
+
+/* F_j X for mode block a = o + j: gamma_j e (h' X): row 2 only. */
+static void f_left(const modal_ctx *c, size_t a, const double *X, double *out)
+{
+    const double g = c->gam[a - c->o];
+    out[0] = 0.0;
+    out[1] = g * (c->h[0] * X[0] + c->h[1] * X[1]);
+    out[2] = 0.0;
+    out[3] = g * (c->h[0] * X[2] + c->h[1] * X[3]);
+}
+
+/* X F_b' for mode block b: gamma_b (X h) e': column 2 only. */
+static void f_right(const modal_ctx *c, size_t b, const double *X, double *out)
+{
+    const double g = c->gam[b - c->o];
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = g * (X[0] * c->h[0] + X[2] * c->h[1]);
+    out[3] = g * (X[1] * c->h[0] + X[3] * c->h[1]);
+}
+
+/* P = L1^-1(Y): A1 P + P A1' = Y for symmetric Y (both ns x ns). */
+static void l1_inverse(const modal_ctx *c, const double *Y, double *P)
+{
+    const size_t nb = c->nb, ns = c->ns;
+    double y[4], x[4], t[4], t2[4];
+    if (c->iso) {
+        blk_get(Y, ns, 0, 0, y);
+        k4_apply(KINV(c, 0, 0), y, x);
+        blk_set(P, ns, 0, 0, x);
+        double P00[4] = {x[0], x[1], x[2], x[3]};
+        for (size_t a = 1; a < nb; a++) {
+            blk_get(Y, ns, a, 0, y);
+            f_left(c, a, P00, t);
+            for (size_t i = 0; i < 4; i++)
+                y[i] -= t[i];
+            k4_apply(KINV(c, a, 0), y, x);
+            blk_set(P, ns, a, 0, x);
+            blk_set_t(P, ns, 0, a, x);
+        }
+    }
+    for (size_t a = c->o; a < nb; a++)
+        for (size_t b = c->o; b <= a; b++) {
+            blk_get(Y, ns, a, b, y);
+            if (c->iso) {
+                double pb0[4], pa0[4];
+                blk_get(P, ns, 0, b, pb0); /* P_0b = P_b0' */
+                blk_get(P, ns, a, 0, pa0);
+                f_left(c, a, pb0, t);
+                f_right(c, b, pa0, t2);
+                for (size_t i = 0; i < 4; i++)
+                    y[i] -= t[i] + t2[i];
+            }
+            k4_apply(KINV(c, a, b), y, x);
+            blk_set(P, ns, a, b, x);
+            if (a != b)
+                blk_set_t(P, ns, b, a, x);
+        }
+}
+
+/* The matrix of T z = L1^-1(u z' + z u') v, column by column (isolated). */
+static void t_matrix(const modal_ctx *c)
+{
+    covariance_workspace *w = c->w;
+    const size_t nb = c->nb, ns = c->ns;
+    const double *u = w->uu, *v = w->vv;
+    double *Tm = w->Tm;
+    double P00[4], y[4], x[4], t[4], t2[4];
+    double *Pc = w->Y0;  /* [4 nb] scratch (Y0 is free by now): the blocks P_a0 */
+    for (size_t cb = 0; cb < nb; cb++)
+        for (size_t s = 0; s < 2; s++) {
+            double *col = Tm + (2 * cb + s) * ns;
+            memset(col, 0, ns * sizeof(double));
+            const double es[2] = {s == 0, s == 1};
+            if (cb == 0) {
+                /* z_0 = e_s: Y_00 = u_0 e_s' + e_s u_0', Y_a0 = u_a e_s' */
+                for (size_t j = 0; j < 2; j++)
+                    for (size_t i = 0; i < 2; i++)
+                        y[i + 2 * j] = u[i] * es[j] + es[i] * u[j];
+                k4_apply(KINV(c, 0, 0), y, P00);
+                for (size_t a = 1; a < nb; a++) {
+                    for (size_t j = 0; j < 2; j++)
+                        for (size_t i = 0; i < 2; i++)
+                            y[i + 2 * j] = u[2 * a + i] * es[j];
+                    f_left(c, a, P00, t);
+                    for (size_t i = 0; i < 4; i++)
+                        y[i] -= t[i];
+                    k4_apply(KINV(c, a, 0), y, Pc + 4 * a);
+                    /* (Tz)_0 += P_a0' g_a */
+                    const double *p = Pc + 4 * a, *g = v + 2 * a;
+                    col[0] += p[0] * g[0] + p[1] * g[1];
+                    col[1] += p[2] * g[0] + p[3] * g[1];
+                }
+                for (size_t a = 1; a < nb; a++) {
+                    double acc[2] = {0.0, 0.0};
+                    for (size_t b = 1; b < nb; b++) {
+                        const double *pb = Pc + 4 * b;
+                        const double pbT[4] = {pb[0], pb[2], pb[1], pb[3]};
+                        f_left(c, a, pbT, t);
+                        f_right(c, b, Pc + 4 * a, t2);
+                        for (size_t i = 0; i < 4; i++)
+                            y[i] = -(t[i] + t2[i]);
+                        k4_apply(KINV(c, a, b), y, x);
+                        blk_mulvec_add(x, v + 2 * b, acc);
+                    }
+                    col[2 * a] += acc[0];
+                    col[2 * a + 1] += acc[1];
+                }
+                continue;
+            }
+            /* z_cb = e_s (cb >= 1): P_00 = 0, P_cb,0 = K^-1(e_s u_0'), other P_a0 = 0 */
+            double Pc0[4];
+            for (size_t j = 0; j < 2; j++)
+                for (size_t i = 0; i < 2; i++)
+                    y[i + 2 * j] = es[i] * u[j];
+            k4_apply(KINV(c, cb, 0), y, Pc0);
+            {
+                const double *g = v + 2 * cb;
+                col[0] += Pc0[0] * g[0] + Pc0[1] * g[1];
+                col[1] += Pc0[2] * g[0] + Pc0[3] * g[1];
+            }
+            const double Pc0T[4] = {Pc0[0], Pc0[2], Pc0[1], Pc0[3]};
+            /* row cb: sum over every b of P_cb,b g_b */
+            double acc[2] = {0.0, 0.0};
+            for (size_t b = 1; b < nb; b++) {
+                for (size_t j = 0; j < 2; j++)
+                    for (size_t i = 0; i < 2; i++)
+                        y[i + 2 * j] = es[i] * u[2 * b + j] +
+                                       (b == cb ? u[2 * cb + i] * es[j] : 0.0);
+                f_right(c, b, Pc0, t2);
+                for (size_t i = 0; i < 4; i++)
+                    y[i] -= t2[i];
+                if (b == cb) {
+                    f_left(c, cb, Pc0T, t);
+                    for (size_t i = 0; i < 4; i++)
+                        y[i] -= t[i];
+                }
+                k4_apply(KINV(c, cb, b), y, x);
+                blk_mulvec_add(x, v + 2 * b, acc);
+            }
+            col[2 * cb] += acc[0];
+            col[2 * cb + 1] += acc[1];
+            /* rows a != cb: P_a,cb g_cb with P_a,cb = K^-1(u_a e_s' - F_a P_cb,0') */
+            const double *g = v + 2 * cb;
+            for (size_t a = 1; a < nb; a++) {
+                if (a == cb)
+                    continue;
+                for (size_t j = 0; j < 2; j++)
+                    for (size_t i = 0; i < 2; i++)
+                        y[i + 2 * j] = u[2 * a + i] * es[j];
+                f_left(c, a, Pc0T, t);
+                for (size_t i = 0; i < 4; i++)
+                    y[i] -= t[i];
+                k4_apply(KINV(c, a, cb), y, x);
+                blk_mulvec_add(x, g, col + 2 * a);
+            }
+        }
+}
+
+/* Y = S1^-1(R): A1 Y + Y T_f' = R (ns x nf), with the block LUs in w->KF. */
+static int s1_inverse(const modal_ctx *c, size_t nf, const double *R, double *Y)
+{
+    covariance_workspace *w = c->w;
+    const size_t ns = c->ns, m = 2 * nf;
+    double rhs[2 * SPECTRUM_NF];
+    for (size_t a = 0; a < c->nb; a++) {
+        for (size_t l = 0; l < nf; l++)
+            for (size_t i = 0; i < 2; i++)
+                rhs[i + 2 * l] = R[(2 * a + i) + l * ns];
+        if (c->iso && a >= 1) { /* - F_a Y_0: row 2 gets -gamma (h' Y_0) */
+            const double g = c->gam[a - 1];
+            for (size_t l = 0; l < nf; l++)
+                rhs[1 + 2 * l] -= g * (c->h[0] * Y[0 + l * ns] + c->h[1] * Y[1 + l * ns]);
+        }
+        lapack_int info = LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)m, 1,
+                                              w->KF + a * m * m, (lapack_int)m,
+                                              w->ipivF + a * m, rhs, (lapack_int)m);
+        if (info != 0)
+            return RFBI_ELAPACK;
+        for (size_t l = 0; l < nf; l++)
+            for (size_t i = 0; i < 2; i++)
+                Y[(2 * a + i) + l * ns] = rhs[i + 2 * l];
+    }
+    return RFBI_OK;
+}
+
+/* diag(Q W Q') for N x N matrices: out[i] = sum_j (Q W)_ij Q_ij. */
+static void diag_congruence(size_t N, const double *Q, const double *W, double *tmp,
+                            double *out, size_t stride)
+{
+    linalg_matmul(N, N, N, Q, W, tmp);
+    for (size_t i = 0; i < N; i++)
+        out[i * stride] = 0.0;
+    for (size_t j = 0; j < N; j++)
+        for (size_t i = 0; i < N; i++)
+            out[i * stride] += tmp[i + j * N] * Q[i + j * N];
+}
+
+/* The covariance P of x (w->P) and the cross-covariance cv = E[x yg'']
+   (w->ut) by the modal route. */
+int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spectrum_filter *f)
+{
+    const int iso = mdl->base == MODEL_BASE_ISOLATED;
+    const size_t N = mdl->N, nb = mdl->n, ns = mdl->ns, nf = f->nf, o = iso ? 1 : 0;
+    modal_ctx c = {nb, ns, o, iso, {0.0, 0.0}, mdl->gamma, w};
+    /* blocks, input, coupling */
+    memset(w->bb, 0, 2 * nb * sizeof(double));
+    memset(w->uu, 0, 2 * nb * sizeof(double));
+    memset(w->vv, 0, 2 * nb * sizeof(double));
+    for (size_t j = 0; j < N; j++) {
+        const double om = mdl->omega[j], z2 = 2.0 * mdl->xi[j] * om;
+        if (!(om > 0.0) || !(z2 > 0.0))
+            return RFBI_EUNSTABLE; /* an undamped mode: A1 has no Lyapunov inverse */
+        double *B = w->B + 4 * (o + j);
+        B[0] = 0.0;
+        B[1] = -om * om;
+        B[2] = 1.0;
+        B[3] = -z2;
+        if (iso) {
+            w->uu[2 * (o + j) + 1] = -mdl->gamma[j];
+            w->vv[2 * (o + j)] = om * om * mdl->gamma[j] / mdl->m_b;
+            w->vv[2 * (o + j) + 1] = z2 * mdl->gamma[j] / mdl->m_b;
+        } else {
+            w->bb[2 * j + 1] = -mdl->gamma[j];
+        }
+    }
+    if (iso) {
+        c.h[0] = mdl->k_b / mdl->m_b;
+        c.h[1] = (mdl->c_b + mdl->c_e) / mdl->m_b;
+        if (!(c.h[0] > 0.0) || !(c.h[1] > 0.0))
+            return RFBI_EUNSTABLE; /* an undamped base oscillator: use the Schur route */
+        double *B = w->B;
+        B[0] = 0.0;
+        B[1] = -c.h[0];
+        B[2] = 1.0;
+        B[3] = -c.h[1];
+        w->bb[1] = -1.0;
+        w->uu[1] = 1.0;
+    }
+    for (size_t b = 0; b < nb; b++)
+        for (size_t a = 0; a < nb; a++) {
+            int st = k4_inverse(w->B + 4 * a, w->B + 4 * b, KINV(&c, a, b));
+            if (st != RFBI_OK)
+                return st;
+        }
+
+    /* c = E[x yg''] (the cross-covariance with the ground acceleration). */
+    double *cv = w->ut;
+    if (nf == 0) {
+        for (size_t i = 0; i < ns; i++)
+            cv[i] = 0.5 * f->q * w->bb[i];
+    } else {
+        const size_t m = 2 * nf;
+        for (size_t a = 0; a < nb; a++) {
+            double *K = w->KF + a * m * m;
+            memset(K, 0, m * m * sizeof(double));
+            const double *B = w->B + 4 * a;
+            for (size_t l = 0; l < nf; l++)
+                for (size_t i = 0; i < 2; i++) {
+                    for (size_t k = 0; k < 2; k++)
+                        K[(i + 2 * l) + (k + 2 * l) * m] += B[i + 2 * k];
+                    for (size_t k = 0; k < nf; k++)
+                        K[(i + 2 * l) + (i + 2 * k) * m] += f->T[l + k * nf];
+                }
+            lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, (lapack_int)m, (lapack_int)m,
+                                                  K, (lapack_int)m, w->ipivF + a * m);
+            if (info > 0)
+                return RFBI_ESING;
+            if (info < 0)
+                return RFBI_ELAPACK;
+        }
+        /* Y0 = S1^-1(-b pt') */
+        double *R = w->X;
+        for (size_t l = 0; l < nf; l++)
+            for (size_t i = 0; i < ns; i++)
+                R[i + l * ns] = -w->bb[i] * f->pt[l];
+        int st = s1_inverse(&c, nf, R, w->Y0);
+        if (st != RFBI_OK)
+            return st;
+        if (iso) {
+            /* X = Y0 - sum_l w_l Y^(l), Y^(l) = S1^-1(u e_l'), w = v' X */
+            double G[SPECTRUM_NF * SPECTRUM_NF], rhs[SPECTRUM_NF];
+            lapack_int ip[SPECTRUM_NF];
+            for (size_t l = 0; l < nf; l++) {
+                double *Yl = w->Yl + l * ns * nf;
+                memset(R, 0, ns * nf * sizeof(double));
+                for (size_t i = 0; i < ns; i++)
+                    R[i + l * ns] = w->uu[i];
+                if ((st = s1_inverse(&c, nf, R, Yl)) != RFBI_OK)
+                    return st;
+            }
+            /* (I + G') w' = (v' Y0)', G[l][m] = (v' Y^(l))_m, stored as M = I + G' */
+            for (size_t mm = 0; mm < nf; mm++) {
+                double s = 0.0;
+                for (size_t i = 0; i < ns; i++)
+                    s += w->vv[i] * w->Y0[i + mm * ns];
+                rhs[mm] = s;
+                for (size_t l = 0; l < nf; l++) {
+                    double g = 0.0;
+                    const double *Yl = w->Yl + l * ns * nf;
+                    for (size_t i = 0; i < ns; i++)
+                        g += w->vv[i] * Yl[i + mm * ns];
+                    G[mm + l * nf] = g + (mm == l ? 1.0 : 0.0);
+                }
+            }
+            lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)nf, 1, G,
+                                                 (lapack_int)nf, ip, rhs, (lapack_int)nf);
+            if (info > 0)
+                return RFBI_ESING;
+            if (info < 0)
+                return RFBI_ELAPACK;
+            for (size_t l = 0; l < nf; l++) {
+                const double *Yl = w->Yl + l * ns * nf;
+                for (size_t k = 0; k < ns * nf; k++)
+                    w->Y0[k] -= rhs[l] * Yl[k];
+            }
+        }
+        for (size_t i = 0; i < ns; i++) {
+            double s = 0.0;
+            for (size_t l = 0; l < nf; l++)
+                s += w->Y0[i + l * ns] * f->ct[l];
+            cv[i] = s;
+        }
+    }
+
+    /* P0 = L1^-1(-(b c' + c b')) */
+    double *Y = w->Tm; /* scratch until t_matrix */
+    for (size_t j = 0; j < ns; j++)
+        for (size_t i = 0; i < ns; i++)
+            Y[i + j * ns] = -(w->bb[i] * cv[j] + cv[i] * w->bb[j]);
+    l1_inverse(&c, Y, w->P0);
+    double *P = w->P;
+    if (!iso) {
+        memcpy(P, w->P0, ns * ns * sizeof(double));
+    } else {
+        /* (I + T) z = P0 v */
+        double *z = w->rz;
+        for (size_t i = 0; i < ns; i++) {
+            double s = 0.0;
+            for (size_t k = 0; k < ns; k++)
+                s += w->P0[i + k * ns] * w->vv[k];
+            z[i] = s;
+        }
+        t_matrix(&c);
+        for (size_t i = 0; i < ns; i++)
+            w->Tm[i + i * ns] += 1.0;
+        lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)ns, 1, w->Tm,
+                                             (lapack_int)ns, w->ipiv, z, (lapack_int)ns);
+        if (info > 0)
+            return RFBI_ESING;
+        if (info < 0)
+            return RFBI_ELAPACK;
+        /* P = P0 - L1^-1(u z' + z u') */
+        for (size_t j = 0; j < ns; j++)
+            for (size_t i = 0; i < ns; i++)
+                w->Tm[i + j * ns] = w->uu[i] * z[j] + z[i] * w->uu[j];
+        l1_inverse(&c, w->Tm, P);
+        for (size_t k = 0; k < ns * ns; k++)
+            P[k] = w->P0[k] - P[k];
+    }
+    return RFBI_OK;
+}
+
+int covariance_lyapunov_modal(covariance_workspace *w, const model *mdl,
+                              const spectrum_filter *f, double *var)
+{
+    if (!w || !mdl || !f || !var || mdl->n > w->n || mdl->nq > w->nq ||
+        mdl->damping != MODEL_DAMPING_MODAL)
+        return RFBI_EINVAL;
+    int st = covariance_modal_solve(w, mdl, f);
+    if (st != RFBI_OK)
+        return st;
+    const int iso = mdl->base == MODEL_BASE_ISOLATED;
+    const size_t N = mdl->N, ns = mdl->ns, o = iso ? 1 : 0;
+    const double *P = w->P;
+    const double h0 = iso ? mdl->k_b / mdl->m_b : 0.0, h1 = iso ? (mdl->c_b + mdl->c_e) / mdl->m_b : 0.0;
+
+    /* Outputs (model.h order). Floors: y = Phi eta, v = Phi eta',
+       a = -Phi (Om^2 eta + D eta') (absolute: 1 - Phi gamma = 0), d = dPhi eta. */
+    double *Pyy = w->Nm, *Pvv = Pyy + N * N, *Pss = Pvv + N * N, *Q = Pss + N * N,
+           *tmp = Q + N * N;
+    for (size_t k = 0; k < N; k++)
+        for (size_t j = 0; j < N; j++) {
+            double X[4];
+            blk_get(P, ns, o + j, o + k, X);
+            const double wj = mdl->omega[j], wk = mdl->omega[k];
+            const double dj = 2.0 * mdl->xi[j] * wj, dk = 2.0 * mdl->xi[k] * wk;
+            Pyy[j + k * N] = X[0];
+            Pvv[j + k * N] = X[3];
+            Pss[j + k * N] = wj * wj * wk * wk * X[0] + wj * wj * dk * X[2] +
+                             dj * wk * wk * X[1] + dj * dk * X[3];
+        }
+    const size_t fy = model_output_first(mdl, 'y'), fv = model_output_first(mdl, 'v');
+    const size_t fa = model_output_first(mdl, 'a'), fd = model_output_first(mdl, 'd');
+    diag_congruence(N, mdl->phi, Pyy, tmp, var + fy, 1);
+    diag_congruence(N, mdl->phi, Pvv, tmp, var + fv, 1);
+    diag_congruence(N, mdl->phi, Pss, tmp, var + fa, 1);
+    for (size_t j = 0; j < N; j++)
+        for (size_t i = 0; i < N; i++)
+            Q[i + j * N] = mdl->phi[i + j * N] - (i > 0 ? mdl->phi[(i - 1) + j * N] : 0.0);
+    diag_congruence(N, Q, Pyy, tmp, var + fd, 1);
+    if (iso) {
+        var[fy + N] = P[0];
+        var[fv + N] = P[1 + ns];
+        /* a_b = -h' x_0 + v' x (v_0 = 0): var = h'P00 h - 2 h' P_0. v + v' P v */
+        double Pv0 = 0.0, Pv1 = 0.0, vPv = 0.0;
+        for (size_t k = 0; k < ns; k++) {
+            double s = 0.0;
+            for (size_t i = 0; i < ns; i++)
+                s += w->vv[i] * P[i + k * ns];
+            vPv += s * w->vv[k];
+            Pv0 += P[0 + k * ns] * w->vv[k];
+            Pv1 += P[1 + k * ns] * w->vv[k];
+        }
+        const double hPh = h0 * h0 * P[0] + 2.0 * h0 * h1 * P[ns] + h1 * h1 * P[1 + ns];
+        var[fa + N] = hPh - 2.0 * (h0 * Pv0 + h1 * Pv1) + vPv;
+    }
+    /* The combined outputs (model.h).  V = sum_i m a_i = -sum_j gamma_j s_j,
+       s_j = w_j^2 eta_j + 2 xi_j w_j eta_j' (gamma_j = sum_i m phi_ij), so
+       var V = gamma' Pss gamma.  Vb = -(k_b y_b + (c_b + c_e) y_b'), from the
+       base block.  yt = y_b + sum_j phi_Nj eta_j. */
+    const size_t fx = model_output_first(mdl, 'x');
+    double vV = 0.0;
+    for (size_t k = 0; k < N; k++)
+        for (size_t j = 0; j < N; j++)
+            vV += mdl->gamma[j] * Pss[j + k * N] * mdl->gamma[k];
+    var[fx] = vV;
+    double yt = 0.0;
+    for (size_t k = 0; k < N; k++)
+        for (size_t j = 0; j < N; j++)
+            yt += mdl->phi[(N - 1) + j * N] * Pyy[j + k * N] * mdl->phi[(N - 1) + k * N];
+    if (iso) {
+        const double kb = mdl->k_b, cb = mdl->c_b + mdl->c_e;
+        var[fx + 1] = kb * kb * P[0] + 2.0 * kb * cb * P[ns] + cb * cb * P[1 + ns];
+        yt += P[0];
+        for (size_t j = 0; j < N; j++)
+            yt += 2.0 * mdl->phi[(N - 1) + j * N] * P[0 + 2 * (o + j) * ns];
+        var[fx + 2] = yt;
+    } else {
+        var[fx + 1] = yt;
+    }
+    for (size_t k = 0; k < mdl->nq; k++) {
+        if (!isfinite(var[k]))
+            return RFBI_ESING;
+        if (var[k] < 0.0)
+            var[k] = 0.0;
+    }
+    return RFBI_OK;
+}
+

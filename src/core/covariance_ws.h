@@ -1,0 +1,67 @@
+/*
+ * covariance_ws.h — internal to the covariance module (covariance.c,
+ * covariance_modal.c, covariance_quad.c): the workspace's layout, which its
+ * three files share, and the modal route's solve.  No other file includes it.
+ */
+#ifndef RFBI_COVARIANCE_WS_H
+#define RFBI_COVARIANCE_WS_H
+
+#include "core/covariance.h"
+#include "core/frf.h"
+
+#include <complex.h>
+#include <lapacke.h>
+
+/* One quadrature subinterval; tail intervals are in t, with f = F / t. */
+typedef struct {
+    double a, b;
+    int tail;
+    double score;   /* max over outputs of err_k / I_k, at the last round */
+} quad_interval;
+
+struct covariance_workspace {
+    size_t n, ns, nq, cap;
+    /* Lyapunov */
+    double *T, *U;          /* [ns x ns] Schur form and vectors */
+    double *P;              /* [ns x ns] U' P_ss U */
+    double *X;              /* [ns x nf] U' P_sf U_f */
+    double *W, *Y;          /* [nq x ns] L U and W P */
+    double *wr, *wi, *bt, *ut;  /* [ns] */
+    double *work;           /* dgees work */
+    lapack_int lwork;
+    lapack_logical *bwork;  /* [ns] */
+    /* quadrature */
+    frf_workspace *frf;
+    double complex *H;      /* [nq] */
+    double *fk, *gk;        /* [nq] K15 and G7 sums */
+    double *vals, *errs;    /* [cap x nq] per-interval integral and error */
+    quad_interval *iv;      /* [cap] */
+    double *tot, *etot;     /* [nq] */
+    double *brk;            /* [ns + 8] breakpoints */
+    /* modal route (covariance_lyapunov_modal) */
+    size_t nb;              /* 2 x 2 blocks: n */
+    double *Kinv;           /* [nb x nb x 16] inverses of I (x) B_a + B_b (x) I */
+    double *B, *bb, *uu, *vv;   /* [nb x 4], [nb x 2] x 3: blocks, b, u, v */
+    double *P0, *Tm;        /* [ns x ns] */
+    double *rz;             /* [ns] */
+    lapack_int *ipiv;       /* [ns] */
+    double *KF;             /* [nb x (2 nf)^2] LU of the filter-Sylvester blocks */
+    lapack_int *ipivF;      /* [nb x 2 nf] */
+    double *Y0, *Yl;        /* [ns x nf], [nf x ns x nf] */
+    double *Nm;             /* [5 x N x N] output scratch */
+};
+
+/*
+ * The stationary covariance of mdl (modally damped) under filter f by the
+ * modal route, into w->P (state) and w->ut (state-ground cross terms); see
+ * covariance_modal.c.  Errors: RFBI_EUNSTABLE, RFBI_ESING (the caller then
+ * takes the Schur route), RFBI_ELAPACK.
+ */
+int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spectrum_filter *f);
+
+/* The real Schur form of mdl->A into w->T (and, jobvs 'V', its vectors into
+   w->U), the eigenvalues into w->wr, w->wi.  Errors: RFBI_ELAPACK,
+   RFBI_EUNSTABLE (an eigenvalue not in the open left half-plane). */
+int covariance_schur_structure(covariance_workspace *w, const model *mdl, char jobvs);
+
+#endif

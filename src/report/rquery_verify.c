@@ -1,0 +1,153 @@
+/*
+ * rquery_verify.c — every point of every sweep panel computed by both exact
+ * routes on the thread pool before the report is evaluated; see rquery.h.
+ */
+#include "report/rquery.h"
+#include "report/rquery_impl.h"
+#include "input/config.h"
+#include "core/engine.h"
+#include "core/model.h"
+#include "nonlinear/montecarlo.h"
+#include "nonlinear/nlstats.h"
+#include "core/qcache.h"
+#include "core/errors.h"
+#include "core/sbuf.h"
+#include "core/pool.h"
+#include "core/sweep.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* ---- every sweep-panel point, in parallel --------------------------------- */
+
+typedef struct {
+    const problem *ps; /* [n] the problems */
+    double *v;         /* [n x stride] results */
+    size_t stride;
+} job;
+
+static int verify_task(void *ctx, void *ws, size_t i)
+{
+    const job *j = ctx;
+    size_t n;
+    return rquery_sigma_compute(ws, &j->ps[i], j->v + i * j->stride, &n);
+}
+
+/* Append a problem and its display text to the growing lists. */
+static int list_push(problem **ps, char ***keys, size_t *n, size_t *cap, const problem *p,
+                     const char *text)
+{
+    if (*n == *cap) {
+        const size_t nc = *cap ? 2 * *cap : 1024;
+        problem *np = realloc(*ps, nc * sizeof *np);
+        if (np)
+            *ps = np;
+        char **nk = np ? realloc(*keys, nc * sizeof *nk) : NULL;
+        if (nk)
+            *keys = nk;
+        if (!np || !nk)
+            return RFBI_ENOMEM;
+        *cap = nc;
+    }
+    (*ps)[*n] = *p;
+    if (!((*keys)[*n] = malloc(strlen(text) + 1)))
+        return RFBI_ENOMEM;
+    strcpy((*keys)[(*n)++], text);
+    return RFBI_OK;
+}
+
+int rquery_verify_panels(rquery *q, char *err, size_t errlen)
+{
+    err[0] = '\0';
+    /* the distinct problems not yet in the cache: each curve's keys (the
+       definition's text, parsed once), then the swept field set, typed */
+    size_t cap = 0, n = 0;
+    problem *ps = NULL;
+    char **keys = NULL;
+    qcache *seen = NULL;
+    int st = qcache_alloc(NULL, &seen);
+    for (size_t f = 0; f < q->o.nfigs && st == RFBI_OK; f++)
+        for (size_t p = 0; p < q->o.figs[f].npanels && st == RFBI_OK; p++) {
+            const figdef_file *fd = &q->o.figs[f];
+            const figdef_panel *pn = &fd->panels[p];
+            if (pn->kind != FIGDEF_SWEEP)
+                continue;
+            for (size_t c = 0; c < pn->ncurves && st == RFBI_OK; c++)
+                for (int ratio = 0; ratio < 1 + (pn->ratio[0] != '\0') && st == RFBI_OK;
+                     ratio++) {
+                    char kv[RQ_KEYS_MAX];
+                    snprintf(kv, sizeof kv, "%s %s%s%s", fd->defaults, pn->curves[c].keys,
+                             ratio ? " " : "", ratio ? pn->ratio : "");
+                    if ((st = rquery_make_config(q->c, kv, NULL, err, errlen)) != RFBI_OK)
+                        break;
+                    const problem base = q->c->prob;
+                    for (size_t k = 0; k < pn->npoints && st == RFBI_OK; k++) {
+                        const double x = sweep_axis_value(&pn->axis, k);
+                        q->c->prob = base;
+                        if ((st = problem_set(&q->c->prob, pn->axis.param, x)) != RFBI_OK)
+                            break;
+                        sbuf key;
+                        size_t m;
+                        st = rquery_key_of("sigma", q->c, &key);
+                        if (st == RFBI_OK && !qcache_get(q->mem, sbuf_text(&key), &m) &&
+                            !qcache_get(seen, sbuf_text(&key), &m)) {
+                            /* what the report shows of it (a message, never parsed) */
+                            char shown[RQ_KEYS_MAX];
+                            snprintf(shown, sizeof shown, "%s %s %s=%.15g%s%s", fd->defaults,
+                                     pn->curves[c].keys, pn->x, x, ratio ? " " : "",
+                                     ratio ? pn->ratio : "");
+                            st = qcache_put(seen, sbuf_text(&key), NULL, 0);
+                            if (st == RFBI_OK)
+                                st = list_push(&ps, &keys, &n, &cap, &q->c->prob, shown);
+                        }
+                        sbuf_free(&key);
+                    }
+                }
+        }
+    qcache_free(seen);
+    /* compute them on the pool; account them in order */
+    job j = {ps, NULL, RQ_HEAD + 2 * MODEL_NQ_MAX};
+    const size_t nt = pool_threads(q->o.threads, n);
+    void **es = NULL;
+    if (st == RFBI_OK && n) {
+        j.v = malloc(n * j.stride * sizeof *j.v);
+        es = calloc(nt, sizeof *es);
+        if (!j.v || !es)
+            st = RFBI_ENOMEM;
+        for (size_t t = 0; t < nt && st == RFBI_OK; t++) {
+            engine *e = NULL;
+            st = engine_alloc(&e);
+            es[t] = e;
+        }
+    }
+    if (st == RFBI_OK && n) {
+        size_t bad = 0;
+        const pool_job pj = {nt, n, verify_task, &j, es, NULL};
+        if ((st = pool_run(&pj, &bad)) != RFBI_OK)
+            snprintf(err, errlen, "%s: %s", keys[bad], rfbi_strerror(st));
+        for (size_t i = 0; i < n && st == RFBI_OK; i++) {
+            const double *v = j.v + i * j.stride;
+            rquery_verify(q, v, keys[i]);
+            sbuf key;
+            q->c->prob = ps[i];
+            st = rquery_key_of("sigma", q->c, &key);
+            if (st == RFBI_OK)
+                st = qcache_put(q->mem, sbuf_text(&key), v, RQ_HEAD + 2 * (size_t)v[0]);
+            sbuf_free(&key);
+        }
+    }
+    for (size_t t = 0; es && t < nt; t++)
+        engine_free(es[t]);
+    free(es);
+    for (size_t i = 0; i < n; i++)
+        free(keys[i]);
+    free(keys);
+    free(ps);
+    free(j.v);
+    return st;
+}
+
