@@ -453,6 +453,75 @@ static void test_sweep_points_are_the_decimals_written_not_accumulated_sums(void
     run_free(&one);
 }
 
+static void test_control_bytes_of_the_input_are_escaped_in_the_message(void **state)
+{
+    (void)state;
+    run_result r = run_rfbi((const char *[]){"sigma", "T\x1bs=1\rx", NULL});
+    assert_int_equal(r.status, 2);
+    assert_int_equal(count_lines(r.err), 1);
+    assert_null(strchr(r.err, '\x1b'));
+    assert_null(strchr(r.err, '\r'));
+    assert_non_null(strstr(r.err, "T\\x1bs"));
+    run_free(&r);
+}
+
+static void test_a_numerical_failure_exits_1_saying_why_and_leaks_nothing(void **state)
+{
+    (void)state;
+    /* an undamped fixed-base building has no stationary state: exit 1 with
+       the cause; under the sanitized build LeakSanitizer would say more */
+    run_result r = run_rfbi((const char *[]){"montecarlo", "base=fixed", "xi=0", "samples=10",
+                                             "duration=2", NULL});
+    assert_int_equal(r.status, 1);
+    assert_non_null(strstr(r.err, "undamped"));
+    assert_null(strstr(r.err, "LeakSanitizer"));
+    assert_int_equal(count_lines(r.err), 1);
+    assert_string_equal(r.out, "");
+    run_free(&r);
+}
+
+static void test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow(void **state)
+{
+    (void)state;
+    /* refused, each naming its line */
+    expect_input_error((const char *[]){"sigma", "-c", tmp_ini("Ts : 1\n"), NULL}, ":1:",
+                       "'='");
+    expect_input_error((const char *[]){"sigma", "-c", tmp_ini("Tb = 2\nTs = 1 ; c\n"), NULL},
+                       ":2:", "'Ts'");
+    expect_input_error((const char *[]){"sigma", "-c", tmp_ini("Ts = 0.7\n  0.8\n"), NULL},
+                       ":2:", "malformed");
+    char big[6000];
+    snprintf(big, sizeof big, "Ts = 0.7\n#%05000d\n", 0);
+    expect_input_error((const char *[]){"sigma", "-c", tmp_ini(big), NULL}, ":2:",
+                       "longer than 4095");
+    expect_input_error((const char *[]){"sigma", "-c", "/dev/zero", NULL}, "/dev/zero:1:", "NUL");
+    /* and read whole up to the limit: a long comment, a long path */
+    snprintf(big, sizeof big, "#%0252d\nTs = 0.7\n", 0);
+    run_result a = run_rfbi((const char *[]){"sigma", "-c", tmp_ini(big), NULL});
+    run_result b = run_rfbi((const char *[]){"sigma", "Ts=0.7", NULL});
+    assert_int_equal(a.status, 0);
+    assert_string_equal(a.out, b.out);
+    run_free(&a);
+    run_free(&b);
+    snprintf(big, sizeof big, "record = /%0217d\n", 0);
+    run_result c = run_rfbi((const char *[]){"timehist", "-c", tmp_ini(big), NULL});
+    assert_int_equal(c.status, 2);
+    assert_non_null(strstr(c.err, "cannot open the record")); /* read whole, then not found */
+    run_free(&c);
+}
+
+static void test_an_option_given_twice_exits_2(void **state)
+{
+    (void)state;
+    const char *p = tmp_ini("Ts = 0.7\n");
+    char q[64];
+    snprintf(q, sizeof q, "%s", p);
+    expect_input_error((const char *[]){"sigma", "-c", q, "-c", tmp_ini("Ts = 0.8\n"), NULL},
+                       "-c", "twice");
+    expect_input_error((const char *[]){"sigma", "--format", "csv", "--format=json", NULL},
+                       "--format", "twice");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -480,6 +549,10 @@ int main(void)
         cmocka_unit_test(test_an_option_missing_its_value_is_named_as_such),
         cmocka_unit_test(test_the_thread_count_changes_no_number),
         cmocka_unit_test(test_sweep_points_are_the_decimals_written_not_accumulated_sums),
+        cmocka_unit_test(test_control_bytes_of_the_input_are_escaped_in_the_message),
+        cmocka_unit_test(test_a_numerical_failure_exits_1_saying_why_and_leaks_nothing),
+        cmocka_unit_test(test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow),
+        cmocka_unit_test(test_an_option_given_twice_exits_2),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

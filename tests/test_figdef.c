@@ -90,11 +90,31 @@ static void test_bad_definitions_name_the_line_and_the_key(void **state)
     free(f);
 }
 
+static void test_ids_that_could_reach_a_path_or_a_script_are_refused(void **state)
+{
+    (void)state;
+    /* a panel id names <id>.dat, .gp, .png, .pdf and gnuplot's out: a letter,
+       then letters, digits or '_' only */
+    expect_bad("[figure]\nid = f\n[../escaped]\nkind = psd\n", RFBI_EFORMAT, 4, "panel id");
+    expect_bad("[figure]\nid = f\n[a\";system \"touch x]\nkind = psd\n", RFBI_EFORMAT, 4,
+               "panel id");
+    expect_bad("[figure]\nid = f\n[9lives]\nkind = psd\n", RFBI_EFORMAT, 4, "panel id");
+    expect_bad("[figure]\nid = f\n[p23456789012345678901234567890123]\nkind = psd\n",
+               RFBI_EFORMAT, 4, "at most 31");
+    expect_bad("[figure]\nid = ../f\n", RFBI_EFORMAT, 2, "figure id");
+    expect_bad("[figure]\nid = f g\n", RFBI_EFORMAT, 2, "figure id");
+    /* [figure] comes first, once, each key once */
+    expect_bad("[figure]\nid = f\n[p]\nkind = psd\n[figure]\nid = g\n", RFBI_EFORMAT, 6,
+               "[figure] again");
+    expect_bad("[figure]\nid = f\nid = g\n", RFBI_EFORMAT, 3, "'id' given twice");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_committed_definitions_hold_every_panel_of_model_md),
         cmocka_unit_test(test_bad_definitions_name_the_line_and_the_key),
+        cmocka_unit_test(test_ids_that_could_reach_a_path_or_a_script_are_refused),
     };
     return cmocka_run_group_tests_name("figdef", tests, NULL, NULL);
 }

@@ -9,6 +9,8 @@
 #include "figures/gnuplot.h"
 #include "testutil.h"
 
+#include <sys/stat.h>
+
 static char err[1024];
 
 static void test_a_gnuplot_failure_is_an_error_with_its_message(void **state)
@@ -44,6 +46,44 @@ static void test_quotes_and_backslashes_of_a_title_are_escaped_in_the_script(voi
     remove(path);
 }
 
+static void test_a_backquote_in_a_title_never_runs_when_the_script_is_replayed(void **state)
+{
+    (void)state;
+    /* gnuplot runs `...` as a shell command even inside double quotes */
+    char dir[] = "/tmp/rfbi-gpq-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char def[300], mark[300], gpath[300];
+    snprintf(def, sizeof def, "%s/q.ini", dir);
+    snprintf(mark, sizeof mark, "%s/ran", dir);
+    snprintf(gpath, sizeof gpath, "%s/tq.gp", dir);
+    FILE *fp = fopen(def, "w");
+    fprintf(fp, "[figure]\nid = t\ntitle = T\n\n[tq]\ntitle = x `touch %s` y\nkind = sweep\n"
+                "x = Ts\nrange = 0.1:0.5:0.1\nquantity = y1\nxlabel = `touch %s`\n"
+                "curve = N=5 | `touch %s`\n",
+            mark, mark, mark);
+    fclose(fp);
+    figdef_file *f = malloc(sizeof *f);
+    int line = 0;
+    if (figdef_load(def, f, &line, err, sizeof err) != RFBI_OK)
+        fail_msg("line %d: %s", line, err);
+    sbuf gp;
+    sbuf_init(&gp);
+    assert_int_equal(gnuplot_script(f, &f->panels[0], &gp), RFBI_OK);
+    assert_null(strchr(sbuf_text(&gp), '`'));
+    fp = fopen(gpath, "w");
+    fputs(sbuf_text(&gp), fp);
+    fclose(fp);
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "cd %s && gnuplot -e \"out='o'\" tq.gp >/dev/null 2>&1", dir);
+    (void)system(cmd); /* tq.dat is absent: gnuplot fails at the plot, after the titles */
+    struct stat sb;
+    assert_int_not_equal(stat(mark, &sb), 0);
+    sbuf_free(&gp);
+    free(f);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 static void test_the_pdf_date_is_rewritten_from_source_date_epoch_in_place(void **state)
 {
     (void)state;
@@ -72,6 +112,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_gnuplot_failure_is_an_error_with_its_message),
         cmocka_unit_test(test_quotes_and_backslashes_of_a_title_are_escaped_in_the_script),
+        cmocka_unit_test(test_a_backquote_in_a_title_never_runs_when_the_script_is_replayed),
         cmocka_unit_test(test_the_pdf_date_is_rewritten_from_source_date_epoch_in_place),
     };
     return cmocka_run_group_tests_name("gnuplot", tests, NULL, NULL);

@@ -14,6 +14,7 @@
 #include "testengine.h"
 
 #include <cairo.h>
+#include <dirent.h>
 #include <sys/stat.h>
 
 static char err[1024];
@@ -135,6 +136,18 @@ static char *slurp(const char *path, size_t *len)
     return b;
 }
 
+/* The entries of folder dir, hidden ones included (not . and ..). */
+static int files_in(const char *dir)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d));)
+        n += strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
+    closedir(d);
+    return n;
+}
+
 static void test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte(void **state)
 {
     (void)state;
@@ -193,10 +206,18 @@ static void test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte
             free(first[i][x]);
         }
     }
-    /* no temporary files are left behind */
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "ls -a %s | grep -q tmp", out);
-    assert_int_not_equal(system(cmd), 0);
+    /* no temporary files are left behind: the 12 files and nothing else */
+    assert_int_equal(files_in(out), 12);
+    /* two runs into the same folder at once: both succeed, nothing is left */
+    const char *bin = getenv("RFBI_BIN") ? getenv("RFBI_BIN") : "build/rfbi";
+    char cmd[2000];
+    snprintf(cmd, sizeof cmd,
+             "(%s figures --out %s %s 2>/dev/null; echo $? > %s/s1) & "
+             "(%s figures --out %s %s 2>/dev/null; echo $? > %s/s2) & wait; "
+             "test \"$(cat %s/s1 %s/s2)\" = \"$(printf '0\\n0')\"",
+             bin, out, def, dir, bin, out, def, dir, dir, dir);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(files_in(out), 12);
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     assert_int_equal(system(cmd), 0);
 }
@@ -228,12 +249,38 @@ static void test_a_bad_definition_exits_2_and_writes_nothing(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+static void test_a_panel_id_cannot_write_outside_the_output_folder(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rfbi-figs-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char def[300], out[300];
+    snprintf(def, sizeof def, "%s/esc.ini", dir);
+    snprintf(out, sizeof out, "%s/X/sub", dir);
+    FILE *fp = fopen(def, "w");
+    fputs("[figure]\nid = e\n[../escaped]\nkind = psd\nrange = 0:10:1\nquantity = input\n"
+          "curve = N=5 | c\n", fp);
+    fclose(fp);
+    run_result r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "panel id"));
+    run_free(&r);
+    char x[320];
+    snprintf(x, sizeof x, "%s/X", dir);
+    struct stat sb;
+    assert_int_not_equal(stat(x, &sb), 0); /* nothing written at all */
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_panel_data_equal_the_engine_for_the_same_configuration),
         cmocka_unit_test(test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte),
         cmocka_unit_test(test_a_bad_definition_exits_2_and_writes_nothing),
+        cmocka_unit_test(test_a_panel_id_cannot_write_outside_the_output_folder),
     };
     return cmocka_run_group_tests_name("panel", tests, NULL, NULL);
 }

@@ -75,7 +75,9 @@ static void test_malformed_records_are_refused_with_line_and_reason(void **state
     bad(".AT2", "a\nb\nc\nNPTS=  2, DT= .02 SEC\n0.1 0.2 0.3\n", 0, 5, "more values");
     bad(".AT2", "a\nb\nc\nNPTS=  3, DT= .02 SEC\n0.1 x 0.3\n", 0, 5, "not a number");
     bad(".txt", "", 0, 0, "no data");
-    bad(".txt", "0.0 1\n0.1 2\n0.25 3\n0.3 4\n", 0, 3, "uniform step");
+    bad(".txt", "0.0 1\n0.1 2\n0.25 3\n0.3 4\n", 0, 3, "off the step");
+    /* the line whose own step is off takes the blame, not the first */
+    bad(".txt", "0 1\n.01 2\n.02 3\n.035 4\n", 0, 4, "off the step");
     bad(".txt", "0.0 1\n0.1 2 5\n", 0, 2, "columns");
     bad(".txt", "0.0 1\n0.1 2\n", 3, 1, "column 3");
     bad(".txt", "# comment\n0.0 1\n0.1 abc\n", 0, 3, "not a number");
@@ -104,11 +106,55 @@ static void test_units_convert_to_si(void **state)
     unlink(p);
 }
 
+static void test_long_lines_nul_bytes_overflows_and_sizes_are_refused_never_misread(void **state)
+{
+    (void)state;
+    /* 1,000 values on one AT2 line (about 9,000 characters): refused as a
+       whole, never split mid-number into a wrong value */
+    static char text[16000];
+    int n = snprintf(text, sizeof text, "a\nb\nc\nNPTS= 1001, DT= .01 SEC\n");
+    for (int i = 0; i < 1000; i++)
+        n += snprintf(text + n, sizeof text - (size_t)n, " %.6f", 0.000123 * (i % 7));
+    snprintf(text + n, sizeof text - (size_t)n, "\n0.5\n");
+    bad(".AT2", text, 0, 5, "longer than 4095 characters");
+    /* a line of exactly the limit is read */
+    n = snprintf(text, sizeof text, "a\nb\nc\nNPTS= 3, DT= .01 SEC\n0.1 0.2 0.3");
+    memset(text + n, ' ', 4095 - 11);
+    snprintf(text + n + 4095 - 11, 8, "\n");
+    record *r = NULL;
+    int line = 0;
+    assert_int_equal(record_read(tmp(".AT2", text), RECORD_AUTO, 0, 0.0, &r, &line, err,
+                                 sizeof err),
+                     RFBI_OK);
+    assert_int_equal(r->n, 3);
+    record_free(r);
+    /* a value that overflows once scaled from g */
+    bad(".AT2", "a\nb\nc\nNPTS= 2, DT= .01 SEC\n0.1\n1.7e308\n", 0, 6, "beyond the range");
+    /* more points than the limit: refused at the header, before any is read */
+    bad(".AT2", "a\nb\nc\nNPTS= 1000001, DT= .01 SEC\n0.1\n", 0, 4, "the limit");
+    /* a NUL byte (the rest would be lost to C strings) */
+    const char nul[] = "0 1\n0.1 2\n0.2\0 9\n0.3 4\n";
+    char p[] = "/tmp/rfbi-rec-nul-XXXXXX";
+    const int fd = mkstemp(p);
+    assert_int_equal(write(fd, nul, sizeof nul - 1), (ssize_t)(sizeof nul - 1));
+    close(fd);
+    assert_int_equal(record_read(p, RECORD_COLUMNS, 2, 0.0, &r, &line, err, sizeof err),
+                     RFBI_EFORMAT);
+    assert_int_equal(line, 3);
+    assert_non_null(strstr(err, "NUL"));
+    unlink(p);
+    /* a folder is no record */
+    assert_int_equal(record_read("/tmp", RECORD_COLUMNS, 2, 0.0, &r, &line, err, sizeof err),
+                     RFBI_EIO);
+    assert_non_null(strstr(err, "folder"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_shared_records_match_their_readme),
         cmocka_unit_test(test_malformed_records_are_refused_with_line_and_reason),
+        cmocka_unit_test(test_long_lines_nul_bytes_overflows_and_sizes_are_refused_never_misread),
         cmocka_unit_test(test_units_convert_to_si),
     };
     return cmocka_run_group_tests_name("record", tests, NULL, NULL);

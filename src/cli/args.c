@@ -15,13 +15,27 @@
 
 #define SWEEP_MAX_POINTS 1000000
 
+/* "rfbi: MESSAGE" as one line: the input a message quotes may hold any
+   byte, so every control byte (an ESC would reach the terminal, a newline
+   would make two lines) is written as \xHH. */
+static void say(const char *fmt, va_list ap)
+{
+    char msg[8192];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    fputs("rfbi: ", stderr);
+    for (const unsigned char *p = (const unsigned char *)msg; *p; p++)
+        if (*p < 0x20 || *p == 0x7f)
+            fprintf(stderr, "\\x%02x", *p);
+        else
+            fputc(*p, stderr);
+    fputc('\n', stderr);
+}
+
 void cli_die(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("rfbi: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    say(fmt, ap);
     va_end(ap);
     exit(CLI_EXIT_INPUT);
 }
@@ -30,9 +44,7 @@ int cli_fail(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("rfbi: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    say(fmt, ap);
     va_end(ap);
     return CLI_EXIT_NUMERIC;
 }
@@ -127,6 +139,7 @@ void cli_parse(const cli_command *cmd, int argc, char **argv, cli_args *out)
     out->format = cmd->default_format;
     opterr = 0;
     optind = 1;
+    unsigned seen = 0; /* the options given so far: none twice */
     int c;
     while ((c = getopt_long(argc, argv, ":c:h", long_options, NULL)) != -1) {
         if (c == ':')
@@ -149,12 +162,20 @@ void cli_parse(const cli_command *cmd, int argc, char **argv, cli_args *out)
         }
         if (!(cmd->options & option_flag(c)))
             cli_die("command line: rfbi %s takes no option %s", cmd->name, option_name(c));
+        if (seen & option_flag(c))
+            cli_die("command line: option %s is given twice", option_name(c));
+        seen |= option_flag(c);
+        const char **dst = c == O_CONFIG     ? &out->config
+                           : c == O_OUT      ? &out->out
+                           : c == O_CACHE    ? &out->cache
+                           : c == O_TEMPLATE ? &out->template_path
+                           : c == O_FIGDIR   ? &out->figdir
+                                             : NULL;
+        if (dst) {
+            *dst = optarg;
+            continue;
+        }
         switch (c) {
-        case O_CONFIG: out->config = optarg; break;
-        case O_OUT: out->out = optarg; break;
-        case O_CACHE: out->cache = optarg; break;
-        case O_TEMPLATE: out->template_path = optarg; break;
-        case O_FIGDIR: out->figdir = optarg; break;
         case O_THREADS: {
             char *end;
             errno = 0;

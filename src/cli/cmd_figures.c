@@ -13,6 +13,8 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 static const cli_command command = {
     "figures",
@@ -29,20 +31,21 @@ static const cli_command command = {
     0,
 };
 
-/* One panel: data, script, then gnuplot's PNG and PDF, each renamed into
-   place when complete.  Returns an exit status. */
+/* One panel: data, script, then gnuplot's PNG and PDF under a base name of
+   this run's own (mkstemp reserves it), each renamed into place when
+   complete; whatever fails, no temporary is left.  Returns an exit status. */
 static int panel_write(engine *e, qcache *qc, size_t threads, const char *out,
                        const figdef_file *f, const figdef_panel *p)
 {
-    char err[2 * CONFIG_ERR_MAX], path[4096], tmpbase[128];
+    char err[2 * CONFIG_ERR_MAX], path[4096], base[4096], from[4200];
     sbuf dat, gp;
     sbuf_init(&dat);
     sbuf_init(&gp);
     int rc = 0;
     int st = panel_data(e, qc, threads, f, p, &dat, err, sizeof err);
     if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: %s: panel [%s]: %s%s%s\n", f->path, p->id, rfbi_strerror(st),
-                err[0] ? ": " : "", err);
+        cli_fail("%s: panel [%s]: %s%s%s", f->path, p->id, rfbi_strerror(st), err[0] ? ": " : "",
+                 err);
         rc = st == RFBI_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
     }
     if (rc == 0 && gnuplot_script(f, p, &gp) != RFBI_OK)
@@ -57,20 +60,33 @@ static int panel_write(engine *e, qcache *qc, size_t threads, const char *out,
             rc = cli_fail("cannot write %s", path);
         }
     }
+    int reserved = 0;
     if (rc == 0) {
-        snprintf(tmpbase, sizeof tmpbase, ".%s.tmp", p->id);
+        snprintf(base, sizeof base, "%s/.%s.XXXXXX", out, p->id);
+        const int fd = mkstemp(base);
+        if (fd < 0)
+            rc = cli_fail("cannot write in %s", out);
+        else
+            close(fd);
+        reserved = fd >= 0;
+    }
+    const char *name = reserved ? strrchr(base, '/') + 1 : "";
+    if (rc == 0) {
         snprintf(path, sizeof path, "%s.gp", p->id);
-        if (gnuplot_run(out, path, tmpbase, err, sizeof err) != RFBI_OK)
+        if (gnuplot_run(out, path, name, err, sizeof err) != RFBI_OK)
             rc = cli_fail("%s", err);
     }
-    for (int x = 0; x < 2 && rc == 0; x++) {
+    for (int x = 0; x < 2 && reserved; x++) {
         const char *ext = x ? "pdf" : "png";
-        char from[4096];
-        snprintf(from, sizeof from, "%s/.%s.tmp.%s", out, p->id, ext);
+        snprintf(from, sizeof from, "%s.%s", base, ext);
         snprintf(path, sizeof path, "%s/%s.%s", out, p->id, ext);
-        if (rename(from, path) != 0)
+        if (rc == 0 && rename(from, path) != 0)
             rc = cli_fail("cannot write %s", path);
+        if (rc != 0)
+            remove(from);
     }
+    if (reserved)
+        remove(base);
     sbuf_free(&dat);
     sbuf_free(&gp);
     return rc;

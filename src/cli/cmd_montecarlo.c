@@ -83,8 +83,8 @@ int cmd_montecarlo(int argc, char **argv)
                   "itself; xi_e is what linearization makes of it)");
     engine *e = NULL;
     if (engine_alloc(&e) != RFBI_OK) {
-        fprintf(stderr, "rfbi: %s\n", rfbi_strerror(RFBI_ENOMEM));
-        return CLI_EXIT_NUMERIC;
+        free(c);
+        return cli_fail("%s", rfbi_strerror(RFBI_ENOMEM));
     }
     progress_bar pb = {isatty(fileno(stderr)), cli_seconds(), (size_t)-1};
     montecarlo_result res;
@@ -98,12 +98,15 @@ int cmd_montecarlo(int argc, char **argv)
                   "sample, or a window of fewer than 2 points");
     if (st != RFBI_OK) {
         if (res.bad != SIZE_MAX)
-            fprintf(stderr, "rfbi: montecarlo: sample %zu: %s\n", res.bad, rfbi_strerror(st));
+            cli_fail("montecarlo: sample %zu: %s", res.bad, rfbi_strerror(st));
         else
-            fprintf(stderr, "rfbi: montecarlo: %s%s\n", rfbi_strerror(st),
-                    st == RFBI_EUNSTABLE ? " (the structure without friction has an undamped "
-                                           "mode: give xi_b > 0 and damping ratios > 0)"
-                                         : "");
+            cli_fail("montecarlo: %s%s", rfbi_strerror(st),
+                     st == RFBI_EUNSTABLE ? " (the structure without friction has an undamped "
+                                            "mode: give xi_b > 0 and damping ratios > 0)"
+                                          : "");
+        montecarlo_result_free(&res);
+        engine_free(e);
+        free(c);
         return CLI_EXIT_NUMERIC;
     }
     const montecarlo_opts *o = &res.opts;

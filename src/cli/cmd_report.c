@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const cli_command command = {
     "report",
@@ -32,19 +33,36 @@ static const cli_command command = {
     0,
 };
 
-/* The whole file at path (the caller frees it), or NULL. */
+#define TEMPLATE_BYTES_MAX (4 << 20) /* a template's size limit */
+
+/* The whole template at path (the caller frees it): text of at most
+   TEMPLATE_BYTES_MAX bytes without a NUL byte, or an input error. */
 static char *read_text(const char *path)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
-        return NULL;
+        cli_die("%s: cannot read the template", path);
+    struct stat st;
+    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > TEMPLATE_BYTES_MAX) {
+        fclose(fp);
+        cli_die("%s: the template is not a file of at most %d bytes (the limit)", path,
+                TEMPLATE_BYTES_MAX);
+    }
     sbuf sb;
     sbuf_init(&sb);
     const int bad = sbuf_read(&sb, fp) != RFBI_OK;
     fclose(fp);
-    if (bad) {
+    if (bad || sb.len > TEMPLATE_BYTES_MAX) {
         sbuf_free(&sb);
-        return NULL;
+        cli_die("%s: cannot read the template", path);
+    }
+    const char *t = sbuf_text(&sb);
+    if (strlen(t) != sb.len) {
+        int line = 1;
+        for (const char *p = t; *p; p++)
+            line += *p == '\n';
+        sbuf_free(&sb);
+        cli_die("%s:%d: a NUL byte: a template is text", path, line);
     }
     if (!sb.text)
         sbuf_puts(&sb, "");
@@ -77,8 +95,6 @@ int cmd_report(int argc, char **argv)
     figdef_file *defs = cli_load_definitions(command.name, &a);
     const size_t nfiles = (size_t)a.noperands;
     char *text = read_text(tmplpath);
-    if (!text)
-        cli_die("%s: cannot read the template", tmplpath);
 
     /* compute: the verification of every sweep point, then the document */
     char err[4096] = "";

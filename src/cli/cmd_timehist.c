@@ -33,83 +33,60 @@ static const cli_command command = {
     0,
 };
 
-int cmd_timehist(int argc, char **argv)
+/* The ground acceleration: a sample of the input (record=sample; *ag is
+   then the caller's to free) or the record (*rec owns it).  Returns an exit
+   status (input errors exit here). */
+static int ground(const config *c, double **ag, size_t *npts, double *dt, record **rec)
 {
-    /* parse */
-    cli_args a;
-    cli_parse(&command, argc, argv, &a);
-    sweep_axis none[SWEEP_AXES_MAX];
-    size_t nax;
-    config *c = cli_config(&command, &a, none, &nax);
-    if (!c->record[0])
-        cli_die("command line: rfbi timehist needs record=FILE or record=sample");
-    /* the ground acceleration */
-    double *ag = NULL, dt = 0.0;
-    size_t npts = 0;
-    record *rec = NULL;
-    char err[2 * CONFIG_ERR_MAX], path[1100];
-    if (strcmp(c->record, "sample") == 0) {
-        const double n = floor(c->duration / c->dt + 0.5) + 1.0;
-        if (n > 1e7)
-            cli_die("command line: duration / dt is more than 1e7 steps");
-        size_t m = 16;
-        while ((double)m < n)
-            m *= 2;
-        sample_workspace *sw = NULL;
-        ag = malloc(m * sizeof *ag);
-        if (!ag || sample_workspace_alloc(&c->prob.spectrum, m, c->dt, &sw) != RFBI_OK ||
-            sample_draw(sw, (uint64_t)c->seed, 0, ag) != RFBI_OK) {
-            fprintf(stderr, "rfbi: timehist: cannot draw the sample\n");
-            return CLI_EXIT_NUMERIC;
-        }
-        sample_workspace_free(sw);
-        npts = (size_t)n;
-        dt = c->dt;
-    } else {
-        if (record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
-            cli_die("command line: key 'record': the path is too long");
-        int line = 0;
-        const int st = record_read(path, RECORD_AUTO, c->column, c->units, &rec, &line, err, sizeof err);
-        if (st != RFBI_OK) {
-            if (line > 0)
-                cli_die("%s:%d: %s", path, line, err);
-            cli_die("%s: %s", path, err);
-        }
-        ag = rec->acc;
-        npts = rec->n;
-        dt = rec->dt;
+    *rec = NULL;
+    if (strcmp(c->record, "sample") != 0) {
+        char err[2 * CONFIG_ERR_MAX], key[1200];
+        if (config_record_read(c, rec, key, sizeof key, err, sizeof err) != RFBI_OK)
+            cli_die("%s", err);
+        *ag = (*rec)->acc;
+        *npts = (*rec)->n;
+        *dt = (*rec)->dt;
+        return 0;
     }
-    /* the building, with the friction itself in place of xi_e */
-    model *mdl = NULL;
-    double fmax;
-    int st = timehist_model_alloc(&c->prob.model, c->prob.have_mu, c->prob.mu, &mdl, &fmax);
-    if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
-        return CLI_EXIT_NUMERIC;
-    }
+    const double n = floor(c->duration / c->dt + 0.5) + 1.0;
+    if (n > RECORD_POINTS_MAX)
+        cli_die("command line: duration / dt gives more than %d points (the limit)",
+                RECORD_POINTS_MAX);
+    size_t m = 16;
+    while ((double)m < n)
+        m *= 2;
+    sample_workspace *sw = NULL;
+    *ag = malloc(m * sizeof **ag);
+    const int st = !*ag ? RFBI_ENOMEM : sample_workspace_alloc(&c->prob.spectrum, m, c->dt, &sw);
+    if (st == RFBI_OK && sample_draw(sw, (uint64_t)c->seed, 0, *ag) != RFBI_OK)
+        return cli_fail("timehist: cannot draw the sample");
+    sample_workspace_free(sw);
+    if (st != RFBI_OK)
+        return cli_fail("timehist: cannot draw the sample: %s", rfbi_strerror(st));
+    *npts = (size_t)n;
+    *dt = c->dt;
+    return 0;
+}
+
+/* The csv: the peaks first, as comments; then the header and the rows. */
+static int write_history(const config *c, const model *mdl, const double *ag, size_t npts,
+                         double dt, double t0, size_t substeps, const double *x, const int *stk,
+                         const double *F)
+{
     const int iso = c->prob.model.base == MODEL_BASE_ISOLATED;
-    const size_t N = mdl->N, nq = mdl->nq;
-    size_t substeps;
-    if (timehist_model_substeps(mdl, dt, c->substeps, TIMEHIST_OMEGA_H, &substeps) != RFBI_OK)
-        cli_die("command line: the step %g s needs a million or more RK4 substeps for the "
-                  "building's highest frequency", dt);
-    const size_t ncol = 1 + 3 * (iso ? N + 1 : N) + (iso ? 2 : 0); /* ag, y, v, a, stuck, F */
-    double *x = malloc(npts * nq * sizeof *x), *F = malloc(npts * sizeof *F);
-    int *stk = malloc(npts * sizeof *stk);
+    const size_t N = mdl->N, nq = mdl->nq, blk = iso ? N + 1 : N;
+    const size_t ncol = 1 + 3 * blk + (iso ? 2 : 0); /* ag, y, v, a, stuck, F */
     double *row = malloc(ncol * sizeof *row), *peak = calloc(ncol, sizeof *peak),
            *tpeak = calloc(ncol, sizeof *tpeak);
-    if (!x || !F || !stk || !row || !peak || !tpeak) {
-        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(RFBI_ENOMEM));
-        return CLI_EXIT_NUMERIC;
+    if (!row || !peak || !tpeak) {
+        free(row);
+        free(peak);
+        free(tpeak);
+        return cli_fail("timehist: %s", rfbi_strerror(RFBI_ENOMEM));
     }
-    st = timehist_model_run(mdl, fmax, ag, npts, dt, c->substeps, TIMEHIST_OMEGA_H, x, stk, F);
-    if (st != RFBI_OK) {
-        fprintf(stderr, "rfbi: timehist: %s\n", rfbi_strerror(st));
-        return CLI_EXIT_NUMERIC;
-    }
-    sbuf body;
+    sbuf body, out;
     sbuf_init(&body);
-    const size_t blk = iso ? N + 1 : N;
+    sbuf_init(&out);
     for (size_t i = 0; i < npts; i++) {
         row[0] = ag[i];
         memcpy(row + 1, x + i * nq, 3 * blk * sizeof *row); /* y, v, a: drifts are not columns */
@@ -117,7 +94,7 @@ int cmd_timehist(int argc, char **argv)
             row[ncol - 2] = stk[i];
             row[ncol - 1] = F[i];
         }
-        const double t = (rec ? rec->t0 : 0.0) + (double)i * dt;
+        const double t = t0 + (double)i * dt;
         sbuf_printf(&body, "%.6f", t);
         for (size_t k = 0; k < ncol; k++) {
             sbuf_printf(&body, ",%.10e", row[k]);
@@ -128,15 +105,12 @@ int cmd_timehist(int argc, char **argv)
         }
         sbuf_puts(&body, "\n");
     }
-    /* the peaks first, as comments; then the header and the rows */
-    sbuf out;
-    sbuf_init(&out);
     char name[32];
     const char *unit;
     sbuf_printf(&out, "# rfbi timehist: %s, %s base, N = %zu, mu' = %g, %zu steps of %g s "
                       "(%zu substeps)\n",
-                c->record, iso ? "isolated" : "fixed", N, iso && c->prob.have_mu ? c->prob.mu : 0.0, npts,
-                dt, substeps);
+                c->record, iso ? "isolated" : "fixed", N,
+                iso && c->prob.have_mu ? c->prob.mu : 0.0, npts, dt, substeps);
     sbuf_printf(&out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", peak[0], tpeak[0]);
     for (size_t k = 0; k < 3 * blk; k++) {
         model_output_label(N, c->prob.model.base, k, name, sizeof name, &unit);
@@ -155,13 +129,60 @@ int cmd_timehist(int argc, char **argv)
     const int rc = cli_emit(&out);
     sbuf_free(&out);
     sbuf_free(&body);
+    free(row);
+    free(peak);
+    free(tpeak);
+    return rc;
+}
+
+int cmd_timehist(int argc, char **argv)
+{
+    /* parse */
+    cli_args a;
+    cli_parse(&command, argc, argv, &a);
+    sweep_axis none[SWEEP_AXES_MAX];
+    size_t nax;
+    config *c = cli_config(&command, &a, none, &nax);
+    if (!c->record[0])
+        cli_die("command line: rfbi timehist needs record=FILE or record=sample");
+
+    /* compute: the ground, then the building with the friction itself in
+       place of xi_e; every path below frees what it took */
+    double *ag = NULL, dt = 0.0, fmax = 0.0, *x = NULL, *F = NULL;
+    int *stk = NULL;
+    size_t npts = 0, substeps = 0;
+    record *rec = NULL;
+    model *mdl = NULL;
+    int rc = ground(c, &ag, &npts, &dt, &rec);
+    int st = RFBI_OK;
+    if (rc == 0 &&
+        (st = timehist_model_alloc(&c->prob.model, c->prob.have_mu, c->prob.mu, &mdl, &fmax)) !=
+            RFBI_OK)
+        rc = cli_fail("timehist: %s", rfbi_strerror(st));
+    if (rc == 0 &&
+        timehist_model_substeps(mdl, dt, c->substeps, TIMEHIST_OMEGA_H, &substeps) != RFBI_OK) {
+        cli_fail("command line: the step %g s needs a million or more RK4 substeps for the "
+                 "building's highest frequency", dt);
+        rc = CLI_EXIT_INPUT;
+    }
+    if (rc == 0) {
+        x = malloc(npts * mdl->nq * sizeof *x);
+        F = malloc(npts * sizeof *F);
+        stk = malloc(npts * sizeof *stk);
+        if (!x || !F || !stk)
+            rc = cli_fail("timehist: %s", rfbi_strerror(RFBI_ENOMEM));
+    }
+    if (rc == 0 && (st = timehist_model_run(mdl, fmax, ag, npts, dt, c->substeps,
+                                            TIMEHIST_OMEGA_H, x, stk, F)) != RFBI_OK)
+        rc = cli_fail("timehist: %s", rfbi_strerror(st));
+
+    /* write */
+    if (rc == 0)
+        rc = write_history(c, mdl, ag, npts, dt, rec ? rec->t0 : 0.0, substeps, x, stk, F);
     model_free(mdl);
     free(x);
     free(F);
     free(stk);
-    free(row);
-    free(peak);
-    free(tpeak);
     if (rec)
         record_free(rec);
     else
@@ -169,4 +190,3 @@ int cmd_timehist(int argc, char **argv)
     free(c);
     return rc;
 }
-

@@ -71,12 +71,12 @@ static int engine_size(engine *e, size_t N)
     if (st == RFBI_OK)
         st = model_alloc(N, MODEL_BASE_FIXED, &e->fixed);
     if (st == RFBI_OK)
-        st = covariance_workspace_alloc(N + 1, MODEL_NQ(N, MODEL_BASE_ISOLATED), 0, &e->cw);
+        st = covariance_workspace_alloc(N + 1, model_nq(N, MODEL_BASE_ISOLATED), 0, &e->cw);
     if (st == RFBI_OK)
-        st = frf_workspace_alloc(N + 1, MODEL_NQ(N, MODEL_BASE_ISOLATED), &e->fw);
+        st = frf_workspace_alloc(N + 1, model_nq(N, MODEL_BASE_ISOLATED), &e->fw);
     if (st == RFBI_OK) {
-        e->H = malloc(MODEL_NQ(N, MODEL_BASE_ISOLATED) * sizeof *e->H);
-        e->var = malloc(MODEL_NQ(N, MODEL_BASE_ISOLATED) * sizeof *e->var);
+        e->H = malloc(model_nq(N, MODEL_BASE_ISOLATED) * sizeof *e->H);
+        e->var = malloc(model_nq(N, MODEL_BASE_ISOLATED) * sizeof *e->var);
         if (!e->H || !e->var)
             st = RFBI_ENOMEM;
     }

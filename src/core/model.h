@@ -78,7 +78,7 @@ typedef struct {
     size_t N;          /* stories */
     size_t n;          /* degrees of freedom: N + 1 isolated, N fixed */
     size_t ns;         /* states: 2 n */
-    size_t nq;         /* outputs: MODEL_NQ(N, base) */
+    size_t nq;         /* outputs: model_nq(N, base) */
     model_base base;
     double m;          /* floor mass (1: responses do not depend on it) */
     double m_b;        /* base mass m / alpha */

@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 void sbuf_init(sbuf *sb)
 {
@@ -119,15 +121,21 @@ int sbuf_write_file(const sbuf *sb, const char *path)
 {
     if (sbuf_status(sb) != RFBI_OK)
         return sbuf_status(sb);
+    /* a name of its own beside path (mkstemp), so that two writers of the
+       same file never share a temporary; removed on every failure */
     char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+    if (snprintf(tmp, sizeof tmp, "%s.XXXXXX", path) >= (int)sizeof tmp)
         return RFBI_EIO;
-    FILE *fp = fopen(tmp, "wb");
-    if (!fp)
+    const int fd = mkstemp(tmp);
+    if (fd < 0)
         return RFBI_EIO;
-    const char *text = sbuf_text(sb);
-    const size_t len = sb->len;
-    int ok = fwrite(text, 1, len, fp) == len;
+    FILE *fp = fchmod(fd, 0644) == 0 ? fdopen(fd, "wb") : NULL;
+    if (!fp) {
+        close(fd);
+        remove(tmp);
+        return RFBI_EIO;
+    }
+    int ok = fwrite(sbuf_text(sb), 1, sb->len, fp) == sb->len;
     ok = (fclose(fp) == 0) && ok;
     if (!ok || rename(tmp, path) != 0) {
         remove(tmp);

@@ -41,9 +41,11 @@ int sbuf_read(sbuf *sb, FILE *fp);
 const char *sbuf_text(const sbuf *sb);
 /* The sticky status: RFBI_OK or the first error. */
 int sbuf_status(const sbuf *sb);
-/* Write the text to path whole or not at all: through path.tmp, then a
-   rename, so an interrupted run leaves the last good file in place.
-   Errors: the builder's sticky status, RFBI_EIO. */
+/* Write the text to path whole or not at all: through a temporary of its
+   own beside it (path.XXXXXX, mkstemp), then a rename, so that an
+   interrupted run leaves the last good file in place and two runs writing
+   the same file never collide; the temporary is removed on every failure.
+   Mode 0644.  Errors: the builder's sticky status, RFBI_EIO. */
 int sbuf_write_file(const sbuf *sb, const char *path);
 
 #endif

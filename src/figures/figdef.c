@@ -5,6 +5,7 @@
 #include "input/config.h"
 #include "core/errors.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <float.h>
 #include <ini.h>
@@ -38,6 +39,7 @@ typedef struct {
     figdef_file *f;
     figdef_panel *cur;     /* NULL in [figure] */
     int in_figure;
+    unsigned figure_keys;  /* [figure] keys seen: 1 id, 2 title, 4 defaults */
     int err_line, err_status;
     char *err;
     size_t errlen;
@@ -56,6 +58,20 @@ static int figdef_fail(figdef_ctx *x, int status, const char *fmt, ...)
     x->err_line = x->rd.line;
     x->err_status = status;
     return 0;
+}
+
+/* 1 if s is an identifier: a letter, then letters, digits or '_', at most
+   FIGDEF_ID_MAX characters.  Figure and panel ids name files and gnuplot's
+   output, so nothing else may reach a path or a script through them. */
+static int is_identifier(const char *s)
+{
+    if (!isalpha((unsigned char)s[0]))
+        return 0;
+    size_t n = 0;
+    for (; s[n]; n++)
+        if (!isalnum((unsigned char)s[n]) && s[n] != '_')
+            return 0;
+    return n <= FIGDEF_ID_MAX;
 }
 
 static int copy_text(figdef_ctx *x, char *dst, size_t size, const char *key, const char *value)
@@ -87,10 +103,26 @@ static int figdef_entry(void *user, const char *section, const char *name, const
     figdef_ctx *x = user;
     if (x->err_line)
         return 0;
+    if (!config_ini_line_ok(&x->rd, x->err, x->errlen))
+        return figdef_fail(x, RFBI_EFORMAT, "%s", x->err);
     figdef_file *f = x->f;
     if (strcmp(section, "figure") == 0) {
-        if (strcmp(name, "id") == 0)
+        if (x->cur)
+            return figdef_fail(x, RFBI_EFORMAT, "[figure] again after the panels: it comes "
+                                                "first, once");
+        if (strcmp(name, "id") == 0 || strcmp(name, "title") == 0 || strcmp(name, "defaults") == 0) {
+            const unsigned bit = name[0] == 'i' ? 1u : name[0] == 't' ? 2u : 4u;
+            if (x->figure_keys & bit)
+                return figdef_fail(x, RFBI_EFORMAT, "key '%s' given twice in [figure]", name);
+            x->figure_keys |= bit;
+        }
+        if (strcmp(name, "id") == 0) {
+            if (!is_identifier(value))
+                return figdef_fail(x, RFBI_EFORMAT, "key 'id': a figure id is a letter, then "
+                                                    "letters, digits or '_' (at most %d)",
+                                   FIGDEF_ID_MAX);
             return copy_text(x, f->id, sizeof f->id, name, value);
+        }
         if (strcmp(name, "title") == 0)
             return copy_text(x, f->title, sizeof f->title, name, value);
         if (strcmp(name, "defaults") == 0) {
@@ -114,8 +146,11 @@ static int figdef_entry(void *user, const char *section, const char *name, const
                 return figdef_fail(x, RFBI_EFORMAT, "panel [%s] is defined twice", section);
         if (f->npanels == FIGDEF_MAX_PANELS)
             return figdef_fail(x, RFBI_EFORMAT, "more than %d panels", FIGDEF_MAX_PANELS);
-        if (strlen(section) >= sizeof x->cur->id)
-            return figdef_fail(x, RFBI_EFORMAT, "panel name [%s] is too long", section);
+        if (!is_identifier(section))
+            return figdef_fail(x, RFBI_EFORMAT, "panel [%s]: a panel id is a letter, then "
+                                                "letters, digits or '_' (at most %d): it names "
+                                                "the panel's files",
+                               section, FIGDEF_ID_MAX);
         x->cur = &f->panels[f->npanels++];
         memset(x->cur, 0, sizeof *x->cur);
         snprintf(x->cur->id, sizeof x->cur->id, "%s", section);
@@ -294,22 +329,33 @@ int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t
         snprintf(err, errlen, "cannot open figure definition: %s", strerror(errno));
         return RFBI_EIO;
     }
-    figdef_ctx x = {{fp, 0}, out, NULL, 0, 0, RFBI_OK, err, errlen};
-    int r = ini_parse_stream(config_line_read, &x.rd, figdef_entry, &x);
-    int rd = ferror(fp);
+    figdef_ctx *px = calloc(1, sizeof *px); /* the reader keeps a whole line */
+    if (!px) {
+        fclose(fp);
+        return RFBI_ENOMEM;
+    }
+    *px = (figdef_ctx){{fp, 0, 0, ""}, out, NULL, 0, 0, 0, RFBI_OK, err, errlen};
+    const int r = config_ini_parse(&px->rd, figdef_entry, px, err, errlen);
+    const int rd = ferror(fp), fault = px->rd.fault;
+    const int err_line = px->err_line, err_status = px->err_status;
+    free(px);
     fclose(fp);
     if (rd) {
         snprintf(err, errlen, "cannot read figure definition");
         return RFBI_EIO;
     }
-    if (r > 0 && (x.err_line == 0 || r < x.err_line)) {
+    if (fault && (err_line == 0 || r <= err_line)) {
+        *line = r;
+        return RFBI_EFORMAT;
+    }
+    if (r > 0 && (err_line == 0 || r < err_line)) {
         *line = r;
         snprintf(err, errlen, "malformed line (expected KEY = VALUE or [section])");
         return RFBI_EFORMAT;
     }
-    if (x.err_line) {
-        *line = x.err_line;
-        return x.err_status;
+    if (err_line) {
+        *line = err_line;
+        return err_status;
     }
     if (!out->id[0]) {
         snprintf(err, errlen, "no [figure] id");

@@ -54,6 +54,7 @@
 #define FIGDEF_MAX_Q 3
 #define FIGDEF_TEXT 256
 #define FIGDEF_MAX_POINTS 100000  /* points of a range */
+#define FIGDEF_ID_MAX 31          /* characters of a figure or panel id */
 
 typedef enum {
     FIGDEF_SWEEP = 0,  /* sigma over a key */

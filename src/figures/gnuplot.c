@@ -13,16 +13,35 @@
 #include <time.h>
 #include <unistd.h>
 
-/* Append s with gnuplot double-quote escapes. */
+/* Append s as a gnuplot double-quoted string: '"' and '\\' escaped with a
+   backslash; the backquote, which gnuplot runs as a shell command even
+   inside double quotes, and every control byte as an octal escape (\140),
+   which gnuplot reads back as the byte and never runs. */
 static void gp_string(sbuf *gp, const char *s)
 {
     sbuf_puts(gp, "\"");
     for (; *s; s++) {
-        if (*s == '"' || *s == '\\')
+        const unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
             sbuf_puts(gp, "\\");
-        sbuf_append(gp, s, 1);
+        if (c == '`' || c < 0x20 || c == 0x7f)
+            sbuf_printf(gp, "\\%03o", c);
+        else
+            sbuf_append(gp, s, 1);
     }
     sbuf_puts(gp, "\"");
+}
+
+/* Append s to a '#' comment line: no control byte (a line break would end
+   the comment), no backslash (one at the end would continue it onto the
+   next line) and no backquote (none in the script at all), each replaced
+   by '?'. */
+static void gp_comment(sbuf *gp, const char *s)
+{
+    for (; *s; s++) {
+        const unsigned char c = (unsigned char)*s;
+        sbuf_append(gp, c < 0x20 || c == 0x7f || c == '\\' || c == '`' ? "?" : s, 1);
+    }
 }
 
 /* The plot command of the nonlinear kinds.  montecarlo: per curve and
@@ -96,10 +115,13 @@ int gnuplot_script(const figdef_file *f, const figdef_panel *p, sbuf *gp)
        dash pattern per curve so that curves stay apart in grey print. */
     static const char *const colour[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                          "#E69F00", "#56B4E9", "#000000", "#8C564B"};
-    sbuf_printf(gp, "# gnuplot script for panel %s of %s, written by rfbi figures from %s.\n",
-                p->id, f->id, f->path);
-    sbuf_printf(gp, "# %s\n# Plots %s.dat; writes out.png and out.pdf (out = \"%s\" unless set).\n",
-                p->title, p->id, p->id);
+    sbuf_printf(gp, "# gnuplot script for panel %s of %s, written by rfbi figures from ", p->id,
+                f->id);
+    gp_comment(gp, f->path);
+    sbuf_puts(gp, ".\n# ");
+    gp_comment(gp, p->title);
+    sbuf_printf(gp, "\n# Plots %s.dat; writes out.png and out.pdf (out = \"%s\" unless set).\n",
+                p->id, p->id);
     sbuf_printf(gp, "if (!exists(\"out\")) out = \"%s\"\n", p->id);
     sbuf_puts(gp, "set encoding utf8\n");
     sbuf_puts(gp, "set terminal pngcairo size 1200,800 enhanced font \"DejaVu Sans,17\" linewidth 2\n");

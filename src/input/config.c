@@ -347,13 +347,70 @@ int config_set(config *c, const char *key, const char *value, const char *where,
 
 /* ---- INI ---------------------------------------------------------------- */
 
-char *config_line_read(char *str, int num, void *stream)
+enum { FAULT_NONE = 0, FAULT_LONG, FAULT_NUL, FAULT_LINES };
+
+/* libinih's reader: a whole line into str (num bytes: libinih's buffer, at
+   least CONFIG_LINE_MAX + 3), or NULL at the end of the file or on a fault,
+   which stops the parse. */
+static char *line_read(char *str, int num, void *stream)
 {
     config_line_reader *rd = stream;
-    char *r = fgets(str, num, rd->fp);
-    if (r)
-        rd->line++;
-    return r;
+    size_t n = 0;
+    int c;
+    while ((c = getc(rd->fp)) != EOF) {
+        if (c == '\0' || n == CONFIG_LINE_MAX || n + 3 > (size_t)num) {
+            rd->line++;
+            rd->fault = c == '\0' ? FAULT_NUL : FAULT_LONG;
+            return NULL;
+        }
+        str[n++] = (char)c;
+        if (c == '\n')
+            break;
+    }
+    if (n == 0)
+        return NULL;
+    if (++rd->line > CONFIG_LINES_MAX) {
+        rd->fault = FAULT_LINES;
+        return NULL;
+    }
+    str[n] = '\0';
+    memcpy(rd->raw, str, n + 1);
+    return str;
+}
+
+int config_ini_parse(config_line_reader *rd,
+                     int (*handler)(void *user, const char *section, const char *name,
+                                    const char *value),
+                     void *user, char *err, size_t errlen)
+{
+    /* Debian's libinih takes its grammar at run time: a heap line buffer of
+       the limit, no inline comments, no continuation lines */
+    ini_use_stack = false;
+    ini_allow_realloc = false;
+    ini_max_line = CONFIG_LINE_MAX + 3;
+    ini_initial_alloc = CONFIG_LINE_MAX + 3;
+    ini_allow_inline_comments = false;
+    ini_allow_multiline = false;
+    rd->fault = FAULT_NONE;
+    const int r = ini_parse_stream(line_read, rd, handler, user);
+    if (rd->fault == FAULT_NONE)
+        return r;
+    if (rd->fault == FAULT_LONG)
+        snprintf(err, errlen, "a line longer than %d characters (the limit)", CONFIG_LINE_MAX);
+    else if (rd->fault == FAULT_NUL)
+        snprintf(err, errlen, "a NUL byte: the file is text");
+    else
+        snprintf(err, errlen, "more than %d lines (the limit)", CONFIG_LINES_MAX);
+    return r > 0 && r < rd->line ? r : rd->line;
+}
+
+int config_ini_line_ok(const config_line_reader *rd, char *err, size_t errlen)
+{
+    const char *eq = strchr(rd->raw, '='), *colon = strchr(rd->raw, ':');
+    if (eq && (!colon || eq < colon))
+        return 1;
+    snprintf(err, errlen, "a key and its value are KEY = VALUE, with '='");
+    return 0;
 }
 
 typedef struct {
@@ -375,6 +432,11 @@ static int config_ini_entry(void *user, const char *section, const char *name, c
         x->err_line = x->rd.line;
         x->err_status = RFBI_EFORMAT;
         snprintf(x->err, x->errlen, "section [%s]: a config file has no sections", section);
+        return 0;
+    }
+    if (!config_ini_line_ok(&x->rd, x->err, x->errlen)) {
+        x->err_line = x->rd.line;
+        x->err_status = RFBI_EFORMAT;
         return 0;
     }
     char where[CONFIG_WHERE_MAX];
@@ -409,30 +471,46 @@ int config_load_ini(config *c, const char *path, int *line, char *err, size_t er
     return st;
 }
 
+static int ini_result(const config_ini_ctx *x, int r, int *line);
+
 int config_load_ini_stream(config *c, FILE *fp, const char *name, int *line, char *err,
                            size_t errlen)
 {
     if (!c || !fp || !name || !line)
         return RFBI_EINVAL;
     *line = 0;
-    config_ini_ctx x = {{fp, 0}, c, name, 0, RFBI_OK, err, errlen};
-    int r = ini_parse_stream(config_line_read, &x.rd, config_ini_entry, &x);
-    if (ferror(fp)) {
-        snprintf(err, errlen, "cannot read config file");
+    config_ini_ctx *x = calloc(1, sizeof *x); /* the reader keeps a whole line */
+    if (!x)
+        return RFBI_ENOMEM;
+    *x = (config_ini_ctx){{fp, 0, 0, ""}, c, name, 0, RFBI_OK, err, errlen};
+    const int st = ini_result(x, config_ini_parse(&x->rd, config_ini_entry, x, err, errlen), line);
+    free(x);
+    return st;
+}
+
+/* The outcome of a config file's parse r (config_ini_parse). */
+static int ini_result(const config_ini_ctx *x, int r, int *line)
+{
+    if (ferror(x->rd.fp)) {
+        snprintf(x->err, x->errlen, "cannot read config file");
         return RFBI_EIO;
+    }
+    if (x->rd.fault && (x->err_line == 0 || r <= x->err_line)) {
+        *line = r;
+        return RFBI_EFORMAT;
     }
     if (r == 0)
         return RFBI_OK;
-    if (r > 0 && (x.err_line == 0 || r < x.err_line)) {
+    if (r > 0 && (x->err_line == 0 || r < x->err_line)) {
         *line = r;
-        snprintf(err, errlen, "malformed line (expected KEY = VALUE)");
+        snprintf(x->err, x->errlen, "malformed line (expected KEY = VALUE)");
         return RFBI_EFORMAT;
     }
-    if (x.err_line) {
-        *line = x.err_line;
-        return x.err_status;
+    if (x->err_line) {
+        *line = x->err_line;
+        return x->err_status;
     }
-    snprintf(err, errlen, "cannot parse config file");
+    snprintf(x->err, x->errlen, "cannot parse config file");
     return RFBI_EFORMAT;
 }
 

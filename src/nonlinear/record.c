@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 int record_units(const char *name, double *to_si)
 {
@@ -55,6 +56,39 @@ static int push(double **a, size_t *n, size_t *cap, double v)
     return RFBI_OK;
 }
 
+/* The next line of fp into buf (without its newline), whole: 1 read, 0 at
+   the end of the file, -1 a line longer than RECORD_LINE_MAX characters or
+   holding a NUL byte (err says which).  Never splits a line. */
+static int read_line(FILE *fp, char *buf, char *err, size_t errlen)
+{
+    size_t n = 0;
+    int c;
+    while ((c = getc(fp)) != EOF && c != '\n') {
+        if (c == '\0') {
+            snprintf(err, errlen, "a NUL byte: a record is text");
+            return -1;
+        }
+        if (n == RECORD_LINE_MAX) {
+            snprintf(err, errlen, "a line longer than %d characters (the limit)",
+                     RECORD_LINE_MAX);
+            return -1;
+        }
+        buf[n++] = (char)c;
+    }
+    buf[n] = '\0';
+    return c == EOF && n == 0 ? 0 : 1;
+}
+
+/* The scaled value v * to_si, refused when it overflows. */
+static int scaled(double v, double to_si, double *out, char *err, size_t errlen)
+{
+    *out = v * to_si;
+    if (isfinite(*out))
+        return 1;
+    snprintf(err, errlen, "%g in the record's units is beyond the range of a double in m/s^2", v);
+    return 0;
+}
+
 static int blank(const char *s)
 {
     for (; *s; s++)
@@ -90,9 +124,14 @@ static int next_number(char **s, int need_space, double *v, char *err, size_t er
 static int read_at2(FILE *fp, double to_si, double **acc, size_t *n, double *dt, int *line,
                     char *err, size_t errlen)
 {
-    char buf[4096];
+    char buf[RECORD_LINE_MAX + 1];
     for (int h = 1; h <= 4; h++) {
-        if (!fgets(buf, sizeof buf, fp)) {
+        const int got = read_line(fp, buf, err, errlen);
+        if (got < 0) {
+            *line = h;
+            return RFBI_EFORMAT;
+        }
+        if (got == 0) {
             *line = h;
             snprintf(err, errlen, "%s: the AT2 header has %d of its 4 lines",
                      h == 1 ? "empty file" : "no data", h - 1);
@@ -117,23 +156,35 @@ static int read_at2(FILE *fp, double to_si, double **acc, size_t *n, double *dt,
         snprintf(err, errlen, "the fourth header line is not 'NPTS= n, DT= dt SEC'");
         return RFBI_EFORMAT;
     }
+    if (npts > RECORD_POINTS_MAX) {
+        snprintf(err, errlen, "NPTS = %ld: more than %d points (the limit)", npts,
+                 RECORD_POINTS_MAX);
+        return RFBI_EFORMAT;
+    }
     size_t cap = 0;
     *n = 0;
-    while (fgets(buf, sizeof buf, fp)) {
+    int got_line;
+    while ((got_line = read_line(fp, buf, err, errlen)) > 0) {
         (*line)++;
         char *s = buf;
-        double v;
+        double v, a;
         int got;
         while ((got = next_number(&s, 0, &v, err, errlen)) > 0) {
             if ((long)*n >= npts) {
                 snprintf(err, errlen, "more values than NPTS = %ld", npts);
                 return RFBI_EFORMAT;
             }
-            if (push(acc, n, &cap, v * to_si) != RFBI_OK)
+            if (!scaled(v, to_si, &a, err, errlen))
+                return RFBI_EFORMAT;
+            if (push(acc, n, &cap, a) != RFBI_OK)
                 return RFBI_ENOMEM;
         }
         if (got < 0)
             return RFBI_EFORMAT;
+    }
+    if (got_line < 0) {
+        (*line)++;
+        return RFBI_EFORMAT;
     }
     if ((long)*n != npts) {
         *line = 0;
@@ -147,16 +198,20 @@ static int read_at2(FILE *fp, double to_si, double **acc, size_t *n, double *dt,
 static int read_columns(FILE *fp, size_t column, double to_si, double **acc, size_t *n,
                         double *dt, double *t0, int *line, char *err, size_t errlen)
 {
-    char buf[4096];
-    size_t cap = 0, tcap = 0, nt = 0, lcap = 0, nl = 0, ncols = 0;
-    double *t = NULL, *lines = NULL;
-    int st = RFBI_OK;
+    char buf[RECORD_LINE_MAX + 1];
+    size_t cap = 0, tcap = 0, nt = 0, ncols = 0;
+    double *t = NULL;
+    int st = RFBI_OK, got_line;
     *n = 0;
-    while (st == RFBI_OK && fgets(buf, sizeof buf, fp)) {
+    while (st == RFBI_OK && (got_line = read_line(fp, buf, err, errlen)) != 0) {
         (*line)++;
+        if (got_line < 0) {
+            st = RFBI_EFORMAT;
+            break;
+        }
         if (buf[0] == '#' || blank(buf))
             continue;
-        double v[64], x;
+        double v[64], x, a = 0.0;
         size_t k = 0;
         char *s = buf;
         int got;
@@ -184,9 +239,19 @@ static int read_columns(FILE *fp, size_t column, double to_si, double **acc, siz
         } else if (nt > 0 && !(v[0] > t[nt - 1])) {
             snprintf(err, errlen, "time does not increase");
             st = RFBI_EFORMAT;
-        } else if (push(acc, n, &cap, v[column - 1] * to_si) != RFBI_OK ||
-                   push(&t, &nt, &tcap, v[0]) != RFBI_OK ||
-                   push(&lines, &nl, &lcap, (double)*line) != RFBI_OK) {
+        } else if (nt >= 2 && fabs((v[0] - t[nt - 1]) - (t[1] - t[0])) > 0.01 * (t[1] - t[0])) {
+            /* the step of the first two lines is the record's: a line whose
+               own step differs by more than 1 % is the one to blame (times
+               are printed rounded, as 64.43999 for 64.44) */
+            snprintf(err, errlen, "time %.9g is off the step %.9g s of the first lines", v[0],
+                     t[1] - t[0]);
+            st = RFBI_EFORMAT;
+        } else if (*n == RECORD_POINTS_MAX) {
+            snprintf(err, errlen, "more than %d points (the limit)", RECORD_POINTS_MAX);
+            st = RFBI_EFORMAT;
+        } else if (!scaled(v[column - 1], to_si, &a, err, errlen)) {
+            st = RFBI_EFORMAT;
+        } else if (push(acc, n, &cap, a) != RFBI_OK || push(&t, &nt, &tcap, v[0]) != RFBI_OK) {
             st = RFBI_ENOMEM;
         }
     }
@@ -196,23 +261,10 @@ static int read_columns(FILE *fp, size_t column, double to_si, double **acc, siz
         st = RFBI_EFORMAT;
     }
     if (st == RFBI_OK) {
-        /* a uniform step: every time within 1% of a step of the grid from the
-           first time to the last (records print float-rounded times such as
-           64.43999 for 64.44) */
-        const double step = (t[nt - 1] - t[0]) / (double)(nt - 1);
-        for (size_t i = 0; i < nt; i++)
-            if (fabs(t[i] - (t[0] + (double)i * step)) > 0.01 * step) {
-                *line = (int)lines[i];
-                snprintf(err, errlen, "time %.9g is off the uniform step %.9g s (expected %.9g)",
-                         t[i], step, t[0] + (double)i * step);
-                st = RFBI_EFORMAT;
-                break;
-            }
-        *dt = step;
+        *dt = (t[nt - 1] - t[0]) / (double)(nt - 1);
         *t0 = t[0];
     }
     free(t);
-    free(lines);
     return st;
 }
 
@@ -232,6 +284,12 @@ int record_read(const char *path, record_format fmt, size_t column, double to_si
     FILE *fp = fopen(path, "r");
     if (!fp) {
         snprintf(err, errlen, "cannot open the record: %s", strerror(errno));
+        return RFBI_EIO;
+    }
+    struct stat sb;
+    if (fstat(fileno(fp), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(fp);
+        snprintf(err, errlen, "is a folder, not a record file");
         return RFBI_EIO;
     }
     record *r = calloc(1, sizeof *r);

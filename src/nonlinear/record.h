@@ -32,14 +32,22 @@ typedef struct {
    "cm/s2" (or "cm/s^2", "gal").  Errors: RFBI_EINVAL. */
 int record_units(const char *name, double *to_si);
 
+/* The limits of a record file: characters of a line, and points. */
+#define RECORD_LINE_MAX 4095
+#define RECORD_POINTS_MAX 1000000
+
 /*
  * Read path.  fmt RECORD_AUTO: AT2 when the name ends in .AT2/.at2, else
  * columns.  column: the acceleration column (columns format; 0 = 2).
  * to_si: units factor (0 = g).  On error *line is the offending line (0 for
  * the file as a whole) and err says what.  Errors: RFBI_EIO (missing or
- * unreadable), RFBI_EFORMAT (no header, a bad NPTS/DT line, a non-number,
- * wrong counts, too few columns, a non-uniform step, an empty file),
- * RFBI_ENOMEM.
+ * unreadable, or a folder), RFBI_EFORMAT (no header, a bad NPTS/DT line, a
+ * non-number, a value that overflows once scaled to m/s^2, wrong counts, too
+ * few columns, a line whose time step differs by more than 1 % from that of
+ * the first two lines, a line longer than RECORD_LINE_MAX characters or
+ * holding a NUL byte, more than RECORD_POINTS_MAX points), RFBI_ENOMEM.
+ * Memory: 8 bytes a point, and as much again for a columns file's times
+ * while it is read.
  */
 int record_read(const char *path, record_format fmt, size_t column, double to_si, record **out,
                 int *line, char *err, size_t errlen);

@@ -109,8 +109,14 @@ int rquery_verify_panels(rquery *q, char *err, size_t errlen)
                 }
         }
     qcache_free(seen);
-    /* compute them on the pool; account them in order */
-    job j = {ps, NULL, RQ_HEAD + 2 * MODEL_NQ_MAX};
+    /* compute them on the pool, each row sized for the largest output count
+       among them; account them in order */
+    size_t nqmax = 0;
+    for (size_t i = 0; i < n; i++) {
+        const size_t m = model_nq(ps[i].model.n_stories, ps[i].model.base);
+        nqmax = m > nqmax ? m : nqmax;
+    }
+    job j = {ps, NULL, RQ_HEAD + 2 * nqmax};
     const size_t nt = pool_threads(q->o.threads, n);
     void **es = NULL;
     if (st == RFBI_OK && n) {
