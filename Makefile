@@ -37,11 +37,12 @@ SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fra
 # the layers, bottom up; an include points only down (README.md, "Layout")
 LAYERS   := core nonlinear input figures report
 LIB_SRC  := $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
-CLI_SRC  := $(filter-out src/cli/figdiff_main.c,$(wildcard src/cli/*.c))
+CLI_SRC  := $(filter-out src/cli/figdiff_main.c src/cli/swapdirs_main.c,$(wildcard src/cli/*.c))
 HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
 .PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
+        fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi \
         check-figures update-figures
 all: deps
 	@$(MAKE) --no-print-directory build/rfbi
@@ -78,6 +79,8 @@ build/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
 build/bin/figdiff: build/obj/cli/figdiff_main.o build/librfbi.a | build/bin
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
+build/bin/swapdirs: build/obj/cli/swapdirs_main.o | build/bin
+	$(CC) $(CFLAGS_ALL) -o $@ $^
 build/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/librfbi.a build/rfbi build/bin/figdiff | build/tests
 	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< build/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
@@ -133,27 +136,43 @@ build/figstamps:
 	mkdir -p $@
 
 # ---- the report: rfbi evaluates the one template into pandoc Markdown
-# (build/report/report.md); pandoc renders it to report/report.md (for a
-# code host) and, through LaTeX, to report/report.pdf.  Each output is
-# written under a temporary name and renamed, so a failure (a template
-# error: exit 2 naming template:line:column) replaces nothing in report/ ----
+# (build/report/report.md); pandoc renders it to report.md (for a code host)
+# and, through LaTeX, to report.pdf.  Everything is made in a staging copy
+# of report/ (build/stage/report: hard links of the files that stay, new
+# files by rename), out-of-date figures included, and swapped with report/
+# in one atomic step (build/bin/swapdirs): a failure (a template error is
+# exit 2 naming template:line:column) or an interrupted make report leaves
+# report/ as it was, whole ----
 REPORT_SRC := templates/report.md.in
 LUA        := templates/rfbi.lua
 LATEX_TPL  := templates/report.latex
+STAGE      := build/stage/report
 report: deps
 	@$(MAKE) --no-print-directory report-build
-report-build: report/report.md report/report.pdf
-build/report/report.md: build/rfbi $(REPORT_SRC) $(FIGDEFS) $(FIGSTAMPS) report/figures/fig1.png
-	@./build/rfbi report --template $(REPORT_SRC) --cache build/cache --out $@ $(FIGDEFS)
-report/report.md: build/report/report.md $(LUA)
-	@pandoc $< -f markdown -t gfm+tex_math_dollars --lua-filter $(LUA) -o $@.tmp && mv $@.tmp $@
-report/report.pdf: build/report/report.md $(LUA) $(LATEX_TPL)
-	@rm -rf build/latex && mkdir -p build/latex && ln -s ../../report/figures build/latex/figures
-	@pandoc $< -f markdown -t latex --template $(LATEX_TPL) --lua-filter $(LUA) -o build/latex/report.tex
+report-build: build/report/swapped
+build/report/swapped: build/rfbi build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(LUA) $(LATEX_TPL)
+	@rm -rf build/stage build/latex && mkdir -p build/stage build/report build/figstamps build/latex
+	@if [ -d report ]; then cp -al report $(STAGE); else mkdir -p $(STAGE); fi
+	@mkdir -p $(STAGE)/figures
+	@for f in $(FIGDEFS); do s=build/figstamps/$$(basename $$f .ini).stamp; \
+	  if [ ! -e $$s ] || [ $$f -nt $$s ] || [ build/rfbi -nt $$s ]; then \
+	    ./build/rfbi figures --out $(STAGE)/figures --cache build/cache $$f || exit 1; fi; done
+	@if [ ! -e build/figstamps/fig1.stamp ] || [ build/rfbi -nt build/figstamps/fig1.stamp ] || \
+	  [ ! -e $(STAGE)/figures/fig1.png ]; then ./build/rfbi fig1 --out $(STAGE)/figures; fi
+	@./build/rfbi report --template $(REPORT_SRC) --cache build/cache --out build/report/report.md $(FIGDEFS)
+	@pandoc build/report/report.md -f markdown -t gfm+tex_math_dollars --lua-filter $(LUA) \
+	  -o build/stage/report.md && mv build/stage/report.md $(STAGE)/report.md
+	@ln -s ../../$(STAGE)/figures build/latex/figures
+	@pandoc build/report/report.md -f markdown -t latex --template $(LATEX_TPL) --lua-filter $(LUA) \
+	  -o build/latex/report.tex
 	@cd build/latex && for pass in 1 2; do \
 	  pdflatex -interaction=nonstopmode -halt-on-error report.tex > pdflatex.log 2>&1 || \
 	  { tail -20 pdflatex.log; echo "pdflatex failed: build/latex/pdflatex.log"; exit 1; }; done
-	@mv build/latex/report.pdf report/report.pdf.tmp && mv report/report.pdf.tmp report/report.pdf
+	@mv build/latex/report.pdf $(STAGE)/report.pdf
+	@if [ -d report ]; then ./build/bin/swapdirs report $(STAGE); else mv $(STAGE) report; fi
+	@rm -rf build/stage
+	@for f in $(FIGDEFS); do touch build/figstamps/$$(basename $$f .ini).stamp; done
+	@touch build/figstamps/fig1.stamp $@
 	@echo "rfbi: report: report/report.md, report/report.pdf ($$(pdfinfo report/report.pdf | awk '/^Pages/ {print $$2}') pages)" >&2
 
 # ---- figure-diff checks: every panel regenerated into build/figdiff/result and
@@ -178,3 +197,47 @@ build/bench/bench: bench/bench.c build/librfbi.a | build/bench
 
 clean:
 	rm -rf build
+
+# ---- fuzzing: a libFuzzer harness per reader (tests/fuzz/fuzz_*.c), built
+# with clang over the same sources under ASan and UBSan; each runs FUZZ_S
+# seconds on its corpus (build/fuzz/corpus), seeded from the real files ----
+FUZZ_PACKAGES := clang libclang-rt-14-dev
+FUZZ_CC  ?= clang
+FUZZ_S   ?= 60
+FUZZERS  := $(patsubst tests/fuzz/%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_CFLAGS = $(WARN) -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined \
+              -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS)
+fuzz-deps:
+	@DEPS_TOOLS="$(FUZZ_CC)" DEPS_FILES="$(shell $(FUZZ_CC) -print-file-name=libclang_rt.fuzzer-x86_64.a 2>/dev/null | grep /)" \
+	  sh .ci/deps.sh $(FUZZ_PACKAGES)
+fuzz: deps fuzz-deps
+	@$(MAKE) --no-print-directory fuzz-run
+fuzz-run: $(addprefix build/fuzz/,$(FUZZERS))
+	@sh tests/fuzz/run.sh $(FUZZ_S) $(FUZZERS)
+build/fuzz/obj/%.o: src/%.c $(HDRS)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+build/fuzz/librfbi.a: $(patsubst src/%.c,build/fuzz/obj/%.o,$(LIB_SRC))
+	rm -f $@ && ar rcs $@ $^
+build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzzutil.h build/fuzz/librfbi.a
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer -Itests/fuzz -o $@ $< build/fuzz/librfbi.a $(LDLIBS_ALL)
+
+# ---- more than one machine: build/rfbi-mpi, the same program with its
+# sweeps and Monte Carlo ensembles split across MPI processes (core/dist.c
+# compiled against OpenMPI; every other object is build/rfbi's) ----
+MPI_PACKAGES := libopenmpi-dev openmpi-bin
+MPIRUN       ?= mpirun --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root)
+mpi-deps:
+	@DEPS_PKGCONFIG="ompi-c" DEPS_TOOLS="mpirun" sh .ci/deps.sh $(MPI_PACKAGES)
+mpi: deps mpi-deps
+	@$(MAKE) --no-print-directory build/rfbi-mpi
+build/mpi/obj/core/dist.o: src/core/dist.c src/core/dist.h src/core/errors.h
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -DRFBI_MPI $(shell pkg-config --cflags ompi-c) -c $< -o $@
+build/rfbi-mpi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC) $(filter-out src/core/dist.c,$(LIB_SRC))) \
+                build/mpi/obj/core/dist.o
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL) $(shell pkg-config --libs ompi-c)
+# rfbi-mpi on 1, 2 and 3 processes against build/rfbi, byte for byte
+test-mpi: mpi
+	@$(MAKE) --no-print-directory build/rfbi
+	@MPIRUN="$(MPIRUN)" sh tests/test-mpi.sh build/rfbi build/rfbi-mpi

@@ -147,6 +147,20 @@ static void test_data_files_are_compared_number_by_number(void **state)
     assert_int_equal(x.status, 1);
     assert_non_null(strstr(x.out, "row 2 (x = 0.2), column 3"));
     run_free(&x);
+    /* nan and inf at the same place are the same; a malformed cell is blamed
+       on its own file and line */
+    fp = fopen("/tmp/fd-n.dat", "w");
+    fputs("0.1 nan inf\n0.2 -inf 1\n", fp);
+    fclose(fp);
+    assert_int_equal(figdiff_data("/tmp/fd-n.dat", "/tmp/fd-n.dat", 1e-9, 0, &r, err, sizeof err),
+                     RFBI_OK);
+    assert_false(r.differ);
+    fp = fopen("/tmp/fd-m.dat", "w");
+    fputs("0.1 nan inf\n0.2 x 1\n", fp);
+    fclose(fp);
+    assert_int_equal(figdiff_data("/tmp/fd-n.dat", "/tmp/fd-m.dat", 1e-9, 0, &r, err, sizeof err),
+                     RFBI_EFORMAT);
+    assert_non_null(strstr(err, "/tmp/fd-m.dat:2, column 2"));
 }
 
 static void test_check_figures_fails_on_a_changed_curve_and_passes_as_committed(void **state)

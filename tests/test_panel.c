@@ -274,6 +274,35 @@ static void test_a_panel_id_cannot_write_outside_the_output_folder(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+static void test_a_figure_whose_last_panel_fails_replaces_none_of_its_files(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rfbi-figs-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char def[300], old[320];
+    snprintf(def, sizeof def, "%s/two.ini", dir);
+    snprintf(old, sizeof old, "%s/pa.dat", dir);
+    FILE *fp = fopen(old, "w");
+    fputs("OLD\n", fp);
+    fclose(fp);
+    /* panel pa computes; panel pb fails at a point (an undamped building) */
+    fp = fopen(def, "w");
+    fputs("[figure]\nid = two\n[pa]\nkind = psd\nrange = 0:5:1\nquantity = input\n"
+          "curve = N=5 | a\n[pb]\nkind = sweep\nx = xi_e\nrange = 0:0.1:0.05\n"
+          "quantity = y1\ncurve = xi=0 xi_b=0 | b\n", fp);
+    fclose(fp);
+    run_result r = run_rfbi((const char *[]){"figures", "--out", dir, def, NULL});
+    assert_int_equal(r.status, 1);
+    run_free(&r);
+    char *text = slurp_text(old);
+    assert_string_equal(text, "OLD\n"); /* pa's data is the old one */
+    free(text);
+    assert_int_equal(files_in(dir), 2);  /* two.ini and pa.dat: no new file, no staging */
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -281,6 +310,7 @@ int main(void)
         cmocka_unit_test(test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte),
         cmocka_unit_test(test_a_bad_definition_exits_2_and_writes_nothing),
         cmocka_unit_test(test_a_panel_id_cannot_write_outside_the_output_folder),
+        cmocka_unit_test(test_a_figure_whose_last_panel_fails_replaces_none_of_its_files),
     };
     return cmocka_run_group_tests_name("panel", tests, NULL, NULL);
 }

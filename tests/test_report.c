@@ -206,6 +206,37 @@ static void test_a_second_make_report_recomputes_nothing_and_changes_no_byte(voi
     assert_string_equal(before, after);
 }
 
+static void test_a_failing_make_report_leaves_the_report_folder_as_it_was(void **state)
+{
+    (void)state;
+    /* the report is built in a staging copy and swapped in whole: a template
+       error (as an interruption) stops it before report/ is touched */
+    const char *sums = "ls -A report report/figures | md5sum; cat report/report.md "
+                       "report/report.pdf report/figures/* | md5sum";
+    char before[128] = "", after[128] = "";
+    FILE *pp = popen(sums, "r");
+    size_t n = fread(before, 1, sizeof before - 1, pp);
+    before[n] = '\0';
+    pclose(pp);
+    FILE *fp = fopen("build/bad-template.md.in", "w");
+    fputs("# A report\n\nThe sigma is {{sigma nosuch Ts=0.5}}.\n", fp);
+    fclose(fp);
+    assert_int_not_equal(system("env -u MAKEFLAGS -u MAKELEVEL make --no-print-directory "
+                                "report-build REPORT_SRC=build/bad-template.md.in "
+                                ">/dev/null 2>&1"),
+                         0);
+    pp = popen(sums, "r");
+    n = fread(after, 1, sizeof after - 1, pp);
+    after[n] = '\0';
+    pclose(pp);
+    assert_string_equal(before, after);
+    /* and the report built from the committed template is still up to date */
+    assert_int_equal(system("env -u MAKEFLAGS -u MAKELEVEL make -q --no-print-directory "
+                            "report-build"),
+                     0);
+    remove("build/bad-template.md.in");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -214,6 +245,7 @@ int main(void)
         cmocka_unit_test(test_a_number_in_a_table_equals_rfbi_sigma),
         cmocka_unit_test(test_the_summary_quotes_the_tables),
         cmocka_unit_test(test_a_second_make_report_recomputes_nothing_and_changes_no_byte),
+        cmocka_unit_test(test_a_failing_make_report_leaves_the_report_folder_as_it_was),
     };
     return cmocka_run_group_tests_name("report", tests, NULL, NULL);
 }

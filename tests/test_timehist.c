@@ -201,6 +201,51 @@ static void test_the_energy_balance_closes_and_the_error_falls_as_h_to_the_fourt
     assert_true(e0 / e1 >= 12.0 && e1 / e2 >= 12.0);
 }
 
+typedef struct {
+    size_t nq, rows;
+    const double *want;
+    const int *stuck;
+    int same;
+} cmp_ctx;
+
+static int compare_row(void *ctx, size_t i, const double *x, int stuck, double F)
+{
+    (void)F;
+    cmp_ctx *c = ctx;
+    c->same = c->same && i == c->rows && memcmp(x, c->want + i * c->nq, c->nq * sizeof *x) == 0 &&
+              stuck == c->stuck[i];
+    c->rows++;
+    return RFBI_OK;
+}
+
+static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
+{
+    (void)state;
+    model_params p;
+    model_params_default(&p);
+    model_damping_set('A', p.n_stories, p.xi);
+    model *m = NULL;
+    double fmax;
+    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, &m, &fmax), RFBI_OK);
+    enum { NPTS = 600 };
+    double ag[NPTS];
+    for (size_t i = 0; i < NPTS; i++)
+        ag[i] = 3.0 * sin(0.07 * (double)i) * exp(-0.004 * (double)i);
+    double *x = malloc(NPTS * m->nq * sizeof *x);
+    int stuck[NPTS];
+    assert_int_equal(timehist_model_run(m, fmax, ag, NPTS, 0.01, 2, TIMEHIST_OMEGA_H, x, stuck,
+                                        NULL),
+                     RFBI_OK);
+    cmp_ctx c = {m->nq, 0, x, stuck, 1};
+    assert_int_equal(timehist_model_stream(m, fmax, ag, NPTS, 0.01, 2, TIMEHIST_OMEGA_H,
+                                           compare_row, &c),
+                     RFBI_OK);
+    assert_true(c.same);
+    assert_int_equal(c.rows, NPTS);
+    free(x);
+    model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +253,7 @@ int main(void)
         cmocka_unit_test(test_a_motion_too_weak_to_overcome_friction_never_slips),
         cmocka_unit_test(test_without_friction_the_steady_response_is_the_frequency_response),
         cmocka_unit_test(test_the_energy_balance_closes_and_the_error_falls_as_h_to_the_fourth),
+        cmocka_unit_test(test_a_streamed_history_is_the_stored_one_row_by_row),
     };
     return cmocka_run_group_tests_name("timehist", tests, NULL, NULL);
 }

@@ -304,6 +304,15 @@ static void test_each_template_error_names_line_and_column_and_writes_nothing(vo
     bad("{{min Ts=0.1:2:0.1 sigma y5}}", 1, 20, "expected '('");
     bad("{{sigma y5 @nothere}}", 1, 12, "unknown key set '@nothere'");
     bad("{{max N=1:3:1 (sigma y1)}}", 1, 7, "list the values of 'N'");
+    /* a nest deep enough to overflow the stack (found by fuzz_tmpl) */
+    char deep[512] = "{{";
+    for (int i = 0; i < 100; i++)
+        strcat(deep, "(");
+    strcat(deep, "1");
+    for (int i = 0; i < 100; i++)
+        strcat(deep, ")");
+    strcat(deep, "}}");
+    bad(deep, 1, 67, "nests more than 64 deep");
     bad("{{max S0=100:200:50 (sigma y1)}}", 1, 22, "needs input=cp");
 }
 
@@ -448,12 +457,26 @@ static void test_the_design_quantities_match_their_independent_computations(void
     free(doc);
 }
 
+static void test_the_inputs_the_fuzzer_found_are_errors_not_crashes(void **state)
+{
+    (void)state;
+    /* tests/fuzz/regress holds each input that once crashed a harness */
+    run_result r = run_rfbi((const char *[]){"report", "--template",
+                                             "tests/fuzz/regress/tmpl-deep-nesting.md", "--out",
+                                             "/tmp/rfbi-tmpl-regress.md", "figures/fig2.ini",
+                                             NULL});
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "nests more than 64 deep"));
+    run_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_readme_example_gives_what_the_cli_prints),
         cmocka_unit_test(test_each_template_error_names_line_and_column_and_writes_nothing),
         cmocka_unit_test(test_a_range_sets_typed_points_that_the_call_s_own_keys_override),
+        cmocka_unit_test(test_the_inputs_the_fuzzer_found_are_errors_not_crashes),
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),
         cmocka_unit_test(test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike),
         cmocka_unit_test(test_the_design_quantities_match_their_independent_computations),

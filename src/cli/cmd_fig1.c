@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const cli_command command = {
     "fig1",
@@ -43,14 +44,28 @@ int cmd_fig1(int argc, char **argv)
     }
     cli_ensure_dir(out);
 
-    /* draw and write */
-    char png[4096], pdf[4096];
-    snprintf(png, sizeof png, "%s/fig1.png", out);
-    snprintf(pdf, sizeof pdf, "%s/fig1.pdf", out);
+    /* draw into a staging folder of this run's own, then rename both files
+       into place: the old ones stay until the new ones are whole */
+    char stage[4096], png[4200], pdf[4200], to[4200];
+    if (snprintf(stage, sizeof stage, "%s/.fig1.XXXXXX", out) >= (int)sizeof stage ||
+        !mkdtemp(stage))
+        return cli_fail("cannot write in %s", out);
+    snprintf(png, sizeof png, "%s/fig1.png", stage);
+    snprintf(pdf, sizeof pdf, "%s/fig1.pdf", stage);
     const double t0 = cli_seconds();
     const int st = schematic_draw((size_t)N, png, pdf);
-    if (st != RFBI_OK)
-        return cli_fail("fig1: %s", rfbi_strerror(st));
+    int rc = st == RFBI_OK ? 0 : cli_fail("fig1: %s", rfbi_strerror(st));
+    snprintf(to, sizeof to, "%s/fig1.png", out);
+    if (rc == 0 && rename(png, to) != 0)
+        rc = cli_fail("cannot write %s", to);
+    snprintf(to, sizeof to, "%s/fig1.pdf", out);
+    if (rc == 0 && rename(pdf, to) != 0)
+        rc = cli_fail("cannot write %s", to);
+    remove(png);
+    remove(pdf);
+    rmdir(stage);
+    if (rc != 0)
+        return rc;
     fprintf(stderr, "rfbi: fig1: schematic in %.2f s\n", cli_seconds() - t0);
     return 0;
 }

@@ -1,7 +1,8 @@
 /*
  * cmd_figures.c — rfbi figures: every panel of each figure definition
- * (figures/fig*.ini) to files: data, gnuplot script, PNG and PDF.  Each file is
- * written under a temporary name and renamed when complete.
+ * (figures/fig*.ini) to files: data, gnuplot script, PNG and PDF.  A
+ * figure's files are made in a staging folder of the run's own and renamed
+ * into place together once all are complete.
  */
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -37,7 +38,7 @@ static const cli_command command = {
 static int panel_write(engine *e, qcache *qc, size_t threads, const char *out,
                        const figdef_file *f, const figdef_panel *p)
 {
-    char err[2 * CONFIG_ERR_MAX], path[4096], base[4096], from[4200];
+    char err[2 * CONFIG_ERR_MAX], path[8192], base[8192], from[8300];
     sbuf dat, gp;
     sbuf_init(&dat);
     sbuf_init(&gp);
@@ -92,6 +93,28 @@ static int panel_write(engine *e, qcache *qc, size_t threads, const char *out,
     return rc;
 }
 
+static const char *const exts[] = {"dat", "gp", "png", "pdf"};
+
+/* Move the files of every panel of f from the staging folder stage into
+   out (or, when rc is not 0, remove them), then the folder itself.  The
+   panels were all computed before the first is moved: a figure's files are
+   replaced together, by renames alone.  Returns rc, or an exit status. */
+static int stage_finish(int rc, const char *stage, const char *out, const figdef_file *f)
+{
+    char from[8300], to[8300];
+    for (size_t pi = 0; pi < f->npanels; pi++)
+        for (size_t x = 0; x < sizeof exts / sizeof exts[0]; x++) {
+            snprintf(from, sizeof from, "%s/%s.%s", stage, f->panels[pi].id, exts[x]);
+            snprintf(to, sizeof to, "%s/%s.%s", out, f->panels[pi].id, exts[x]);
+            if (rc == 0 && rename(from, to) != 0)
+                rc = cli_fail("cannot write %s", to);
+            if (rc != 0)
+                remove(from);
+        }
+    rmdir(stage);
+    return rc;
+}
+
 int cmd_figures(int argc, char **argv)
 {
     /* parse */
@@ -113,8 +136,17 @@ int cmd_figures(int argc, char **argv)
     for (int fi = 0; fi < a.noperands && rc == 0; fi++) {
         const figdef_file *f = &defs[fi];
         const double t0 = cli_seconds();
+        /* every panel into a staging folder of this run's own, then all
+           into out: an interrupted run leaves the figure as it was */
+        char stage[4096];
+        if (snprintf(stage, sizeof stage, "%s/.%s.XXXXXX", out, f->id) >= (int)sizeof stage ||
+            !mkdtemp(stage)) {
+            rc = cli_fail("cannot write in %s", out);
+            break;
+        }
         for (size_t pi = 0; pi < f->npanels && rc == 0; pi++)
-            rc = panel_write(e, qc, a.threads, out, f, &f->panels[pi]);
+            rc = panel_write(e, qc, a.threads, stage, f, &f->panels[pi]);
+        rc = stage_finish(rc, stage, out, f);
         if (rc == 0)
             fprintf(stderr, "rfbi: %s: %zu panel%s (%s .. %s) in %.2f s\n", f->id, f->npanels,
                     f->npanels == 1 ? "" : "s", f->panels[0].id, f->panels[f->npanels - 1].id,

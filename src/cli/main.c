@@ -16,8 +16,10 @@
  */
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "core/dist.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #ifndef RFBI_VERSION
@@ -29,15 +31,18 @@ const char *const cli_version = RFBI_VERSION;
 static const struct {
     const char *name;
     int (*run)(int argc, char **argv);
+    int split;        /* 1: build/rfbi-mpi splits its work across processes (dist.h) */
     const char *what;
 } commands[] = {
-    {"sigma", cmd_sigma, "standard deviation of every response (table, csv or json); sweeps"},
-    {"psd", cmd_psd, "input PSD and every response PSD over frequency"},
-    {"timehist", cmd_timehist, "nonlinear stick-slip history under a record or a sample (csv)"},
-    {"montecarlo", cmd_montecarlo, "ensemble sigma of the nonlinear model beside the linearization"},
-    {"figures", cmd_figures, "every panel of figure definitions: data, gnuplot script, PNG, PDF"},
-    {"fig1", cmd_fig1, "the schematic of Fig. 1 (cairo), PNG and PDF"},
-    {"report", cmd_report, "the template evaluated into pandoc Markdown (make report renders it)"},
+    {"sigma", cmd_sigma, 1, "standard deviation of every response (table, csv or json); sweeps"},
+    {"psd", cmd_psd, 0, "input PSD and every response PSD over frequency"},
+    {"timehist", cmd_timehist, 0, "nonlinear stick-slip history under a record or a sample (csv)"},
+    {"montecarlo", cmd_montecarlo, 1,
+     "ensemble sigma of the nonlinear model beside the linearization"},
+    {"figures", cmd_figures, 0, "every panel of figure definitions: data, gnuplot script, PNG, PDF"},
+    {"fig1", cmd_fig1, 0, "the schematic of Fig. 1 (cairo), PNG and PDF"},
+    {"report", cmd_report, 0,
+     "the template evaluated into pandoc Markdown (make report renders it)"},
 };
 
 static void usage(FILE *fp)
@@ -54,6 +59,16 @@ static void usage(FILE *fp)
 
 int main(int argc, char **argv)
 {
+    /* build/rfbi-mpi: every process runs the same command; process 0 alone
+       speaks, and a command that is not split runs on it alone */
+    if (dist_start(&argc, &argv) != 0) {
+        fputs("rfbi: MPI would not start\n", stderr);
+        return CLI_EXIT_NUMERIC;
+    }
+    atexit(dist_stop);
+    if (dist_rank() != 0 &&
+        (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)))
+        return CLI_EXIT_NUMERIC;
     if (argc < 2) {
         usage(stderr);
         return CLI_EXIT_INPUT;
@@ -68,7 +83,13 @@ int main(int argc, char **argv)
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(cmd, commands[i].name))
+        if (!strcmp(cmd, commands[i].name)) {
+            if (!commands[i].split) {
+                if (dist_rank() != 0)
+                    return 0;
+                dist_local();
+            }
             return commands[i].run(argc - 1, argv + 1);
+        }
     cli_die("unknown command '%s' (try 'rfbi --help')", cmd);
 }

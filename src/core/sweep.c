@@ -4,6 +4,7 @@
 #include "core/sweep.h"
 #include "core/errors.h"
 #include "core/pool.h"
+#include "core/dist.h"
 
 #include <float.h>
 #include <math.h>
@@ -95,11 +96,13 @@ typedef struct {
     size_t n, nq;
     double *sigma;
     engine_result *info;
+    size_t first;       /* this process's first point (dist.h) */
 } sweep_job;
 
-static int sweep_task(void *ctx, void *ws, size_t k)
+static int sweep_task(void *ctx, void *ws, size_t i)
 {
     const sweep_job *j = ctx;
+    const size_t k = j->first + i;
     problem p;
     engine_result r;
     int st = sweep_grid_problem(j->base, j->axes, j->n, k, &p, NULL);
@@ -116,9 +119,11 @@ int sweep_sigma(const problem *base, const sweep_axis *axes, size_t n, size_t th
     if (!base || !sigma || n > SWEEP_AXES_MAX || (n && !axes))
         return RFBI_EINVAL;
     const size_t np = sweep_grid_points(axes, n);
-    const size_t nt = pool_threads(threads, np);
+    size_t first, count; /* this process's block of the points (all when alone) */
+    dist_block(np, &first, &count);
+    const size_t nt = pool_threads(threads, count);
     sweep_job j = {base, axes, n, model_nq(base->model.n_stories, base->model.base), sigma,
-                   info};
+                   info, first};
     /* one engine a thread: its workspaces and cached filter */
     void **es = calloc(nt, sizeof *es);
     int st = es ? RFBI_OK : RFBI_ENOMEM;
@@ -127,12 +132,19 @@ int sweep_sigma(const problem *base, const sweep_axis *axes, size_t n, size_t th
         st = engine_alloc(&e);
         es[t] = e;
     }
+    size_t badl = 0;
     if (st == RFBI_OK) {
-        const pool_job job = {nt, np, sweep_task, &j, es, NULL};
-        st = pool_run(&job, bad);
+        const pool_job job = {nt, count, sweep_task, &j, es, NULL};
+        st = pool_run(&job, &badl);
     }
     for (size_t t = 0; es && t < nt; t++)
         engine_free(es[t]);
     free(es);
+    /* every process's points into every process's arrays */
+    st = dist_outcome(st, first + badl, bad);
+    if (st == RFBI_OK)
+        st = dist_gather(sigma, j.nq * sizeof *sigma, np);
+    if (st == RFBI_OK && info)
+        st = dist_gather(info, sizeof *info, np);
     return st;
 }

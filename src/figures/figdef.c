@@ -35,7 +35,7 @@ int figdef_apply(config *c, const char *keys, const char *where, char *err, size
 }
 
 typedef struct {
-    config_line_reader rd;
+    inifile_reader rd;
     figdef_file *f;
     figdef_panel *cur;     /* NULL in [figure] */
     int in_figure;
@@ -103,7 +103,7 @@ static int figdef_entry(void *user, const char *section, const char *name, const
     figdef_ctx *x = user;
     if (x->err_line)
         return 0;
-    if (!config_ini_line_ok(&x->rd, x->err, x->errlen))
+    if (!inifile_line_ok(&x->rd, x->err, x->errlen))
         return figdef_fail(x, RFBI_EFORMAT, "%s", x->err);
     figdef_file *f = x->f;
     if (strcmp(section, "figure") == 0) {
@@ -335,7 +335,7 @@ int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t
         return RFBI_ENOMEM;
     }
     *px = (figdef_ctx){{fp, 0, 0, ""}, out, NULL, 0, 0, 0, RFBI_OK, err, errlen};
-    const int r = config_ini_parse(&px->rd, figdef_entry, px, err, errlen);
+    const int r = inifile_parse(&px->rd, figdef_entry, px, err, errlen);
     const int rd = ferror(fp), fault = px->rd.fault;
     const int err_line = px->err_line, err_status = px->err_status;
     free(px);

@@ -243,18 +243,22 @@ int figdiff_data(const char *a, const char *b, double rtol, double atol,
             char *ea, *eb;
             const double va = strtod(pa, &ea), vb = strtod(pb, &eb);
             if (ea == pa || eb == pb) {
-                snprintf(err, errlen, "line %zu, column %zu: not a number", fa.line, col);
+                /* the file whose cell it is, at its own line */
+                snprintf(err, errlen, "%s:%zu, column %zu: not a number", ea == pa ? a : b,
+                         ea == pa ? fa.line : fb.line, col);
                 st = RFBI_EFORMAT;
                 break;
             }
             pa = ea;
             pb = eb;
             out->values++;
-            const double d = fabs(va - vb), scale = fabs(vb);
+            /* the same value, nan and the infinities included, is no difference */
+            const int same = va == vb || (isnan(va) && isnan(vb));
+            const double d = same ? 0.0 : fabs(va - vb), scale = fabs(vb);
             const double rel = scale > 0.0 ? d / scale : (d > 0.0 ? INFINITY : 0.0);
             if (rel > out->max_rel)
                 out->max_rel = rel;
-            if (!(d <= atol + rtol * scale) && !out->differ) {
+            if (!same && !(d <= atol + rtol * scale) && !out->differ) {
                 out->differ = 1;
                 out->row = out->rows;
                 out->col = col;

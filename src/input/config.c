@@ -62,9 +62,11 @@ static const struct {
     [K_DURATION] = {"duration", 0, "timehist: length of record=sample; montecarlo: the "
                                    "averaging window after the transient, s (default 20)"},
     [K_DT] = {"dt", 0, "timehist, montecarlo: step of the samples, s (default 0.01)"},
-    [K_SUBSTEPS] = {"substeps", 0, "timehist: integration steps per record step (default 4); "
-                                   "montecarlo: at least this many (default: omega_max h <= 0.25)"},
-    [K_SAMPLES] = {"samples", 0, "montecarlo: ensemble size (>= 10; default 200)"},
+    [K_SUBSTEPS] = {"substeps", 0, "timehist, montecarlo: RK4 steps per record step, a floor "
+                                   "raised to keep omega_max h <= 0.25 (default 4 in timehist, 1 "
+                                   "in montecarlo)"},
+    [K_SAMPLES] = {"samples", 0, "montecarlo: ensemble size (10..1000000; default 200; 16 bytes "
+                                 "an output a sample)"},
     [K_TRANSIENT] = {"transient", 0, "montecarlo: discarded start, s, or auto (default auto: "
                                      "ln(1e6) / (2 x slowest decay rate))"},
     [K_THREADS] = {"threads", 0, "montecarlo: threads, 0 = one per processor (default 0)"},
@@ -329,7 +331,7 @@ int config_set(config *c, const char *key, const char *value, const char *where,
     case K_DURATION: st = num(key, value, POS, &c->duration, err, errlen); break;
     case K_DT: st = num(key, value, POS, &c->dt, err, errlen); break;
     case K_SUBSTEPS: st = integer(key, value, 1, 1000, &c->substeps, err, errlen); break;
-    case K_SAMPLES: st = integer(key, value, 10, 100000000L, &c->samples, err, errlen); break;
+    case K_SAMPLES: st = integer(key, value, 10, 1000000L, &c->samples, err, errlen); break;
     case K_TRANSIENT:
         if (strcmp(value, "auto") == 0)
             c->transient = -1.0;
@@ -347,74 +349,8 @@ int config_set(config *c, const char *key, const char *value, const char *where,
 
 /* ---- INI ---------------------------------------------------------------- */
 
-enum { FAULT_NONE = 0, FAULT_LONG, FAULT_NUL, FAULT_LINES };
-
-/* libinih's reader: a whole line into str (num bytes: libinih's buffer, at
-   least CONFIG_LINE_MAX + 3), or NULL at the end of the file or on a fault,
-   which stops the parse. */
-static char *line_read(char *str, int num, void *stream)
-{
-    config_line_reader *rd = stream;
-    size_t n = 0;
-    int c;
-    while ((c = getc(rd->fp)) != EOF) {
-        if (c == '\0' || n == CONFIG_LINE_MAX || n + 3 > (size_t)num) {
-            rd->line++;
-            rd->fault = c == '\0' ? FAULT_NUL : FAULT_LONG;
-            return NULL;
-        }
-        str[n++] = (char)c;
-        if (c == '\n')
-            break;
-    }
-    if (n == 0)
-        return NULL;
-    if (++rd->line > CONFIG_LINES_MAX) {
-        rd->fault = FAULT_LINES;
-        return NULL;
-    }
-    str[n] = '\0';
-    memcpy(rd->raw, str, n + 1);
-    return str;
-}
-
-int config_ini_parse(config_line_reader *rd,
-                     int (*handler)(void *user, const char *section, const char *name,
-                                    const char *value),
-                     void *user, char *err, size_t errlen)
-{
-    /* Debian's libinih takes its grammar at run time: a heap line buffer of
-       the limit, no inline comments, no continuation lines */
-    ini_use_stack = false;
-    ini_allow_realloc = false;
-    ini_max_line = CONFIG_LINE_MAX + 3;
-    ini_initial_alloc = CONFIG_LINE_MAX + 3;
-    ini_allow_inline_comments = false;
-    ini_allow_multiline = false;
-    rd->fault = FAULT_NONE;
-    const int r = ini_parse_stream(line_read, rd, handler, user);
-    if (rd->fault == FAULT_NONE)
-        return r;
-    if (rd->fault == FAULT_LONG)
-        snprintf(err, errlen, "a line longer than %d characters (the limit)", CONFIG_LINE_MAX);
-    else if (rd->fault == FAULT_NUL)
-        snprintf(err, errlen, "a NUL byte: the file is text");
-    else
-        snprintf(err, errlen, "more than %d lines (the limit)", CONFIG_LINES_MAX);
-    return r > 0 && r < rd->line ? r : rd->line;
-}
-
-int config_ini_line_ok(const config_line_reader *rd, char *err, size_t errlen)
-{
-    const char *eq = strchr(rd->raw, '='), *colon = strchr(rd->raw, ':');
-    if (eq && (!colon || eq < colon))
-        return 1;
-    snprintf(err, errlen, "a key and its value are KEY = VALUE, with '='");
-    return 0;
-}
-
 typedef struct {
-    config_line_reader rd;
+    inifile_reader rd;
     config *c;
     const char *path;
     int err_line;    /* first handler error, 0 if none */
@@ -434,7 +370,7 @@ static int config_ini_entry(void *user, const char *section, const char *name, c
         snprintf(x->err, x->errlen, "section [%s]: a config file has no sections", section);
         return 0;
     }
-    if (!config_ini_line_ok(&x->rd, x->err, x->errlen)) {
+    if (!inifile_line_ok(&x->rd, x->err, x->errlen)) {
         x->err_line = x->rd.line;
         x->err_status = RFBI_EFORMAT;
         return 0;
@@ -483,12 +419,12 @@ int config_load_ini_stream(config *c, FILE *fp, const char *name, int *line, cha
     if (!x)
         return RFBI_ENOMEM;
     *x = (config_ini_ctx){{fp, 0, 0, ""}, c, name, 0, RFBI_OK, err, errlen};
-    const int st = ini_result(x, config_ini_parse(&x->rd, config_ini_entry, x, err, errlen), line);
+    const int st = ini_result(x, inifile_parse(&x->rd, config_ini_entry, x, err, errlen), line);
     free(x);
     return st;
 }
 
-/* The outcome of a config file's parse r (config_ini_parse). */
+/* The outcome of a config file's parse r (inifile_parse). */
 static int ini_result(const config_ini_ctx *x, int r, int *line)
 {
     if (ferror(x->rd.fp)) {

@@ -12,6 +12,7 @@
 #define CONFIG_H
 
 #include "core/problem.h"
+#include "input/inifile.h"
 #include "nonlinear/montecarlo.h"
 #include "nonlinear/record.h"
 #include "core/sbuf.h"
@@ -76,43 +77,6 @@ int config_load_ini(config *c, const char *path, int *line, char *err, size_t er
    messages call it.  The caller closes fp. */
 int config_load_ini_stream(config *c, FILE *fp, const char *name, int *line, char *err,
                            size_t errlen);
-
-/*
- * THE INI GRAMMAR of config and figure files (libinih, set up here): a line
- * is blank, a comment (its first non-blank character ';' or '#'), a
- * [section], or KEY = VALUE with '=' (not ':'); no comment after a value,
- * no continuation lines; a line holds at most CONFIG_LINE_MAX characters and
- * no NUL byte, and a file at most CONFIG_LINES_MAX lines.  A line outside
- * the grammar is an error naming its line, never a part of it read.
- */
-#define CONFIG_LINE_MAX 4095
-#define CONFIG_LINES_MAX 100000
-
-/* The reader that config_ini_parse hands libinih: it counts the lines (so
-   that handlers can name the line of an entry), keeps the one read, and
-   refuses what the grammar does not allow. */
-typedef struct {
-    FILE *fp;
-    int line;                       /* lines read so far */
-    int fault;                      /* 0, or why reading stopped (config_ini_parse) */
-    char raw[CONFIG_LINE_MAX + 2];  /* the line being parsed, as read */
-} config_line_reader;
-
-/*
- * Parse fp with handler (libinih's ini_handler) under the grammar above, rd
- * being the handler's reader (rd->fp = fp, rd->line = 0 on entry).  Returns
- * 0, or the first line at fault: then err says why when the reader or the
- * grammar refused it (a handler's own error is the handler's to keep).
- * Errors: those lines; ferror is the caller's to check.
- */
-int config_ini_parse(config_line_reader *rd,
-                     int (*handler)(void *user, const char *section, const char *name,
-                                    const char *value),
-                     void *user, char *err, size_t errlen);
-
-/* In a handler: 1 if the line being parsed writes KEY = VALUE with '=' (not
-   "KEY : VALUE", which libinih would take too); else err says so. */
-int config_ini_line_ok(const config_line_reader *rd, char *err, size_t errlen);
 
 /*
  * Check the keys together and derive model.xi and spectrum: a damping list

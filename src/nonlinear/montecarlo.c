@@ -5,6 +5,7 @@
  */
 #include "nonlinear/montecarlo.h"
 #include "core/pool.h"
+#include "core/dist.h"
 #include "core/errors.h"
 #include "nonlinear/sample.h"
 #include "nonlinear/timehist.h"
@@ -146,6 +147,7 @@ struct run_shared {
     montecarlo_progress progress;
     void *ctx;
     double *ms, *peak;
+    size_t first;             /* this process's first sample (dist.h) */
 };
 
 /* Sample i into row i of ms and peak. */
@@ -191,8 +193,8 @@ static int run_sample(run_worker *w, size_t i)
 /* The pool's task: sample i with this thread's workspace. */
 static int run_task(void *ctx, void *ws, size_t i)
 {
-    (void)ctx;
-    return run_sample(ws, i);
+    const run_shared *sh = ctx;
+    return run_sample(ws, sh->first + i);
 }
 
 static void run_progress(void *ctx, size_t done, size_t total)
@@ -220,9 +222,11 @@ int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
         (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED) || plan->substeps < 1 ||
         plan->n_transient + plan->n_window > plan->m)
         return RFBI_EINVAL;
-    const size_t nt = montecarlo_threads(o);
+    size_t first, count; /* this process's block of the samples (all when alone) */
+    dist_block(o->samples, &first, &count);
+    const size_t nt = pool_threads(o->threads, count);
     run_shared sh = {mdl, {mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax}, o, plan, progress,
-                     ctx, ms, peak};
+                     ctx, ms, peak, first};
     run_worker *wk = calloc(nt, sizeof *wk);
     void **ws = calloc(nt, sizeof *ws);
     int st = wk && ws ? RFBI_OK : RFBI_ENOMEM;
@@ -242,14 +246,21 @@ int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
                 st = RFBI_ENOMEM;
         }
     }
+    size_t badl = 0;
     if (st == RFBI_OK) {
-        const pool_job job = {nt, o->samples, run_task, &sh, ws, run_progress};
-        st = pool_run(&job, bad);
+        const pool_job job = {nt, count, run_task, &sh, ws, run_progress};
+        st = pool_run(&job, &badl);
     }
     for (size_t t = 0; wk && t < nt; t++)
         worker_release(&wk[t]);
     free(wk);
     free(ws);
+    /* every process's samples into every process's rows */
+    st = dist_outcome(st, first + badl, bad);
+    if (st == RFBI_OK)
+        st = dist_gather(ms, mdl->nq * sizeof *ms, o->samples);
+    if (st == RFBI_OK)
+        st = dist_gather(peak, mdl->nq * sizeof *peak, o->samples);
     return st;
 }
 

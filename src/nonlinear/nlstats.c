@@ -56,7 +56,7 @@ int nlstats_mc(engine *e, const problem *p, const montecarlo_opts *o, qcache *qc
         st = RFBI_ENOMEM;
     for (size_t k = 0; st == RFBI_OK && k < res.nq; k++) {
         montecarlo_stat sm;
-        double pk, pd;
+        double pk = 0.0, pd = 0.0;
         st = montecarlo_result_stat(&res, k, 1, &sm, &pk);
         if (st == RFBI_OK)
             st = montecarlo_result_stat(&res, k, 0, &sm, &pd);
@@ -81,24 +81,42 @@ int nlstats_mc(engine *e, const problem *p, const montecarlo_opts *o, qcache *qc
     return st;
 }
 
+typedef struct {
+    size_t nq;
+    double *peak; /* [nq] the running max |x| */
+} peak_ctx;
+
+/* A history's row: the running peaks (the history itself is not kept). */
+static int peak_row(void *ctx, size_t i, const double *x, int stuck, double F)
+{
+    (void)i;
+    (void)stuck;
+    (void)F;
+    const peak_ctx *c = ctx;
+    for (size_t k = 0; k < c->nq; k++)
+        c->peak[k] = fmax(c->peak[k], fabs(x[k]));
+    return RFBI_OK;
+}
+
 /* The history of c under rec, its peaks, and the prediction (every output). */
 static int record_compute(engine *e, const problem *c, const record *rec, size_t substeps,
                           double T, double *out, size_t *nq)
 {
     model *m = NULL;
-    double fcap, *x = NULL, *row = NULL, *lam = NULL, *sigma = NULL;
+    double fcap, *pk = NULL, *row = NULL, *lam = NULL, *sigma = NULL;
     engine_result r, rp;
     int st = timehist_model_alloc(&c->model, c->have_mu, c->mu, &m, &fcap);
     if (st == RFBI_OK) {
-        x = malloc(rec->n * m->nq * sizeof *x);
+        pk = calloc(m->nq, sizeof *pk);
         row = malloc((m->nq + 1) * sizeof *row);
         lam = malloc(3 * m->nq * sizeof *lam);
         sigma = malloc(m->nq * sizeof *sigma);
-        st = x && row && lam && sigma ? RFBI_OK : RFBI_ENOMEM;
+        st = pk && row && lam && sigma ? RFBI_OK : RFBI_ENOMEM;
     }
+    peak_ctx pc = {m ? m->nq : 0, pk};
     if (st == RFBI_OK)
-        st = timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, substeps,
-                                TIMEHIST_OMEGA_H, x, NULL, NULL);
+        st = timehist_model_stream(m, fcap, rec->acc, rec->n, rec->dt, substeps,
+                                   TIMEHIST_OMEGA_H, peak_row, &pc);
     /* the prediction: sigma, and the moments of the spectrum on a fine grid
        (16384 points at 0.01 s: f_j = j / 163.84 s up to 50 Hz) */
     if (st == RFBI_OK)
@@ -108,13 +126,11 @@ static int record_compute(engine *e, const problem *c, const record *rec, size_t
     if (st == RFBI_OK)
         st = montecarlo_moments(e, m->nq, 16384, 0.01, row, lam);
     for (size_t k = 0; st == RFBI_OK && k < m->nq; k++) {
-        double peak = 0.0, pf = 0.0;
-        for (size_t i = 0; i < rec->n; i++)
-            peak = fmax(peak, fabs(x[i * m->nq + k]));
+        double pf = 0.0;
         const double *l = lam + 3 * k;
         if (l[0] > 0.0)
             st = montecarlo_peak_factor(l[0], l[1], l[2], T, 1, &pf);
-        out[NLSTATS_REC_PER * k + NLSTATS_REC_PEAK] = peak;
+        out[NLSTATS_REC_PER * k + NLSTATS_REC_PEAK] = pk[k];
         out[NLSTATS_REC_PER * k + NLSTATS_REC_PRED] = pf * sigma[k];
     }
     if (st == RFBI_OK) {
@@ -123,7 +139,7 @@ static int record_compute(engine *e, const problem *c, const record *rec, size_t
         out[NLSTATS_REC_PGA(m->nq)] = rec->pga;
     }
     model_free(m);
-    free(x);
+    free(pk);
     free(row);
     free(lam);
     free(sigma);

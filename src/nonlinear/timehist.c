@@ -405,33 +405,59 @@ int timehist_model_substeps(const model *mdl, double dt, size_t substeps, double
     return RFBI_OK;
 }
 
-int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
-                       size_t substeps, double omega_h, double *out, int *stuck, double *F)
+int timehist_model_stream(const model *mdl, double fmax, const double *ag, size_t npts,
+                          double dt, size_t substeps, double omega_h, timehist_row_fn row,
+                          void *ctx)
 {
     size_t ns;
-    if (!mdl || !ag || !out || npts < 1 || !(fmax >= 0.0) ||
+    if (!mdl || !ag || !row || npts < 1 || !(fmax >= 0.0) ||
         (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED) ||
         timehist_model_substeps(mdl, dt, substeps, omega_h, &ns) != RFBI_OK)
         return RFBI_EINVAL;
     const timehist_system sys = {mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
     timehist_workspace *w = NULL;
-    double *qdd = malloc(mdl->n * sizeof *qdd);
-    int st = qdd ? timehist_workspace_alloc(mdl->n, &w) : RFBI_ENOMEM;
+    double *qdd = malloc(mdl->n * sizeof *qdd), *out = malloc(mdl->nq * sizeof *out);
+    int st = qdd && out ? timehist_workspace_alloc(mdl->n, &w) : RFBI_ENOMEM;
     if (st == RFBI_OK)
         st = timehist_start(w, &sys, NULL, NULL, ag[0]);
     for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
         timehist_state s;
         timehist_get(w, &s);
         timehist_accel(w, &sys, ag[i], qdd);
-        model_state_outputs(mdl, s.q, s.v, qdd, ag[i], out + i * mdl->nq);
-        if (stuck)
-            stuck[i] = s.stuck;
-        if (F)
-            F[i] = s.F;
-        if (i + 1 < npts)
+        model_state_outputs(mdl, s.q, s.v, qdd, ag[i], out);
+        st = row(ctx, i, out, s.stuck, s.F);
+        if (st == RFBI_OK && i + 1 < npts)
             st = timehist_advance(w, &sys, dt, ns, ag[i], ag[i + 1]);
     }
     timehist_workspace_free(w);
     free(qdd);
+    free(out);
     return st;
+}
+
+typedef struct {
+    size_t nq;
+    double *out, *F;
+    int *stuck;
+} store_ctx;
+
+/* timehist_model_run's rows: kept whole. */
+static int store_row(void *ctx, size_t i, const double *x, int stuck, double F)
+{
+    const store_ctx *c = ctx;
+    memcpy(c->out + i * c->nq, x, c->nq * sizeof *x);
+    if (c->stuck)
+        c->stuck[i] = stuck;
+    if (c->F)
+        c->F[i] = F;
+    return RFBI_OK;
+}
+
+int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
+                       size_t substeps, double omega_h, double *out, int *stuck, double *F)
+{
+    if (!mdl || !out)
+        return RFBI_EINVAL;
+    store_ctx c = {mdl->nq, out, F, stuck};
+    return timehist_model_stream(mdl, fmax, ag, npts, dt, substeps, omega_h, store_row, &c);
 }

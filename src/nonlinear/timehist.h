@@ -124,4 +124,19 @@ int timehist_model_substeps(const model *mdl, double dt, size_t substeps, double
 int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
                        size_t substeps, double omega_h, double *out, int *stuck, double *F);
 
+/* Called with each row of a history: i, the nq outputs at t = i dt (valid
+   for the call only), the stick state and the friction force; a status
+   other than RFBI_OK stops the run with it. */
+typedef int (*timehist_row_fn)(void *ctx, size_t i, const double *x, int stuck, double F);
+
+/*
+ * The same history handed to row one step at a time instead of kept: the
+ * memory is the model's and the workspace's, whatever npts (what a caller
+ * keeps is its own).  timehist_model_run is this with every row stored.
+ * Errors: those of timehist_model_run, and row's.
+ */
+int timehist_model_stream(const model *mdl, double fmax, const double *ag, size_t npts,
+                          double dt, size_t substeps, double omega_h, timehist_row_fn row,
+                          void *ctx);
+
 #endif

@@ -50,6 +50,7 @@ static int form_let(ev *e)
     char name[TMPL_NAME_MAX];
     int st = def_name(e, name, "let");
     val v;
+    memset(&v, 0, sizeof v);
     if (st == RFBI_OK)
         st = tmpl_parse_expr(e, &v);
     char shown[TMPL_SHOWN_MAX];

@@ -381,7 +381,9 @@ static int parse_primary(ev *e, val *out)
     return tmpl_fail(e, RFBI_EINVAL, off, "unknown function or name '%s'", name);
 }
 
-static int parse_unary(ev *e, val *out)
+static int parse_unary(ev *e, val *out);
+
+static int unary_body(ev *e, val *out)
 {
     if (tmpl_is_op(peek(e), "-")) {
         const size_t off = peek(e)->off;
@@ -398,6 +400,20 @@ static int parse_unary(ev *e, val *out)
         return RFBI_OK;
     }
     return parse_primary(e, out);
+}
+
+/* unary_body with the nesting counted: a template is input, and a deep enough
+   nest of parentheses, minus signs or nots would overflow the stack. */
+static int parse_unary(ev *e, val *out)
+{
+    if (++e->depth > TMPL_DEPTH_MAX) {
+        e->depth--;
+        return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
+                         TMPL_DEPTH_MAX / 2);
+    }
+    const int st = unary_body(e, out);
+    e->depth--;
+    return st;
 }
 
 static int binary(ev *e, val *l, const val *r, const char *op, size_t off)
@@ -488,7 +504,9 @@ static int parse_cmp(ev *e, val *out)
     return st;
 }
 
-static int parse_not(ev *e, val *out)
+static int parse_not(ev *e, val *out);
+
+static int not_body(ev *e, val *out)
 {
     if (tmpl_is_word(peek(e), "not")) {
         const size_t off = peek(e)->off;
@@ -505,6 +523,20 @@ static int parse_not(ev *e, val *out)
         return RFBI_OK;
     }
     return parse_cmp(e, out);
+}
+
+/* not_body with the nesting counted: a template is input, and a deep enough
+   nest of parentheses, minus signs or nots would overflow the stack. */
+static int parse_not(ev *e, val *out)
+{
+    if (++e->depth > TMPL_DEPTH_MAX) {
+        e->depth--;
+        return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
+                         TMPL_DEPTH_MAX / 2);
+    }
+    const int st = not_body(e, out);
+    e->depth--;
+    return st;
 }
 
 static int parse_and(ev *e, val *out)

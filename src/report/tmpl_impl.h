@@ -32,6 +32,7 @@
 #define TMPL_NAME_MAX 64
 #define TMPL_SWEEP_MAX 100000
 #define TMPL_TABLE_COLS 24
+#define TMPL_DEPTH_MAX 128 /* nested unary and not levels: two a parenthesis */
 
 typedef enum { T_END = 0, T_NUM, T_ID, T_KV, T_SET, T_STR, T_OP, T_PIPE, T_FMT } ttype;
 
@@ -88,6 +89,7 @@ typedef struct {
     char *err;
     size_t errlen;
     int failed;
+    int depth;                   /* of the expression being parsed */
 } ev;
 
 /* The token at the parse position. */
