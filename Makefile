@@ -42,7 +42,7 @@ HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
 .PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
-        fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi \
+        fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi install uninstall test-install \
         check-figures update-figures
 all: deps
 	@$(MAKE) --no-print-directory build/rfbi
@@ -207,9 +207,10 @@ FUZZ_S   ?= 60
 FUZZERS  := $(patsubst tests/fuzz/%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
 FUZZ_CFLAGS = $(WARN) -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined \
               -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS)
+# (each package asked of dpkg: clang alone, without its recommended runtime,
+# cannot link a fuzzer)
 fuzz-deps:
-	@DEPS_TOOLS="$(FUZZ_CC)" DEPS_FILES="$(shell $(FUZZ_CC) -print-file-name=libclang_rt.fuzzer-x86_64.a 2>/dev/null | grep /)" \
-	  sh .ci/deps.sh $(FUZZ_PACKAGES)
+	@sh .ci/deps.sh $(FUZZ_PACKAGES)
 fuzz: deps fuzz-deps
 	@$(MAKE) --no-print-directory fuzz-run
 fuzz-run: $(addprefix build/fuzz/,$(FUZZERS))
@@ -228,7 +229,7 @@ build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzzutil.h build/fuzz/librfbi.
 MPI_PACKAGES := libopenmpi-dev openmpi-bin
 MPIRUN       ?= mpirun --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root)
 mpi-deps:
-	@DEPS_PKGCONFIG="ompi-c" DEPS_TOOLS="mpirun" sh .ci/deps.sh $(MPI_PACKAGES)
+	@sh .ci/deps.sh $(MPI_PACKAGES)
 mpi: deps mpi-deps
 	@$(MAKE) --no-print-directory build/rfbi-mpi
 build/mpi/obj/core/dist.o: src/core/dist.c src/core/dist.h src/core/errors.h
@@ -241,3 +242,41 @@ build/rfbi-mpi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC) $(filter-out src/cor
 test-mpi: mpi
 	@$(MAKE) --no-print-directory build/rfbi
 	@MPIRUN="$(MPIRUN)" sh tests/test-mpi.sh build/rfbi build/rfbi-mpi
+
+# ---- install: the programs, the static and the shared library (soname
+# librfbi.so.$(SOVERSION)), the headers under include/rfbi/ (each layer its
+# folder, so "core/engine.h" resolves with -I$(includedir)/rfbi, as
+# pkg-config --cflags rfbi gives it) and lib/pkgconfig/rfbi.pc ----
+PREFIX     ?= /usr/local
+DESTDIR    ?=
+SOVERSION  := 0
+LIBVERSION := 0.1.0
+PUB_HDRS   := $(filter-out %_impl.h src/core/covariance_ws.h,$(wildcard $(foreach l,$(LAYERS),src/$(l)/*.h)))
+build/pic/obj/%.o: src/%.c $(HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -fPIC -c $< -o $@
+build/librfbi.so.$(LIBVERSION): $(patsubst src/%.c,build/pic/obj/%.o,$(LIB_SRC))
+	$(CC) $(CFLAGS_ALL) -shared -Wl,-soname,librfbi.so.$(SOVERSION) -o $@ $^ $(LDLIBS_ALL)
+build/rfbi.pc: Makefile
+	@printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
+	  'Name: rfbi' 'Description: stochastic response of buildings on resilient-friction base isolators' \
+	  'Version: $(LIBVERSION)' 'Requires.private: $(PKGS)' 'Cflags: -I$${includedir}/rfbi' \
+	  'Libs: -L$${libdir} -lrfbi' 'Libs.private: -lm -pthread' > $@
+install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION) build/rfbi.pc
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 755 build/rfbi build/bin/figdiff $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 build/librfbi.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 build/librfbi.so.$(LIBVERSION) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf librfbi.so.$(LIBVERSION) $(DESTDIR)$(PREFIX)/lib/librfbi.so.$(SOVERSION)
+	ln -sf librfbi.so.$(SOVERSION) $(DESTDIR)$(PREFIX)/lib/librfbi.so
+	install -m 644 build/rfbi.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
+	for h in $(PUB_HDRS); do d=$(DESTDIR)$(PREFIX)/include/rfbi/$$(basename $$(dirname $$h)); \
+	  install -d $$d && install -m 644 $$h $$d/; done
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/rfbi $(DESTDIR)$(PREFIX)/bin/figdiff
+	rm -f $(DESTDIR)$(PREFIX)/lib/librfbi.a $(DESTDIR)$(PREFIX)/lib/librfbi.so*
+	rm -f $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
+	rm -rf $(DESTDIR)$(PREFIX)/include/rfbi
+# a scratch install, then examples/ built against it with pkg-config and run
+test-install: deps
+	@sh tests/test-install.sh

@@ -522,6 +522,23 @@ static void test_an_option_given_twice_exits_2(void **state)
                        "--format", "twice");
 }
 
+static void test_the_records_folder_comes_from_the_environment_when_it_names_one(void **state)
+{
+    (void)state;
+    setenv("RFBI_RECORDS", "/nonexistent/records", 1);
+    run_result r = run_rfbi((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", NULL});
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "/nonexistent/records/elcentro-1940-NS.AT2"));
+    run_free(&r);
+    /* the command line wins over the environment */
+    run_result w = run_rfbi((const char *[]){"timehist", "record=elcentro-1940-NS.AT2",
+                                             "records=/elsewhere", NULL});
+    assert_int_equal(w.status, 2);
+    assert_non_null(strstr(w.err, "/elsewhere/elcentro-1940-NS.AT2"));
+    run_free(&w);
+    unsetenv("RFBI_RECORDS");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -553,6 +570,7 @@ int main(void)
         cmocka_unit_test(test_a_numerical_failure_exits_1_saying_why_and_leaks_nothing),
         cmocka_unit_test(test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow),
         cmocka_unit_test(test_an_option_given_twice_exits_2),
+        cmocka_unit_test(test_the_records_folder_comes_from_the_environment_when_it_names_one),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

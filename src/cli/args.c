@@ -259,6 +259,11 @@ config *cli_config(const cli_command *cmd, const cli_args *a, sweep_axis *axes, 
     }
     config_default(c);
     char err[2 * CONFIG_ERR_MAX];
+    /* the records' folder from the environment, when it names one: then a
+       record name finds its file from any working folder */
+    const char *env = getenv("RFBI_RECORDS");
+    if (env && *env && config_set(c, "records", env, "RFBI_RECORDS", err, sizeof err) != RFBI_OK)
+        cli_die("environment: RFBI_RECORDS: %s", err);
     if (a->config) {
         int line = 0, st;
         const int in = strcmp(a->config, "-") == 0;

@@ -1,0 +1,27 @@
+#!/bin/sh
+# test-install.sh — make install into a scratch DESTDIR, then the C example
+# built against the installed files alone (pkg-config --cflags --libs rfbi,
+# the shared library), run and compared with `rfbi sigma --format csv` to
+# the last printed digit; the installed rfbi runs; make uninstall removes
+# every installed file.
+set -eu
+dest=$(mktemp -d)
+trap 'rm -rf "$dest"' EXIT
+prefix=/usr/local
+make --no-print-directory -s install DESTDIR="$dest" PREFIX="$prefix" >/dev/null
+root=$dest$prefix
+export PKG_CONFIG_PATH="$root/lib/pkgconfig"
+flags=$(pkg-config --define-variable=prefix="$root" --cflags --libs rfbi)
+cc -std=c11 -Wall -Wextra -Wpedantic -Werror examples/sigma.c $flags -o "$dest/sigma"
+# the shared library is the one linked (not the static one)
+readelf -d "$dest/sigma" | grep -q 'librfbi.so.0' || { echo "test-install: not linked to librfbi.so.0"; exit 1; }
+for keys in "" "Ts=0.8 mu=0.04" "base=fixed N=3 xi=0.05"; do
+  LD_LIBRARY_PATH="$root/lib" "$dest/sigma" $keys > "$dest/got"
+  "$root/bin/rfbi" sigma $keys --format csv > "$dest/want"
+  cmp -s "$dest/got" "$dest/want" || { echo "test-install: the example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }
+done
+"$root/bin/rfbi" --version | grep -q '^rfbi ' || { echo "test-install: the installed rfbi does not run"; exit 1; }
+make --no-print-directory -s uninstall DESTDIR="$dest" PREFIX="$prefix" >/dev/null
+left=$(find "$root" -type f -o -type l | head -3)
+[ -z "$left" ] || { echo "test-install: make uninstall left $left"; exit 1; }
+echo "test-install: installed, the example built with pkg-config matches rfbi sigma, uninstalled"
