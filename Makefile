@@ -34,15 +34,18 @@ LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(LDLIBS)
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 
+# the shared library's version (soname librfbi.so.$(SOVERSION))
+SOVERSION  := 0
+LIBVERSION := 0.1.0
 # the layers, bottom up; an include points only down (README.md, "Layout")
-LAYERS   := core nonlinear input figures report
+LAYERS   := core nonlinear input api figures report
 LIB_SRC  := $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
 CLI_SRC  := $(filter-out src/cli/figdiff_main.c src/cli/swapdirs_main.c,$(wildcard src/cli/*.c))
 HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
 .PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
-        fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi install uninstall test-install \
+        fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi install uninstall test-install junit \
         check-figures update-figures
 all: deps
 	@$(MAKE) --no-print-directory build/rfbi
@@ -59,6 +62,7 @@ RFBI_VERSION := $(shell git describe --always --tags $(SRC_COMMIT) 2>/dev/null |
 export SOURCE_DATE_EPOCH := $(or $(shell git log -1 --format=%ct -- . ':(exclude)report' 2>/dev/null),0)
 export FORCE_SOURCE_DATE := 1
 export TZ := UTC
+export PYTHONDONTWRITEBYTECODE := 1
 
 # the version header is rewritten (when the Makefile is read) only when the
 # version changes, so an unchanged tree stays up to date for make -q
@@ -73,8 +77,10 @@ build/obj/%.o: src/%.c $(HDRS)
 build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 # only the CLI carries the version, so a new version recompiles main.o alone
-build/obj/cli/main.o build/asan/obj/cli/main.o: build/version.h
-build/obj/cli/main.o build/asan/obj/cli/main.o: CFLAGS += -include build/version.h
+build/obj/cli/main.o build/asan/obj/cli/main.o build/obj/api/rfbi.o build/asan/obj/api/rfbi.o \
+build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o: build/version.h
+build/obj/cli/main.o build/asan/obj/cli/main.o build/obj/api/rfbi.o build/asan/obj/api/rfbi.o \
+build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o: CFLAGS += -include build/version.h
 build/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
 build/bin/figdiff: build/obj/cli/figdiff_main.o build/librfbi.a | build/bin
@@ -106,8 +112,11 @@ test: deps
 	@$(MAKE) --no-print-directory test-plain test-sanitize
 
 # Each test binary runs with RFBI_BIN naming the rfbi program of its build.
-test-plain: $(addprefix build/tests/,$(TESTS))
+test-plain: $(addprefix build/tests/,$(TESTS)) build/librfbi.so.$(LIBVERSION)
 	@sh tests/check-layers.sh
+	@if command -v python3 >/dev/null 2>&1; then \
+	  PYTHONDONTWRITEBYTECODE=1 RFBI_LIB=build/librfbi.so.$(LIBVERSION) RFBI_BIN=build/rfbi \
+	  python3 -m unittest discover -s python -p 'test_*.py' || exit 1; fi
 	@fail=0; for t in $(TESTS); do \
 	  RFBI_BIN=build/rfbi FIGDIFF_BIN=build/bin/figdiff ./build/tests/$$t || fail=1; done; \
 	  test $$fail -eq 0 && echo "plain build: all test binaries passed"
@@ -178,15 +187,36 @@ build/report/swapped: build/rfbi build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(L
 # ---- figure-diff checks: every panel regenerated into build/figdiff/result and
 # compared, data and pixels, with the committed report/figures (git HEAD) ----
 FIGDIR   ?= figures
-FIG_TOL  ?= 2
+FIG_TOL  ?=
 check-figures: deps
 	@$(MAKE) --no-print-directory build/rfbi build/bin/figdiff
-	@FIG_TOL=$(FIG_TOL) sh tests/check-figures.sh $(FIGDIR) build/figdiff build/rfbi build/bin/figdiff
-# accept the regenerated figures as the new baseline (then commit report/)
+	@FIG_TOL=$(FIG_TOL) PANELS=$(PANELS) sh tests/check-figures.sh $(FIGDIR) build/figdiff build/rfbi build/bin/figdiff
+# accept the regenerated figures as the new baseline (then commit report/):
+# every panel, or PANELS=fig5a,fig5b alone (only the definitions holding
+# them are recomputed); the tools that drew them go to report/figures/VERSIONS
 update-figures: deps
-	@rm -f build/figstamps/*.stamp report/figures/fig1.png
-	@$(MAKE) --no-print-directory figures-build
-	@echo "update-figures: report/figures regenerated; commit them to make them the baseline"
+	@$(MAKE) --no-print-directory build/rfbi
+	@if [ -n "$(PANELS)" ]; then \
+	  rm -rf build/update && mkdir -p build/update && \
+	  for p in $$(echo "$(PANELS)" | tr ',' ' '); do found=0; \
+	    if [ "$$p" = fig1 ]; then ./build/rfbi fig1 --out build/update || exit 1; found=1; fi; \
+	    for f in $(FIGDEFS); do if ./build/rfbi figures --tolerances $$f | grep -q "^$$p "; then \
+	      [ -e build/update/$$p.png ] || ./build/rfbi figures --out build/update --cache build/cache $$f || exit 1; \
+	      found=1; fi; done; \
+	    [ $$found -eq 1 ] || { echo "update-figures: no panel $$p"; exit 1; }; \
+	    cp build/update/$$p.dat build/update/$$p.gp build/update/$$p.png build/update/$$p.pdf report/figures/ 2>/dev/null || \
+	      cp build/update/$$p.png build/update/$$p.pdf report/figures/; done; \
+	else rm -f build/figstamps/*.stamp report/figures/fig1.png && \
+	  $(MAKE) --no-print-directory figures-build; fi
+	@sh tests/figure-versions.sh > report/figures/VERSIONS
+	@echo "update-figures: report/figures regenerated$(if $(PANELS), ($(PANELS))); commit them to make them the baseline"
+
+# the unit tests' results as JUnit XML (cmocka writes it), build/junit/<test>.xml
+junit: $(addprefix build/tests/,$(TESTS))
+	@mkdir -p build/junit
+	@for t in $(TESTS); do CMOCKA_MESSAGE_OUTPUT=xml CMOCKA_XML_FILE=build/junit/$$t.xml \
+	  RFBI_BIN=build/rfbi FIGDIFF_BIN=build/bin/figdiff ./build/tests/$$t >/dev/null 2>&1; done; \
+	  echo "junit: build/junit/*.xml"
 
 bench: deps
 	@$(MAKE) --no-print-directory build/bench/bench build/rfbi
@@ -249,9 +279,7 @@ test-mpi: mpi
 # pkg-config --cflags rfbi gives it) and lib/pkgconfig/rfbi.pc ----
 PREFIX     ?= /usr/local
 DESTDIR    ?=
-SOVERSION  := 0
-LIBVERSION := 0.1.0
-PUB_HDRS   := $(filter-out %_impl.h src/core/covariance_ws.h,$(wildcard $(foreach l,$(LAYERS),src/$(l)/*.h)))
+PUB_HDRS   := $(filter-out %_impl.h src/core/covariance_ws.h src/api/rfbi.h,$(wildcard $(foreach l,$(LAYERS),src/$(l)/*.h)))
 build/pic/obj/%.o: src/%.c $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) -fPIC -c $< -o $@
@@ -260,7 +288,7 @@ build/librfbi.so.$(LIBVERSION): $(patsubst src/%.c,build/pic/obj/%.o,$(LIB_SRC))
 build/rfbi.pc: Makefile
 	@printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
 	  'Name: rfbi' 'Description: stochastic response of buildings on resilient-friction base isolators' \
-	  'Version: $(LIBVERSION)' 'Requires.private: $(PKGS)' 'Cflags: -I$${includedir}/rfbi' \
+	  'Version: $(LIBVERSION)' 'Requires.private: $(PKGS)' 'Cflags: -I$${includedir} -I$${includedir}/rfbi' \
 	  'Libs: -L$${libdir} -lrfbi' 'Libs.private: -lm -pthread' > $@
 install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION) build/rfbi.pc
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
@@ -272,6 +300,7 @@ install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION) bu
 	install -m 644 build/rfbi.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
 	for h in $(PUB_HDRS); do d=$(DESTDIR)$(PREFIX)/include/rfbi/$$(basename $$(dirname $$h)); \
 	  install -d $$d && install -m 644 $$h $$d/; done
+	install -m 644 src/api/rfbi.h $(DESTDIR)$(PREFIX)/include/rfbi/rfbi.h
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/rfbi $(DESTDIR)$(PREFIX)/bin/figdiff
 	rm -f $(DESTDIR)$(PREFIX)/lib/librfbi.a $(DESTDIR)$(PREFIX)/lib/librfbi.so*

@@ -4,15 +4,20 @@
 # Regenerates every panel of FIGDIR/*.ini (and Fig. 1) into OUT/result,
 # takes the baseline from the committed report/figures (git HEAD, not the
 # working tree, which `make report` may have rewritten), compares each
-# panel's data file (relative 1e-9, absolute 1e-300: the numbers are
-# deterministic, so only a change of model or numerics moves them) and PNG
-# (RMS in 0-255 units <= FIG_TOL, default 2), writes OUT/diff/<panel>.png and
-# a summary page (OUT/summary.md, OUT/summary.html), prints one line per
-# panel, and exits 1 if any panel is outside its tolerance (2 on an error).
+# panel's data file (relative tol_data of its definition, default 1e-9;
+# absolute 1e-300: the numbers are deterministic, so only a change of model
+# or numerics moves them), its PNG and its PDF rasterised (RMS in 0-255
+# units <= tol_png, default 2; FIG_TOL= overrides every panel's), writes
+# OUT/diff/<panel>.png, a summary page (OUT/summary.md, OUT/summary.html) and
+# a JUnit XML report (OUT/junit.xml), prints one line per panel, warns when
+# this machine's gnuplot, cairo or font differ from the baseline's
+# (report/figures/VERSIONS), and exits 1 if any panel is outside its
+# tolerance (2 on an error).  PANELS=fig5a,fig5b checks those panels alone.
 set -u
 figdir=$1 out=$2 rfbi=$3 figdiff=$4
-tol=${FIG_TOL:-2}
-rm -rf "$out" && mkdir -p "$out/baseline" "$out/result" "$out/diff" || exit 2
+panels=$(printf '%s' "${PANELS:-}" | tr ',' ' ')
+chosen() { [ -z "$panels" ] && return 0; for p in $panels; do [ "$p" = "$1" ] && return 0; done; return 1; }
+rm -rf "$out" && mkdir -p "$out/baseline" "$out/result" "$out/diff" "$out/pdf" || exit 2
 if ! git archive HEAD report/figures 2>/dev/null | tar -x -C "$out/baseline" --strip-components=2; then
     echo "check-figures: cannot read the committed report/figures (git HEAD)" >&2
     exit 2
@@ -22,16 +27,34 @@ if ! "$rfbi" figures --out "$out/result" "$figdir"/*.ini 2>"$out/rfbi.log" ||
     cat "$out/rfbi.log" >&2
     exit 2
 fi
+"$rfbi" figures --tolerances "$figdir"/*.ini > "$out/tolerances" 2>>"$out/rfbi.log" || exit 2
+tol_of() { # panel, column (2: png, 3: data), default
+    v=$(awk -v id="$1" -v c="$2" '$1 == id {print $c}' "$out/tolerances")
+    [ -n "$v" ] && echo "$v" || echo "$3"
+}
+# the tools that made the baseline, against this machine's
+sh tests/figure-versions.sh > "$out/VERSIONS.here"
+if [ -f "$out/baseline/VERSIONS" ] && ! cmp -s "$out/baseline/VERSIONS" "$out/VERSIONS.here"; then
+    echo "check-figures: warning: this machine's gnuplot, cairo or font differ from the baseline's:" >&2
+    diff "$out/baseline/VERSIONS" "$out/VERSIONS.here" | sed -n 's/^[<>]/check-figures:   &/p' >&2
+fi
 md="$out/summary.md"
 html="$out/summary.html"
+junit="$out/junit.xml"
+: > "$out/junit.cases"
+tol=${FIG_TOL:-2}
 printf '# Figure check\n\nBaseline: the committed `report/figures` (git HEAD, %s). Result: regenerated from `%s/*.ini`. Image tolerance: RMS %s (0-255 units); data: relative 1e-9.\n\n| panel | status | RMS | data | baseline | result | diff |\n|---|---|---:|---|---|---|---|\n' \
     "$(git rev-parse --short HEAD)" "$figdir" "$tol" > "$md"
 printf '<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>Figure check</title>\n<style>body{font-family:sans-serif} img{width:380px} td{vertical-align:top;padding:4px} .FAIL{color:#b00;font-weight:bold}</style></head><body>\n<h1>Figure check</h1><p>Baseline: committed report/figures (git HEAD %s); result: regenerated from %s/*.ini; image tolerance RMS %s.</p>\n<table><tr><th>panel</th><th>status</th><th>RMS</th><th>data</th><th>baseline</th><th>result</th><th>diff</th></tr>\n' \
     "$(git rev-parse --short HEAD)" "$figdir" "$tol" > "$html"
 fail=0
+ncases=0 nfail=0
 for png in "$out"/result/*.png; do
     id=$(basename "$png" .png)
+    chosen "$id" || continue
     status=ok
+    tol=${FIG_TOL:-$(tol_of "$id" 2 2)}
+    rtol=$(tol_of "$id" 3 1e-9)
     if [ ! -f "$out/baseline/$id.png" ]; then
         img="no baseline (a new panel: make update-figures and commit it)"
         rms="-"
@@ -46,14 +69,31 @@ for png in "$out"/result/*.png; do
     data="no data file"
     if [ -f "$out/result/$id.dat" ]; then
         if [ -f "$out/baseline/$id.dat" ]; then
-            data=$("$figdiff" --data "$out/baseline/$id.dat" "$out/result/$id.dat" 2>&1) || status=FAIL
+            data=$("$figdiff" --data --rtol "$rtol" "$out/baseline/$id.dat" "$out/result/$id.dat" 2>&1) || status=FAIL
         else
             data="no baseline data"
             status=FAIL
         fi
     fi
+    # the PDF, rasterised, by the same measure
+    pdf="-"
+    if [ -f "$out/result/$id.pdf" ] && [ -f "$out/baseline/$id.pdf" ]; then
+        pdftoppm -r 40 -png -singlefile "$out/baseline/$id.pdf" "$out/pdf/$id-baseline" &&
+        pdftoppm -r 40 -png -singlefile "$out/result/$id.pdf" "$out/pdf/$id-result" || exit 2
+        pdfmsg=$("$figdiff" --tol "$tol" "$out/pdf/$id-baseline.png" "$out/pdf/$id-result.png" 2>&1) ||
+            status=FAIL
+        pdf=$(printf '%s' "$pdfmsg" | sed -n 's/.*RMS \([0-9.]*\).*/\1/p')
+    fi
     [ "$status" = FAIL ] && fail=1
-    echo "check-figures: $id: $status: RMS $rms (tolerance $tol); $data"
+    echo "check-figures: $id: $status: RMS $rms, PDF RMS $pdf (tolerance $tol); $data"
+    ncases=$((ncases + 1))
+    esc=$(printf '%s' "RMS $rms, PDF RMS $pdf (tolerance $tol); $data" | sed 's/&/\&amp;/g; s/</\&lt;/g; s/"/\&quot;/g')
+    if [ "$status" = FAIL ]; then
+        nfail=$((nfail + 1))
+        printf '  <testcase classname="figures" name="%s"><failure message="%s"/></testcase>\n' "$id" "$esc" >> "$out/junit.cases"
+    else
+        printf '  <testcase classname="figures" name="%s"/>\n' "$id" >> "$out/junit.cases"
+    fi
     short=$(printf '%s' "$data" | sed 's/^figdiff: data [^ ]* vs [^ ]*: //; s/|/\\|/g')
     printf '| %s | %s | %s | %s | ![](baseline/%s.png) | ![](result/%s.png) | ![](diff/%s.png) |\n' \
         "$id" "$status" "$rms" "$short" "$id" "$id" "$id" >> "$md"
@@ -62,13 +102,19 @@ for png in "$out"/result/*.png; do
 done
 for b in "$out"/baseline/*.png; do
     id=$(basename "$b" .png)
+    chosen "$id" || continue
     if [ ! -f "$out/result/$id.png" ]; then
         echo "check-figures: $id: FAIL: in the baseline but no longer generated"
         printf '| %s | FAIL | - | no longer generated | ![](baseline/%s.png) | | |\n' "$id" "$id" >> "$md"
+        printf '  <testcase classname="figures" name="%s"><failure message="no longer generated"/></testcase>\n' "$id" >> "$out/junit.cases"
+        ncases=$((ncases + 1)) nfail=$((nfail + 1))
         fail=1
     fi
 done
 printf '</table></body></html>\n' >> "$html"
+{ printf '<?xml version="1.0" encoding="UTF-8"?>\n<testsuites>\n<testsuite name="check-figures" tests="%s" failures="%s">\n' "$ncases" "$nfail"
+  cat "$out/junit.cases"
+  printf '</testsuite>\n</testsuites>\n'; } > "$junit"
 if [ $fail -ne 0 ]; then
     echo "check-figures: FAILED: see $md (accept on purpose with make update-figures)" >&2
     exit 1

@@ -1,10 +1,10 @@
 #!/bin/sh
 # check-layers.sh — the include graph of src/ has no arrow up: a file of a
 # layer includes only files of its own layer or of the layers below it.
-# The layers, bottom up: core nonlinear input figures report cli.
+# The layers, bottom up: core nonlinear input api figures report cli.
 set -u
 cd "$(dirname "$0")/.."
-order="core nonlinear input figures report cli"
+order="core nonlinear input api figures report cli"
 rank() { i=0; for l in $order; do [ "$l" = "$1" ] && { echo $i; return; }; i=$((i+1)); done; echo 99; }
 bad=0
 for f in src/*/*.[ch]; do

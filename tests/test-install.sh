@@ -2,8 +2,9 @@
 # test-install.sh — make install into a scratch DESTDIR, then the C example
 # built against the installed files alone (pkg-config --cflags --libs rfbi,
 # the shared library), run and compared with `rfbi sigma --format csv` to
-# the last printed digit; the installed rfbi runs; make uninstall removes
-# every installed file.
+# the last printed digit; the installed rfbi runs; the Python binding's
+# tests pass against the installed files; make uninstall removes every
+# installed file.
 set -eu
 dest=$(mktemp -d)
 trap 'rm -rf "$dest"' EXIT
@@ -21,6 +22,14 @@ for keys in "" "Ts=0.8 mu=0.04" "base=fixed N=3 xi=0.05"; do
   cmp -s "$dest/got" "$dest/want" || { echo "test-install: the example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }
 done
 "$root/bin/rfbi" --version | grep -q '^rfbi ' || { echo "test-install: the installed rfbi does not run"; exit 1; }
+# the Python binding against the installed library and program
+if command -v python3 >/dev/null 2>&1; then
+  RFBI_LIB="$root/lib/librfbi.so.0" RFBI_BIN="$root/bin/rfbi" \
+    python3 -m unittest discover -s python -p 'test_*.py' -q 2>&1 | tail -3
+  RFBI_LIB="$root/lib/librfbi.so.0" RFBI_BIN="$root/bin/rfbi" \
+    python3 -m unittest discover -s python -p 'test_*.py' -q >/dev/null 2>&1 || \
+    { echo "test-install: the Python tests fail against the installed files"; exit 1; }
+fi
 make --no-print-directory -s uninstall DESTDIR="$dest" PREFIX="$prefix" >/dev/null
 left=$(find "$root" -type f -o -type l | head -3)
 [ -z "$left" ] || { echo "test-install: make uninstall left $left"; exit 1; }

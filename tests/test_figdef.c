@@ -49,6 +49,8 @@ static void test_the_committed_definitions_hold_every_panel_of_model_md(void **s
     assert_int_equal(figdef_load("figures/fig5.ini", f, &line, err, sizeof err), RFBI_OK);
     assert_string_equal(f->panels[3].ratio, "base=fixed");
     assert_true(f->panels[0].step <= 0.05);
+    /* the figure check's tolerances: the defaults unless a panel sets its own */
+    assert_true(f->panels[0].tol_png == FIGDEF_TOL_PNG && f->panels[0].tol_data == FIGDEF_TOL_DATA);
     free(f);
 }
 
@@ -82,6 +84,8 @@ static void test_bad_definitions_name_the_line_and_the_key(void **state)
     expect_bad("[figure]\nid = f\n[p]\nkind = sweep\nx = Ts\nrange = 0:1:0.5\ncurve = Ts=1\n",
                RFBI_EFORMAT, 4, "quantity");
     expect_bad("[figure]\ndefaults = xi=Q\n", RFBI_EINVAL, 2, "'xi'");
+    expect_bad("[figure]\nid = f\n[p]\ntol_png = -1\n", RFBI_EFORMAT, 4, "'tol_png'");
+    expect_bad("[figure]\nid = f\n[p]\ntol_data = x\n", RFBI_EFORMAT, 4, "'tol_data'");
     expect_bad("[figure]\nid = f\nthis is not ini\n", RFBI_EFORMAT, 3, "malformed");
     expect_bad("[p]\nkind = psd\n", RFBI_EFORMAT, 0, "id");
     figdef_file *f = malloc(sizeof *f);

@@ -166,27 +166,61 @@ static void test_data_files_are_compared_number_by_number(void **state)
 static void test_check_figures_fails_on_a_changed_curve_and_passes_as_committed(void **state)
 {
     (void)state;
+    /* fig3a: a curve changed (its data and header move); fig3b: drawn on a
+       linear axis (its image moves, not its data), which its definition's
+       tolerance allows */
     assert_int_equal(system("rm -rf /tmp/rfbi-figmod && cp -r figures /tmp/rfbi-figmod && "
-                            "sed -i 's/curve    = xi=A xi_b=0.10 xi_e=0.10/curve    = xi=A "
-                            "xi_b=0.12 xi_e=0.10/' /tmp/rfbi-figmod/fig3.ini"),
+                            "sed -i '/^\\[fig3a\\]/,/^\\[fig3b\\]/ s/curve    = xi=A "
+                            "xi_b=0.10 xi_e=0.10/curve    = xi=A xi_b=0.12 xi_e=0.10/' "
+                            "/tmp/rfbi-figmod/fig3.ini && "
+                            "sed -i '/^\\[fig3b\\]/,$ s/^ylog *= *1/ylog = 0/' "
+                            "/tmp/rfbi-figmod/fig3.ini && "
+                            "sed -i '/^\\[fig3b\\]/a tol_png = 255' /tmp/rfbi-figmod/fig3.ini"),
                      0);
     FILE *pp = popen("env -u MAKEFLAGS -u MAKELEVEL make --no-print-directory check-figures "
                      "FIGDIR=/tmp/rfbi-figmod 2>&1; echo \"status $?\"",
                      "r");
     char line[2048];
-    int failed_3a = 0, other_fail = 0, status = -1;
+    int failed_3a = 0, passed_3b = 0, other_fail = 0, status = -1;
     while (fgets(line, sizeof line, pp)) {
         if (strncmp(line, "status ", 7) == 0)
             status = atoi(line + 7);
         if (strstr(line, "check-figures: fig3a: FAIL: RMS ") && strstr(line, "differ at data row"))
             failed_3a = 1;
-        if (strstr(line, ": FAIL:") && !strstr(line, "fig3a") && !strstr(line, "fig3b"))
+        if (strstr(line, "check-figures: fig3b: ok: ") && strstr(line, "(tolerance 255)"))
+            passed_3b = 1;
+        if (strstr(line, ": FAIL:") && !strstr(line, "fig3a"))
             other_fail = 1;
     }
     pclose(pp);
     assert_int_not_equal(status, 0);
     assert_true(failed_3a);
+    assert_true(passed_3b);
     assert_false(other_fail);
+    /* the JUnit XML report: well formed, one case a panel, fig3a failed */
+    char *xml = slurp_text("build/figdiff/junit.xml");
+    assert_non_null(xml);
+    assert_non_null(strstr(xml, "<testcase classname=\"figures\" name=\"fig3a\"><failure"));
+    assert_non_null(strstr(xml, "<testcase classname=\"figures\" name=\"fig3b\"/>"));
+    free(xml);
+    assert_int_equal(system("command -v python3 >/dev/null || exit 0; python3 -c \"import "
+                            "xml.etree.ElementTree as E; s = E.parse('build/figdiff/junit.xml')"
+                            ".getroot()[0]; assert s.get('failures') == '1', s.get('failures')\""),
+                     0);
+    /* PANELS= checks the chosen panels alone */
+    pp = popen("env -u MAKEFLAGS -u MAKELEVEL make --no-print-directory check-figures "
+               "FIGDIR=/tmp/rfbi-figmod PANELS=fig3b,fig2 2>&1; echo \"status $?\"",
+               "r");
+    int lines = 0;
+    status = -1;
+    while (fgets(line, sizeof line, pp)) {
+        if (strncmp(line, "status ", 7) == 0)
+            status = atoi(line + 7);
+        lines += strncmp(line, "check-figures: fig", 18) == 0;
+    }
+    pclose(pp);
+    assert_int_equal(status, 0);
+    assert_int_equal(lines, 2);
     pp = popen("env -u MAKEFLAGS -u MAKELEVEL make --no-print-directory check-figures 2>&1; "
                "echo \"status $?\"",
                "r");
@@ -199,6 +233,25 @@ static void test_check_figures_fails_on_a_changed_curve_and_passes_as_committed(
     assert_int_equal(system("rm -rf /tmp/rfbi-figmod"), 0);
 }
 
+static void test_the_unit_tests_write_junit_xml_through_cmocka(void **state)
+{
+    (void)state;
+    /* make junit runs every test binary so; one here */
+    remove("build/junit-sbuf.xml");
+    assert_int_equal(system("CMOCKA_MESSAGE_OUTPUT=xml CMOCKA_XML_FILE=build/junit-sbuf.xml "
+                            "./build/tests/test_sbuf >/dev/null 2>&1"),
+                     0);
+    char *xml = slurp_text("build/junit-sbuf.xml");
+    assert_non_null(xml);
+    assert_non_null(strstr(xml, "<testsuite"));
+    assert_non_null(strstr(xml, "<testcase"));
+    free(xml);
+    assert_int_equal(system("command -v python3 >/dev/null || exit 0; python3 -c \"import "
+                            "xml.etree.ElementTree as E; E.parse('build/junit-sbuf.xml')\""),
+                     0);
+    remove("build/junit-sbuf.xml");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +261,7 @@ int main(void)
         cmocka_unit_test(test_size_mismatch_missing_and_truncated_files_exit_2_with_their_message),
         cmocka_unit_test(test_data_files_are_compared_number_by_number),
         cmocka_unit_test(test_check_figures_fails_on_a_changed_curve_and_passes_as_committed),
+        cmocka_unit_test(test_the_unit_tests_write_junit_xml_through_cmocka),
     };
     return cmocka_run_group_tests_name("figdiff", tests, NULL, NULL);
 }

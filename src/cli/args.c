@@ -52,7 +52,7 @@ int cli_fail(const char *fmt, ...)
 /* ---- options -------------------------------------------------------------- */
 
 enum { O_HELP = 'h', O_CONFIG = 'c', O_VERSION = 256, O_FORMAT, O_OUT, O_CACHE, O_TEMPLATE,
-       O_FIGDIR, O_THREADS };
+       O_FIGDIR, O_THREADS, O_TOLERANCES };
 
 static const struct option long_options[] = {
     {"help", no_argument, NULL, O_HELP},
@@ -63,6 +63,7 @@ static const struct option long_options[] = {
     {"template", required_argument, NULL, O_TEMPLATE},
     {"figdir", required_argument, NULL, O_FIGDIR},
     {"threads", required_argument, NULL, O_THREADS},
+    {"tolerances", no_argument, NULL, O_TOLERANCES},
     {NULL, 0, NULL, 0},
 };
 
@@ -92,6 +93,7 @@ static unsigned option_flag(int val)
     case O_TEMPLATE: return CLI_OPT_TEMPLATE;
     case O_FIGDIR: return CLI_OPT_FIGDIR;
     case O_THREADS: return CLI_OPT_THREADS;
+    case O_TOLERANCES: return CLI_OPT_TOLERANCES;
     default: return 0;
     }
 }
@@ -176,6 +178,7 @@ void cli_parse(const cli_command *cmd, int argc, char **argv, cli_args *out)
             continue;
         }
         switch (c) {
+        case O_TOLERANCES: out->tolerances = 1; break;
         case O_THREADS: {
             char *end;
             errno = 0;

@@ -40,7 +40,8 @@ enum {
     CLI_OPT_CACHE = 1 << 3,    /* --cache DIR */
     CLI_OPT_TEMPLATE = 1 << 4, /* --template FILE */
     CLI_OPT_FIGDIR = 1 << 5,   /* --figdir DIR */
-    CLI_OPT_THREADS = 1 << 6   /* --threads N */
+    CLI_OPT_THREADS = 1 << 6,  /* --threads N */
+    CLI_OPT_TOLERANCES = 1 << 7 /* --tolerances */
 };
 
 typedef struct {
@@ -58,6 +59,7 @@ typedef struct {
     cli_format format;
     const char *out, *cache, *template_path, *figdir; /* NULL unless given */
     size_t threads;            /* --threads (0 unless given) */
+    int tolerances;            /* --tolerances given */
     char **operands;           /* KEY=VALUE words and files, in order */
     int noperands;
 } cli_args;

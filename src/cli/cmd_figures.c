@@ -19,13 +19,16 @@
 
 static const cli_command command = {
     "figures",
-    "usage: rfbi figures [--out DIR] [--cache DIR] [--threads N] FIGURE.ini ...\n\n"
+    "usage: rfbi figures [--out DIR] [--cache DIR] [--threads N] FIGURE.ini ...\n"
+    "       rfbi figures --tolerances FIGURE.ini ...\n\n"
     "Computes every panel of each figure definition and writes, in DIR (default\n"
     "report/figures), <panel>.dat (the data, every column named in its header),\n"
     "<panel>.gp (the gnuplot script) and, by gnuplot, <panel>.png and <panel>.pdf.\n"
     "--cache keeps the Monte Carlo and record statistics in DIR for the report;\n"
-    "--threads sets the sweeps' threads (0, the default: one per processor).\n",
-    CLI_OPT_OUT | CLI_OPT_CACHE | CLI_OPT_THREADS,
+    "--threads sets the sweeps' threads (0, the default: one per processor).\n"
+    "--tolerances computes nothing: it prints each panel's figure-check tolerances,\n"
+    "one line a panel: id, tol_png (RMS, 0-255 units), tol_data (relative).\n",
+    CLI_OPT_OUT | CLI_OPT_CACHE | CLI_OPT_THREADS | CLI_OPT_TOLERANCES,
     0,
     CLI_TABLE,
     "",
@@ -122,6 +125,18 @@ int cmd_figures(int argc, char **argv)
     cli_parse(&command, argc, argv, &a);
     const char *out = a.out ? a.out : "report/figures";
     figdef_file *defs = cli_load_definitions(command.name, &a);
+    if (a.tolerances) {
+        sbuf sb;
+        sbuf_init(&sb);
+        for (int fi = 0; fi < a.noperands; fi++)
+            for (size_t pi = 0; pi < defs[fi].npanels; pi++)
+                sbuf_printf(&sb, "%s %.17g %.17g\n", defs[fi].panels[pi].id,
+                            defs[fi].panels[pi].tol_png, defs[fi].panels[pi].tol_data);
+        const int rc = cli_emit(&sb);
+        sbuf_free(&sb);
+        free(defs);
+        return rc;
+    }
     cli_ensure_dir(out);
 
     /* compute and write, panel by panel */

@@ -155,6 +155,8 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         memset(x->cur, 0, sizeof *x->cur);
         snprintf(x->cur->id, sizeof x->cur->id, "%s", section);
         x->cur->scale = 1.0;
+        x->cur->tol_png = FIGDEF_TOL_PNG;
+        x->cur->tol_data = FIGDEF_TOL_DATA;
         x->cur->line = x->rd.line;
     }
     figdef_panel *p = x->cur;
@@ -215,6 +217,20 @@ static int figdef_entry(void *user, const char *section, const char *name, const
             snprintf(p->q[p->nq++], sizeof p->q[0], "%s", t);
         }
         return p->nq ? 1 : figdef_fail(x, RFBI_EFORMAT, "key 'quantity' is empty");
+    }
+    if (strcmp(name, "tol_png") == 0 || strcmp(name, "tol_data") == 0) {
+        /* the figure check's tolerances for this panel (tests/check-figures.sh) */
+        char *end;
+        errno = 0;
+        const double t = strtod(value, &end);
+        if (end == value || *end || errno || !isfinite(t) || t < 0.0)
+            return figdef_fail(x, RFBI_EFORMAT, "key '%s': '%s' is not a number >= 0", name,
+                               value);
+        if (name[4] == 'p')
+            p->tol_png = t;
+        else
+            p->tol_data = t;
+        return 1;
     }
     if (strcmp(name, "scale") == 0) {
         char *end;

@@ -55,6 +55,8 @@
 #define FIGDEF_TEXT 256
 #define FIGDEF_MAX_POINTS 100000  /* points of a range */
 #define FIGDEF_ID_MAX 31          /* characters of a figure or panel id */
+#define FIGDEF_TOL_PNG 2.0        /* default tol_png (matplotlib's image-comparison measure) */
+#define FIGDEF_TOL_DATA 1e-9      /* default tol_data (the numbers are deterministic) */
 
 typedef enum {
     FIGDEF_SWEEP = 0,  /* sigma over a key */
@@ -83,6 +85,8 @@ typedef struct {
     char ratio[FIGDEF_TEXT];   /* "" = none */
     char over[16];             /* sweep: divide by this output of the same configuration ("" = none) */
     double scale;
+    double tol_png;            /* the figure check: RMS of the PNG difference, 0-255 units */
+    double tol_data;           /* the figure check: relative difference of the data */
     char xlabel[FIGDEF_TEXT], ylabel[FIGDEF_TEXT];
     int ylog;
     int xlog;                  /* 1: logarithmic x axis (a psd panel's range must start above 0) */

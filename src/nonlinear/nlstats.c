@@ -24,6 +24,15 @@ static int key_init(const char *kind, const problem *p, sbuf *key)
     return problem_canonical(p, key);
 }
 
+/* The cached entry of the finished key, or NULL (also when the builder
+   failed: *st says so). */
+static const double *key_lookup(qcache *qc, const sbuf *key, int *st, size_t *n)
+{
+    if (*st == RFBI_OK)
+        *st = sbuf_status(key);
+    return *st == RFBI_OK ? qcache_get(qc, sbuf_text(key), n) : NULL;
+}
+
 int nlstats_mc(engine *e, const problem *p, const montecarlo_opts *o, qcache *qc,
                const double **v, size_t *nq)
 {
@@ -37,9 +46,7 @@ int nlstats_mc(engine *e, const problem *p, const montecarlo_opts *o, qcache *qc
                       "substeps=%zu omega_h=%.17g decay=%.17g confidence=%.17g",
                 o->samples, (unsigned long long)o->seed, o->duration, o->transient, o->dt,
                 o->substeps, o->omega_h, o->decay, o->confidence);
-    if (st == RFBI_OK)
-        st = sbuf_status(&key);
-    const double *hit = st == RFBI_OK ? qcache_get(qc, sbuf_text(&key), &n) : NULL;
+    const double *hit = key_lookup(qc, &key, &st, &n);
     if (hit) {
         *v = hit;
         *nq = n / NLSTATS_MC_PER;
@@ -208,9 +215,7 @@ int nlstats_record(engine *e, const problem *p, const record *rec, const char *r
     size_t n;
     int st = key_init("record", p, &key);
     sbuf_printf(&key, " record=%s substeps=%zu", rec_key, substeps);
-    if (st == RFBI_OK)
-        st = sbuf_status(&key);
-    const double *hit = st == RFBI_OK ? qcache_get(qc, sbuf_text(&key), &n) : NULL;
+    const double *hit = key_lookup(qc, &key, &st, &n);
     if (hit) {
         *v = hit;
         *nq = (n - NLSTATS_REC_EXTRA) / NLSTATS_REC_PER;

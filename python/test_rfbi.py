@@ -1,0 +1,94 @@
+"""The Python binding against the CLI, to every printed digit: sigma (with
+the linearization's facts), a sweep, the PSDs, a Monte Carlo ensemble and a
+time history; a bad key or value raises rfbi.Error with the C message.
+Run: python3 -m unittest discover -s python (RFBI_BIN names the CLI)."""
+import os
+import subprocess
+import unittest
+
+import rfbi
+
+BIN = os.environ.get("RFBI_BIN", os.path.join(os.path.dirname(__file__), "..", "build", "rfbi"))
+
+
+def cli(*args):
+    return subprocess.run([BIN] + list(args), check=True, capture_output=True,
+                          text=True).stdout
+
+
+def e10(x):
+    """A number as the CLI prints it (%.10e, inf as inf)."""
+    return "inf" if x == float("inf") else "%.10e" % x
+
+
+class TestBinding(unittest.TestCase):
+    def test_sigma_prints_what_rfbi_sigma_prints(self):
+        for keys in ({}, {"Ts": 0.8, "mu": 0.04}, {"base": "fixed", "N": 3, "xi": 0.05}):
+            args = ["%s=%s" % (k, v) for k, v in keys.items()]
+            want = cli("sigma", *args, "--format", "csv").splitlines()[1:]
+            got = rfbi.sigma(**keys)
+            lines = []
+            for name, value in got.items():
+                if name in ("iterations", "locked"):
+                    lines.append("%s,%d" % (name, int(value)))
+                else:
+                    lines.append("%s,%s" % (name, e10(value)))
+            self.assertEqual(lines, want, keys)
+
+    def test_a_sweep_gives_the_cli_s_rows(self):
+        want = cli("sigma", "Ts=0.2:0.6:0.2", "--format", "csv").splitlines()
+        head = want[0].split(",")
+        rows = rfbi.sweep("Ts", [0.2, 0.4, 0.6])
+        for line, row in zip(want[1:], rows):
+            cells = line.split(",")
+            self.assertEqual(float(cells[0]), row["Ts"])
+            self.assertEqual(cells[1:], [e10(row[h]) for h in head[1:]])
+
+    def test_psd_rows_are_the_cli_s(self):
+        want = cli("psd", "fmin=0.5", "fmax=1.5", "points=3", "mu=0.05", "--format",
+                   "csv").splitlines()
+        head = want[0].split(",")
+        for line in want[1:]:
+            cells = line.split(",")
+            got = rfbi.psd(float(cells[0]), mu=0.05)
+            names = ["input"] + [h[2:] for h in head[2:]]
+            self.assertEqual(cells[1:], [e10(got[n]) for n in names])
+
+    def test_montecarlo_gives_the_cli_s_statistics(self):
+        keys = {"mu": 0.05, "samples": 12, "duration": 3}
+        want = cli("montecarlo", *["%s=%s" % kv for kv in keys.items()], "--format",
+                   "csv").splitlines()[1:]
+        got = rfbi.montecarlo(**keys)
+        for line in want:
+            cells = line.split(",")
+            mc, lo, hi, el = got[cells[0]]
+            self.assertEqual(cells[1:5], [e10(mc), e10(lo), e10(hi), e10(el)])
+
+    def test_a_time_history_gives_the_cli_s_rows(self):
+        keys = {"record": "sample", "mu": 0.05, "duration": 2}
+        lines = [l for l in cli("timehist", *["%s=%s" % kv for kv in keys.items()]).splitlines()
+                 if not l.startswith("#")]
+        head = lines[0].split(",")
+        got = rfbi.timehist(**keys)
+        self.assertEqual(len(got["t"]), len(lines) - 1)
+        for i in (0, 57, len(lines) - 2):
+            cells = lines[i + 1].split(",")
+            self.assertEqual(cells[0], "%.6f" % got["t"][i])
+            for h, c in zip(head[1:], cells[1:]):
+                if h in got:
+                    self.assertEqual(c, e10(got[h][i]), h)
+
+    def test_a_bad_key_or_value_raises_with_the_c_message(self):
+        with self.assertRaises(rfbi.Error) as e:
+            rfbi.sigma(Ts="abc")
+        self.assertIn("key 'Ts'", str(e.exception))
+        with self.assertRaises(rfbi.Error) as e:
+            rfbi.sigma(nokey=1)
+        self.assertIn("unknown key 'nokey'", str(e.exception))
+        with self.assertRaises(rfbi.Error) as e:
+            rfbi.montecarlo(samples=12)
+        self.assertIn("needs mu=", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,263 @@
+/*
+ * rfbi.c — the public API over the layers below; see rfbi.h.  A
+ * configuration keeps the keys as set; each computation finishes a copy
+ * (config_finish), so that keys may still be set after it.
+ */
+#include "api/rfbi.h"
+#include "core/engine.h"
+#include "input/config.h"
+#include "nonlinear/montecarlo.h"
+#include "nonlinear/record.h"
+#include "nonlinear/sample.h"
+#include "nonlinear/timehist.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef RFBI_VERSION
+#define RFBI_VERSION "unknown"
+#endif
+
+struct rfbi_config {
+    config keys;           /* as set */
+    config work;           /* the last finished copy */
+    engine *e;
+    engine_result last;
+    int have_last;
+    char err[2 * CONFIG_ERR_MAX];
+};
+
+const char *rfbi_version(void) { return RFBI_VERSION; }
+
+int rfbi_config_alloc(rfbi_config **out)
+{
+    if (!out)
+        return RFBI_EINVAL;
+    rfbi_config *c = calloc(1, sizeof *c);
+    if (!c || engine_alloc(&c->e) != RFBI_OK) {
+        free(c);
+        *out = NULL;
+        return RFBI_ENOMEM;
+    }
+    config_default(&c->keys);
+    *out = c;
+    return RFBI_OK;
+}
+
+void rfbi_config_free(rfbi_config *c)
+{
+    if (!c)
+        return;
+    engine_free(c->e);
+    free(c);
+}
+
+int rfbi_config_set(rfbi_config *c, const char *key, const char *value)
+{
+    if (!c || !key || !value)
+        return RFBI_EINVAL;
+    c->err[0] = '\0';
+    return config_set(&c->keys, key, value, "rfbi_config_set", c->err, sizeof c->err);
+}
+
+const char *rfbi_config_error(const rfbi_config *c) { return c ? c->err : ""; }
+
+/* c's keys finished into c->work. */
+static int finish(rfbi_config *c)
+{
+    c->err[0] = '\0';
+    c->work = c->keys;
+    return config_finish(&c->work, c->err, sizeof c->err);
+}
+
+/* st, with its cause in c->err unless one is there already. */
+static int failed(rfbi_config *c, int st)
+{
+    if (st != RFBI_OK && !c->err[0])
+        snprintf(c->err, sizeof c->err, "%s", rfbi_strerror(st));
+    return st;
+}
+
+int rfbi_output_count(rfbi_config *c, size_t *nq)
+{
+    if (!c || !nq)
+        return RFBI_EINVAL;
+    const int st = finish(c);
+    if (st == RFBI_OK)
+        *nq = model_nq(c->work.prob.model.n_stories, c->work.prob.model.base);
+    return failed(c, st);
+}
+
+int rfbi_output_name(rfbi_config *c, size_t k, char *name, size_t size, const char **unit)
+{
+    size_t nq;
+    int st = rfbi_output_count(c, &nq);
+    if (st == RFBI_OK && (!name || k >= nq))
+        st = RFBI_EINVAL;
+    if (st == RFBI_OK)
+        st = model_output_label(c->work.prob.model.n_stories, c->work.prob.model.base, k, name,
+                                size, unit);
+    return c ? failed(c, st) : st;
+}
+
+int rfbi_sigma(rfbi_config *c, double *sigma, size_t n)
+{
+    size_t nq;
+    int st = rfbi_output_count(c, &nq);
+    if (st == RFBI_OK && (!sigma || n < nq))
+        st = RFBI_EINVAL;
+    if (st == RFBI_OK)
+        st = engine_sigma(c->e, &c->work.prob, &c->last, sigma);
+    if (c)
+        c->have_last = st == RFBI_OK;
+    return c ? failed(c, st) : st;
+}
+
+int rfbi_linearization(const rfbi_config *c, double *xi_e, unsigned *iterations, int *locked,
+                       double *mu_lock)
+{
+    if (!c || !c->have_last)
+        return RFBI_EINVAL;
+    if (xi_e)
+        *xi_e = c->last.xi_e;
+    if (iterations)
+        *iterations = c->last.iterations;
+    if (locked)
+        *locked = c->last.locked;
+    if (mu_lock)
+        *mu_lock = c->last.mu_lock;
+    return RFBI_OK;
+}
+
+int rfbi_psd(rfbi_config *c, double f, double *row, size_t n)
+{
+    size_t nq;
+    int st = rfbi_output_count(c, &nq);
+    engine_result r;
+    if (st == RFBI_OK && (!row || n < nq + 1 || !(f >= 0.0)))
+        st = RFBI_EINVAL;
+    if (st == RFBI_OK)
+        st = engine_psd_prepare(c->e, &c->work.prob, &r);
+    if (st == RFBI_OK)
+        st = engine_psd_row(c->e, f, row);
+    return c ? failed(c, st) : st;
+}
+
+int rfbi_montecarlo(rfbi_config *c, double *stat, size_t n)
+{
+    size_t nq;
+    int st = rfbi_output_count(c, &nq);
+    if (st == RFBI_OK && (!stat || n < 4 * nq))
+        st = RFBI_EINVAL;
+    if (st == RFBI_OK && c->work.prob.model.base == MODEL_BASE_ISOLATED && !c->work.prob.have_mu) {
+        snprintf(c->err, sizeof c->err, "the Monte Carlo on the isolated base needs mu=");
+        st = RFBI_EINVAL;
+    }
+    if (st != RFBI_OK)
+        return c ? failed(c, st) : st;
+    montecarlo_opts o;
+    config_montecarlo_opts(&c->work, &o);
+    montecarlo_result res;
+    st = montecarlo_problem_run(c->e, &c->work.prob, &o, NULL, NULL, &res);
+    for (size_t k = 0; st == RFBI_OK && k < nq; k++) {
+        montecarlo_stat s;
+        double pk;
+        if ((st = montecarlo_result_stat(&res, k, 0, &s, &pk)) != RFBI_OK)
+            break;
+        stat[4 * k] = s.sigma;
+        stat[4 * k + 1] = s.sigma_lo;
+        stat[4 * k + 2] = s.sigma_hi;
+        stat[4 * k + 3] = res.el_sigma[k];
+    }
+    montecarlo_result_free(&res);
+    return failed(c, st);
+}
+
+typedef struct {
+    double *out;
+    const double *ag;
+    size_t cols, nq;
+    double t0, dt;
+} rows_ctx;
+
+static int keep_row(void *ctx, size_t i, const double *x, int stuck, double F)
+{
+    (void)stuck;
+    (void)F;
+    const rows_ctx *r = ctx;
+    double *row = r->out + i * r->cols;
+    row[0] = r->t0 + (double)i * r->dt;
+    row[1] = r->ag[i];
+    memcpy(row + 2, x, r->nq * sizeof *x);
+    return RFBI_OK;
+}
+
+int rfbi_timehist(rfbi_config *c, double **out, size_t *rows, size_t *cols)
+{
+    if (!out || !rows || !cols)
+        return RFBI_EINVAL;
+    *out = NULL;
+    size_t nq;
+    int st = rfbi_output_count(c, &nq);
+    if (st != RFBI_OK)
+        return st;
+    const config *w = &c->work;
+    record *rec = NULL;
+    double *ag = NULL, dt = w->dt, t0 = 0.0;
+    size_t npts = 0;
+    if (strcmp(w->record, "sample") == 0) {
+        const double n = floor(w->duration / w->dt + 0.5) + 1.0;
+        size_t m = 16;
+        while ((double)m < n && m < ((size_t)1 << 30))
+            m *= 2;
+        sample_workspace *sw = NULL;
+        if (n > RECORD_POINTS_MAX) {
+            snprintf(c->err, sizeof c->err, "duration / dt gives more than %d points",
+                     RECORD_POINTS_MAX);
+            st = RFBI_EINVAL;
+        } else if (!(ag = malloc(m * sizeof *ag))) {
+            st = RFBI_ENOMEM;
+        } else if ((st = sample_workspace_alloc(&w->prob.spectrum, m, w->dt, &sw)) == RFBI_OK) {
+            st = sample_draw(sw, (uint64_t)w->seed, 0, ag);
+        }
+        sample_workspace_free(sw);
+        npts = (size_t)n;
+    } else {
+        char key[1200];
+        st = config_record_read(w, &rec, key, sizeof key, c->err, sizeof c->err);
+        if (st == RFBI_OK) {
+            ag = rec->acc;
+            npts = rec->n;
+            dt = rec->dt;
+            t0 = rec->t0;
+        }
+    }
+    model *mdl = NULL;
+    double fmax = 0.0;
+    if (st == RFBI_OK)
+        st = timehist_model_alloc(&w->prob.model, w->prob.have_mu, w->prob.mu, &mdl, &fmax);
+    rows_ctx r = {NULL, ag, 2 + nq, nq, t0, dt};
+    if (st == RFBI_OK && !(r.out = malloc(npts * r.cols * sizeof *r.out)))
+        st = RFBI_ENOMEM;
+    if (st == RFBI_OK)
+        st = timehist_model_stream(mdl, fmax, ag, npts, dt, w->substeps, TIMEHIST_OMEGA_H,
+                                   keep_row, &r);
+    model_free(mdl);
+    if (rec)
+        record_free(rec);
+    else
+        free(ag);
+    if (st != RFBI_OK) {
+        free(r.out);
+        return failed(c, st);
+    }
+    *out = r.out;
+    *rows = npts;
+    *cols = r.cols;
+    return RFBI_OK;
+}
+
+void rfbi_free(void *p) { free(p); }

@@ -1,0 +1,83 @@
+/*
+ * test_api.c — the public API (rfbi.h): a configuration set by key gives
+ * exactly the engine's sigma for the same keys; names and counts follow the
+ * base; a bad key, a bad value and keys that do not fit together are
+ * refused with their message; the linearization's facts come only after a
+ * sigma; keys may be set again after a computation; free takes NULL.
+ */
+#include "api/rfbi.h"
+#include "testutil.h"
+#include "testengine.h"
+
+static void test_a_configuration_set_by_key_gives_the_engine_s_sigma(void **state)
+{
+    (void)state;
+    rfbi_config *c;
+    assert_int_equal(rfbi_config_alloc(&c), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "Ts", "0.8"), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "mu", "0.04"), RFBI_OK);
+    assert_int_equal(rfbi_linearization(c, NULL, NULL, NULL, NULL), RFBI_EINVAL);
+    size_t nq;
+    assert_int_equal(rfbi_output_count(c, &nq), RFBI_OK);
+    assert_int_equal(nq, 26);
+    double got[26];
+    assert_int_equal(rfbi_sigma(c, got, 25), RFBI_EINVAL); /* too small */
+    assert_int_equal(rfbi_sigma(c, got, 26), RFBI_OK);
+    /* the same keys through the engine */
+    config cf;
+    char err[CONFIG_ERR_MAX];
+    config_default(&cf);
+    assert_int_equal(config_set(&cf, "Ts", "0.8", "t", err, sizeof err), RFBI_OK);
+    assert_int_equal(config_set(&cf, "mu", "0.04", "t", err, sizeof err), RFBI_OK);
+    assert_int_equal(config_finish(&cf, err, sizeof err), RFBI_OK);
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    full_result *r = malloc(sizeof *r);
+    assert_int_equal(full_sigma(e, &cf, r), RFBI_OK);
+    assert_memory_equal(got, r->sigma, 26 * sizeof(double));
+    double xi_e;
+    unsigned it;
+    int locked;
+    assert_int_equal(rfbi_linearization(c, &xi_e, &it, &locked, NULL), RFBI_OK);
+    assert_true(xi_e == r->xi_e && it == r->iterations && locked == r->locked);
+    char name[32];
+    const char *unit;
+    assert_int_equal(rfbi_output_name(c, 17, name, sizeof name, &unit), RFBI_OK);
+    assert_string_equal(name, "ab");
+    assert_string_equal(unit, "m/s^2");
+    /* set again after a computation: the fixed base has fewer outputs */
+    assert_int_equal(rfbi_config_set(c, "base", "fixed"), RFBI_OK);
+    assert_int_equal(rfbi_output_count(c, &nq), RFBI_OK);
+    assert_int_equal(nq, 22);
+    free(r);
+    engine_free(e);
+    rfbi_config_free(c);
+    rfbi_config_free(NULL);
+}
+
+static void test_bad_keys_and_values_are_refused_with_their_message(void **state)
+{
+    (void)state;
+    rfbi_config *c;
+    assert_int_equal(rfbi_config_alloc(&c), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "nokey", "1"), RFBI_EINVAL);
+    assert_non_null(strstr(rfbi_config_error(c), "unknown key 'nokey'"));
+    assert_int_equal(rfbi_config_set(c, "Ts", "abc"), RFBI_EINVAL);
+    assert_non_null(strstr(rfbi_config_error(c), "key 'Ts'"));
+    assert_int_equal(rfbi_config_set(c, "mu", "0.05"), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "xi_e", "0.1"), RFBI_OK);
+    size_t nq;
+    assert_int_equal(rfbi_output_count(c, &nq), RFBI_EINVAL); /* mu and xi_e together */
+    assert_non_null(strstr(rfbi_config_error(c), "exclusive"));
+    rfbi_config_free(c);
+    assert_non_null(rfbi_version());
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_a_configuration_set_by_key_gives_the_engine_s_sigma),
+        cmocka_unit_test(test_bad_keys_and_values_are_refused_with_their_message),
+    };
+    return cmocka_run_group_tests_name("api", tests, NULL, NULL);
+}
