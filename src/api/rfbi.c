@@ -8,7 +8,6 @@
 #include "input/config.h"
 #include "nonlinear/montecarlo.h"
 #include "nonlinear/record.h"
-#include "nonlinear/sample.h"
 #include "nonlinear/timehist.h"
 
 #include <math.h>
@@ -206,50 +205,21 @@ int rfbi_timehist(rfbi_config *c, double **out, size_t *rows, size_t *cols)
         return st;
     const config *w = &c->work;
     record *rec = NULL;
-    double *ag = NULL, dt = w->dt, t0 = 0.0;
-    size_t npts = 0;
-    if (strcmp(w->record, "sample") == 0) {
-        const double n = floor(w->duration / w->dt + 0.5) + 1.0;
-        size_t m = 16;
-        while ((double)m < n && m < ((size_t)1 << 30))
-            m *= 2;
-        sample_workspace *sw = NULL;
-        if (n > RECORD_POINTS_MAX) {
-            snprintf(c->err, sizeof c->err, "duration / dt gives more than %d points",
-                     RECORD_POINTS_MAX);
-            st = RFBI_EINVAL;
-        } else if (!(ag = malloc(m * sizeof *ag))) {
-            st = RFBI_ENOMEM;
-        } else if ((st = sample_workspace_alloc(&w->prob.spectrum, m, w->dt, &sw)) == RFBI_OK) {
-            st = sample_draw(sw, (uint64_t)w->seed, 0, ag);
-        }
-        sample_workspace_free(sw);
-        npts = (size_t)n;
-    } else {
-        char key[1200];
-        st = config_record_read(w, &rec, key, sizeof key, c->err, sizeof c->err);
-        if (st == RFBI_OK) {
-            ag = rec->acc;
-            npts = rec->n;
-            dt = rec->dt;
-            t0 = rec->t0;
-        }
-    }
+    st = config_ground(w, &rec, c->err, sizeof c->err);
+    const double *ag = rec ? rec->acc : NULL, dt = rec ? rec->dt : 0.0;
+    const size_t npts = rec ? rec->n : 0;
     model *mdl = NULL;
     double fmax = 0.0;
     if (st == RFBI_OK)
         st = timehist_model_alloc(&w->prob.model, w->prob.have_mu, w->prob.mu, &mdl, &fmax);
-    rows_ctx r = {NULL, ag, 2 + nq, nq, t0, dt};
+    rows_ctx r = {NULL, ag, 2 + nq, nq, rec ? rec->t0 : 0.0, dt};
     if (st == RFBI_OK && !(r.out = malloc(npts * r.cols * sizeof *r.out)))
         st = RFBI_ENOMEM;
     if (st == RFBI_OK)
         st = timehist_model_stream(mdl, fmax, ag, npts, dt, w->substeps, TIMEHIST_OMEGA_H,
                                    keep_row, &r);
     model_free(mdl);
-    if (rec)
-        record_free(rec);
-    else
-        free(ag);
+    record_free(rec);
     if (st != RFBI_OK) {
         free(r.out);
         return failed(c, st);

@@ -97,14 +97,13 @@ static void write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_
     char name[32];
     const char *unit;
     double x[SWEEP_AXES_MAX];
-    problem p;
     if (fmt == CLI_JSON) {
         sbuf_puts(sb, "{\n  \"keys\": [");
         for (size_t s = 0; s < nax; s++)
             sbuf_printf(sb, "%s\"%s\"", s ? ", " : "", problem_param_name(ax[s].param));
         sbuf_puts(sb, "],\n  \"rows\": [");
         for (size_t k = 0; k < np; k++) {
-            sweep_grid_problem(&c->prob, ax, nax, k, &p, x);
+            sweep_grid_values(ax, nax, k, x);
             sbuf_printf(sb, "%s\n    {", k ? "," : "");
             for (size_t s = 0; s < nax; s++) {
                 sbuf_printf(sb, "\"%s\": ", problem_param_name(ax[s].param));
@@ -144,7 +143,7 @@ static void write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_
     }
     sbuf_puts(sb, "\n");
     for (size_t k = 0; k < np; k++) {
-        sweep_grid_problem(&c->prob, ax, nax, k, &p, x);
+        sweep_grid_values(ax, nax, k, x);
         for (size_t s = 0; s < nax; s++)
             sbuf_printf(sb, "%s%.15g", s ? sep : "", x[s]);
         if (have_mu) {
@@ -183,8 +182,7 @@ int cmd_sigma(int argc, char **argv)
         rc = cli_fail("sigma: %s", rfbi_strerror(st));
     } else if (st != RFBI_OK) {
         double x[SWEEP_AXES_MAX];
-        problem p;
-        sweep_grid_problem(&c->prob, ax, nax, bad, &p, x);
+        sweep_grid_values(ax, nax, bad, x);
         fprintf(stderr, "rfbi: sigma: at sweep point %zu (", bad + 1);
         for (size_t s = 0; s < nax; s++)
             fprintf(stderr, "%s%s=%.15g", s ? ", " : "", problem_param_name(ax[s].param), x[s]);

@@ -7,7 +7,6 @@
 #include "cli/commands.h"
 #include "core/errors.h"
 #include "nonlinear/record.h"
-#include "nonlinear/sample.h"
 #include "nonlinear/timehist.h"
 
 #include <math.h>
@@ -32,41 +31,6 @@ static const cli_command command = {
     "substeps",
     0,
 };
-
-/* The ground acceleration: a sample of the input (record=sample; *ag is
-   then the caller's to free) or the record (*rec owns it).  Returns an exit
-   status (input errors exit here). */
-static int ground(const config *c, double **ag, size_t *npts, double *dt, record **rec)
-{
-    *rec = NULL;
-    if (strcmp(c->record, "sample") != 0) {
-        char err[2 * CONFIG_ERR_MAX], key[1200];
-        if (config_record_read(c, rec, key, sizeof key, err, sizeof err) != RFBI_OK)
-            cli_die("%s", err);
-        *ag = (*rec)->acc;
-        *npts = (*rec)->n;
-        *dt = (*rec)->dt;
-        return 0;
-    }
-    const double n = floor(c->duration / c->dt + 0.5) + 1.0;
-    if (n > RECORD_POINTS_MAX)
-        cli_die("command line: duration / dt gives more than %d points (the limit)",
-                RECORD_POINTS_MAX);
-    size_t m = 16;
-    while ((double)m < n)
-        m *= 2;
-    sample_workspace *sw = NULL;
-    *ag = malloc(m * sizeof **ag);
-    const int st = !*ag ? RFBI_ENOMEM : sample_workspace_alloc(&c->prob.spectrum, m, c->dt, &sw);
-    if (st == RFBI_OK && sample_draw(sw, (uint64_t)c->seed, 0, *ag) != RFBI_OK)
-        return cli_fail("timehist: cannot draw the sample");
-    sample_workspace_free(sw);
-    if (st != RFBI_OK)
-        return cli_fail("timehist: cannot draw the sample: %s", rfbi_strerror(st));
-    *npts = (size_t)n;
-    *dt = c->dt;
-    return 0;
-}
 
 /* What the rows of the csv need as they come from the integration. */
 typedef struct {
@@ -161,12 +125,17 @@ int cmd_timehist(int argc, char **argv)
 
     /* compute: the ground, then the building with the friction itself in
        place of xi_e; every path below frees what it took */
-    double *ag = NULL, dt = 0.0, fmax = 0.0;
-    size_t npts = 0, substeps = 0;
+    char err[2 * CONFIG_ERR_MAX];
     record *rec = NULL;
+    int st = config_ground(c, &rec, err, sizeof err);
+    if (st == RFBI_EINVAL)
+        cli_die("%s", err);
+    int rc = st == RFBI_OK ? 0 : cli_fail("timehist: %s", err);
+    const double *ag = rec ? rec->acc : NULL, dt = rec ? rec->dt : 0.0;
+    const size_t npts = rec ? rec->n : 0;
+    double fmax = 0.0;
+    size_t substeps = 0;
     model *mdl = NULL;
-    int rc = ground(c, &ag, &npts, &dt, &rec);
-    int st = RFBI_OK;
     if (rc == 0 &&
         (st = timehist_model_alloc(&c->prob.model, c->prob.have_mu, c->prob.mu, &mdl, &fmax)) !=
             RFBI_OK)
@@ -213,10 +182,7 @@ int cmd_timehist(int argc, char **argv)
     free(r.peak);
     free(r.tpeak);
     model_free(mdl);
-    if (rec)
-        record_free(rec);
-    else
-        free(ag);
+    record_free(rec);
     free(c);
     return rc;
 }

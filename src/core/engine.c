@@ -62,6 +62,32 @@ void engine_free(engine *e)
     free(e);
 }
 
+int engine_alloc_array(size_t n, void ***out)
+{
+    if (!out)
+        return RFBI_EINVAL;
+    void **es = calloc(n ? n : 1, sizeof *es);
+    int st = es ? RFBI_OK : RFBI_ENOMEM;
+    for (size_t t = 0; t < n && st == RFBI_OK; t++) {
+        engine *e = NULL;
+        st = engine_alloc(&e);
+        es[t] = e;
+    }
+    if (st != RFBI_OK) {
+        engine_free_array(es, n);
+        es = NULL;
+    }
+    *out = es;
+    return st;
+}
+
+void engine_free_array(void **es, size_t n)
+{
+    for (size_t t = 0; es && t < n; t++)
+        engine_free(es[t]);
+    free(es);
+}
+
 static int engine_size(engine *e, size_t N)
 {
     if (e->N == N)

@@ -33,6 +33,14 @@ int engine_alloc(engine **out);
 /* NULL-safe. */
 void engine_free(engine *e);
 
+/* n engines, one for each thread of a pool (pool.h's workspaces, hence
+   void *): *out owns them (free with engine_free_array; NULL on failure, when
+   nothing is left allocated).  Errors: RFBI_ENOMEM. */
+int engine_alloc_array(size_t n, void ***out);
+
+/* Free the n engines of es and es itself; NULL-safe. */
+void engine_free_array(void **es, size_t n);
+
 /*
  * The sigma of every output of problem p: sigma is the caller's array of
  * model_nq(p->model.n_stories, p->model.base) doubles (SI units); info

@@ -70,19 +70,28 @@ size_t sweep_grid_points(const sweep_axis *axes, size_t n)
     return np;
 }
 
+int sweep_grid_values(const sweep_axis *axes, size_t n, size_t k, double *values)
+{
+    if ((n && !axes) || !values || k >= sweep_grid_points(axes, n))
+        return RFBI_EINVAL;
+    for (size_t s = n; s-- > 0;) {
+        values[s] = sweep_axis_value(&axes[s], k % axes[s].count);
+        k /= axes[s].count;
+    }
+    return RFBI_OK;
+}
+
 int sweep_grid_problem(const problem *base, const sweep_axis *axes, size_t n, size_t k,
                        problem *out, double *values)
 {
-    if (!base || !out || (n && !axes) || k >= sweep_grid_points(axes, n))
+    double v[SWEEP_AXES_MAX];
+    if (!base || !out || n > SWEEP_AXES_MAX || sweep_grid_values(axes, n, k, v) != RFBI_OK)
         return RFBI_EINVAL;
     *out = *base;
-    for (size_t s = n; s-- > 0;) {
-        const size_t i = k % axes[s].count;
-        k /= axes[s].count;
-        const double v = sweep_axis_value(&axes[s], i);
+    for (size_t s = 0; s < n; s++) {
         if (values)
-            values[s] = v;
-        if (problem_set(out, axes[s].param, v) != RFBI_OK)
+            values[s] = v[s];
+        if (problem_set(out, axes[s].param, v[s]) != RFBI_OK)
             return RFBI_EINVAL;
     }
     return RFBI_OK;
@@ -125,21 +134,14 @@ int sweep_sigma(const problem *base, const sweep_axis *axes, size_t n, size_t th
     sweep_job j = {base, axes, n, model_nq(base->model.n_stories, base->model.base), sigma,
                    info, first};
     /* one engine a thread: its workspaces and cached filter */
-    void **es = calloc(nt, sizeof *es);
-    int st = es ? RFBI_OK : RFBI_ENOMEM;
-    for (size_t t = 0; t < nt && st == RFBI_OK; t++) {
-        engine *e = NULL;
-        st = engine_alloc(&e);
-        es[t] = e;
-    }
+    void **es = NULL;
+    int st = engine_alloc_array(nt, &es);
     size_t badl = 0;
     if (st == RFBI_OK) {
         const pool_job job = {nt, count, sweep_task, &j, es, NULL};
         st = pool_run(&job, &badl);
     }
-    for (size_t t = 0; es && t < nt; t++)
-        engine_free(es[t]);
-    free(es);
+    engine_free_array(es, nt);
     /* every process's points into every process's arrays */
     st = dist_outcome(st, first + badl, bad);
     if (st == RFBI_OK)

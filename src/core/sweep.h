@@ -47,11 +47,15 @@ double sweep_axis_value(const sweep_axis *ax, size_t i);
 /* The points of a grid of n axes: the product of their counts. */
 size_t sweep_grid_points(const sweep_axis *axes, size_t n);
 
+/* The n values of point k of the grid of n axes (the last axis fastest).
+   Errors: RFBI_EINVAL (k out of range). */
+int sweep_grid_values(const sweep_axis *axes, size_t n, size_t k, double *values);
+
 /*
  * Point k of the grid of n axes (the last axis fastest): *out is base with
  * each axis's field set; values (may be NULL) receives the n values.
- * Errors: RFBI_EINVAL (k out of range, or a value outside its field's
- * domain: problem_set).
+ * Errors: RFBI_EINVAL (k out of range, more than SWEEP_AXES_MAX axes, or a
+ * value outside its field's domain: problem_set).
  */
 int sweep_grid_problem(const problem *base, const sweep_axis *axes, size_t n, size_t k,
                        problem *out, double *values);

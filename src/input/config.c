@@ -3,6 +3,7 @@
  */
 #include "input/config.h"
 #include "nonlinear/record.h"
+#include "nonlinear/sample.h"
 #include "core/errors.h"
 
 #include <errno.h>
@@ -545,6 +546,45 @@ int config_record_read(const config *c, record **out, char *key, size_t keysize,
         RFBI_OK)
         return fail(err, errlen, "record %s%s%.0d: %s", path, line ? ":" : "", line, why);
     return config_record_key(c, key, keysize);
+}
+
+int config_ground(const config *c, record **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    if (strcmp(c->record, "sample") != 0) {
+        char key[1200];
+        return config_record_read(c, out, key, sizeof key, err, errlen);
+    }
+    const double n = floor(c->duration / c->dt + 0.5) + 1.0;
+    if (n > RECORD_POINTS_MAX)
+        return fail(err, errlen, "%s: key 'duration': duration / dt gives more than %d points "
+                                 "(the limit)",
+                    loc(c, K_DURATION), RECORD_POINTS_MAX);
+    size_t m = 16; /* the sample's length: a power of two */
+    while ((double)m < n)
+        m *= 2;
+    record *r = calloc(1, sizeof *r);
+    sample_workspace *sw = NULL;
+    int st = r && (r->acc = malloc(m * sizeof *r->acc)) ? RFBI_OK : RFBI_ENOMEM;
+    if (st == RFBI_OK)
+        st = sample_workspace_alloc(&c->prob.spectrum, m, c->dt, &sw);
+    if (st == RFBI_OK)
+        st = sample_draw(sw, (uint64_t)c->seed, 0, r->acc);
+    sample_workspace_free(sw);
+    if (st != RFBI_OK) {
+        record_free(r);
+        snprintf(err, errlen, "cannot draw the sample: %s", rfbi_strerror(st));
+        return st;
+    }
+    r->n = (size_t)n;
+    r->dt = c->dt;
+    for (size_t i = 0; i < r->n; i++)
+        if (fabs(r->acc[i]) > r->pga) {
+            r->pga = fabs(r->acc[i]);
+            r->t_pga = (double)i * r->dt;
+        }
+    *out = r;
+    return RFBI_OK;
 }
 
 int config_record_key(const config *c, char *key, size_t keysize)

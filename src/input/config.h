@@ -110,6 +110,16 @@ void config_montecarlo_opts(const config *c, montecarlo_opts *o);
 int config_record_read(const config *c, record **out, char *key, size_t keysize, char *err,
                        size_t errlen);
 
+/*
+ * The ground motion of c as a record (free with record_free): its record
+ * file (record=FILE: config_record_read), or a sample of its input spectrum
+ * (record=sample: duration / dt + 1 points at step dt from seed, time from
+ * 0).  Errors: RFBI_EINVAL (no record=, a bad record file, or more than
+ * RECORD_POINTS_MAX points: err says which), RFBI_ENOMEM, and those of
+ * sample_draw.
+ */
+int config_ground(const config *c, record **out, char *err, size_t errlen);
+
 /* The identity of c's record, as config_record_read gives it.  Errors:
    RFBI_EINVAL (no record, or a key that does not fit). */
 int config_record_key(const config *c, char *key, size_t keysize);

@@ -121,14 +121,7 @@ int rquery_verify_panels(rquery *q, char *err, size_t errlen)
     void **es = NULL;
     if (st == RFBI_OK && n) {
         j.v = malloc(n * j.stride * sizeof *j.v);
-        es = calloc(nt, sizeof *es);
-        if (!j.v || !es)
-            st = RFBI_ENOMEM;
-        for (size_t t = 0; t < nt && st == RFBI_OK; t++) {
-            engine *e = NULL;
-            st = engine_alloc(&e);
-            es[t] = e;
-        }
+        st = j.v ? engine_alloc_array(nt, &es) : RFBI_ENOMEM;
     }
     if (st == RFBI_OK && n) {
         size_t bad = 0;
@@ -146,9 +139,7 @@ int rquery_verify_panels(rquery *q, char *err, size_t errlen)
             sbuf_free(&key);
         }
     }
-    for (size_t t = 0; es && t < nt; t++)
-        engine_free(es[t]);
-    free(es);
+    engine_free_array(es, nt);
     for (size_t i = 0; i < n; i++)
         free(keys[i]);
     free(keys);
