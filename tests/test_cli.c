@@ -264,7 +264,11 @@ static void test_montecarlo_csv_has_the_documented_header_and_the_el_sigma(void 
         assert_string_equal(name, sname);
         assert_true(v[1] <= v[0] && v[0] <= v[2]);
         assert_true(v[3] == sel);
-        assert_rel(v[4], v[0] / v[3] - 1.0, 1e-9, name);
+        /* the csv's 11 digits leave 5e-11 in each sigma, so 1e-10 in their
+           ratio: an absolute tolerance (rel_diff itself may be near 0) */
+        if (!(fabs(v[4] - (v[0] / v[3] - 1.0)) <= 2e-10))
+            fail_msg("%s: rel_diff %.10e, sigma_mc / sigma_el - 1 = %.10e", name, v[4],
+                     v[0] / v[3] - 1.0);
         p = strchr(p, '\n') + 1;
         q = strchr(q, '\n') + 1;
     }

@@ -2,7 +2,9 @@
  * test_linalg.c — the dense kernels: the product against a hand-computed
  * case, and the Schur-form Sylvester solve against a manufactured solution
  * (T X + X B' computed from a chosen X, then solved back), including 2x2
- * blocks (complex eigenvalue pairs) on both sides.
+ * blocks (complex eigenvalue pairs) on both sides; the matrix exponential
+ * against a damped rotation and a nilpotent block (closed forms); the small
+ * product against the naive sum, bit for bit.
  */
 #include "core/linalg.h"
 #include "core/errors.h"
@@ -55,12 +57,57 @@ static void test_a_singular_sylvester_equation_is_reported(void **state)
     assert_int_equal(linalg_sylvester_schur(1, 1, T, B, C), RFBI_ESING);
 }
 
+static void test_the_exponential_of_a_damped_rotation_is_its_closed_form(void **state)
+{
+    (void)state;
+    /* A = [-a w; -w -a] t: e^A = e^(-a t) [cos wt  sin wt; -sin wt  cos wt];
+       a norm of 40 takes 7 squarings; tolerance 100 eps of the norm of e^A
+       (scaling and squaring loses about log2 of the squarings' growth) */
+    const double a = 0.3, w = 40.0, t = 1.0;
+    double A[4] = {-a * t, -w * t, w * t, -a * t}, E[4], work[8];
+    assert_int_equal(linalg_expm(2, A, E, work), RFBI_OK);
+    const double e = exp(-a * t), c = e * cos(w * t), s = e * sin(w * t);
+    const double want[4] = {c, -s, s, c};
+    for (int i = 0; i < 4; i++)
+        if (!(fabs(E[i] - want[i]) <= 100.0 * DBL_EPSILON * e))
+            fail_msg("E[%d] = %.17g, closed form %.17g", i, E[i], want[i]);
+    /* a nilpotent block: e^N = I + N + N^2 / 2 exactly */
+    double N[9] = {0, 0, 0, 1, 0, 0, 2, 3, 0}, F[9], wk[18];
+    assert_int_equal(linalg_expm(3, N, F, wk), RFBI_OK);
+    const double nf[9] = {1, 0, 0, 1, 1, 0, 3.5, 3, 1};
+    for (int i = 0; i < 9; i++)
+        assert_true(fabs(F[i] - nf[i]) <= 4.0 * DBL_EPSILON * 4.0);
+    double bad[1] = {NAN}, eb[1], wb[2];
+    assert_int_equal(linalg_expm(1, bad, eb, wb), RFBI_EINVAL);
+}
+
+static void test_the_small_product_is_the_plain_sum_in_column_order(void **state)
+{
+    (void)state;
+    /* 7 x 5: a block of four rows and three left over; the same sums as
+       the naive loop, bit for bit */
+    double A[35], x[5], y[7];
+    for (int i = 0; i < 35; i++)
+        A[i] = sin(1.0 + i) * (i % 3 ? 1.0 : 1e-7);
+    for (int j = 0; j < 5; j++)
+        x[j] = cos(0.5 + j);
+    linalg_gemv(7, 5, A, x, y);
+    for (int r = 0; r < 7; r++) {
+        double s = 0.0;
+        for (int j = 0; j < 5; j++)
+            s += A[r + 7 * j] * x[j];
+        assert_true(y[r] == s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_product_of_two_small_matrices_is_exact),
         cmocka_unit_test(test_the_sylvester_solve_recovers_a_manufactured_solution),
         cmocka_unit_test(test_a_singular_sylvester_equation_is_reported),
+        cmocka_unit_test(test_the_exponential_of_a_damped_rotation_is_its_closed_form),
+        cmocka_unit_test(test_the_small_product_is_the_plain_sum_in_column_order),
     };
     return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 /*
  * test_nlstats.c — the cached nonlinear statistics: a record's peaks are
- * the largest |x| of the stick-slip history computed directly; a second
+ * the continuous peaks of the stick-slip history computed directly, and
+ * never below the largest |x| at the record's points; a second
  * request is served from the cache, bit for bit; a change of any option
  * (the record's substeps, the Monte Carlo's seed or sample count, the
  * problem) is a different entry, never the cached one; the Monte Carlo
@@ -44,37 +45,44 @@ static void test_record_peaks_are_the_history_s_and_a_second_request_is_cached(v
     const problem p = a_problem(0.05);
     const double *v = NULL, *w = NULL, *u = NULL;
     size_t nq = 0, nq2 = 0;
-    assert_int_equal(nlstats_record(e, &p, rec, "elcentro", 4, qc, &v, &nq), RFBI_OK);
+    timehist_opts to, to8;
+    timehist_opts_default(&to);
+    to8 = to;
+    to8.substeps = 8;
+    assert_int_equal(nlstats_record(e, &p, rec, "elcentro", &to, qc, &v, &nq), RFBI_OK);
     assert_int_equal(nq, model_nq(5, MODEL_BASE_ISOLATED));
     /* the peaks, directly */
     model *m = NULL;
     double fcap;
     assert_int_equal(timehist_model_alloc(&p.model, 1, 0.05, &m, &fcap), RFBI_OK);
-    double *x = malloc(rec->n * m->nq * sizeof *x);
-    assert_int_equal(timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, 4, TIMEHIST_OMEGA_H,
-                                        x, NULL, NULL),
+    double *x = malloc(rec->n * m->nq * sizeof *x), *peak = malloc(m->nq * sizeof *peak);
+    timehist_summary sum = {peak, NULL, 0.0, 0, 0.0, 0};
+    assert_int_equal(timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, &to, x, NULL, NULL,
+                                        &sum),
                      RFBI_OK);
     for (size_t k = 0; k < nq; k++) {
         double pk = 0.0;
         for (size_t i = 0; i < rec->n; i++)
             pk = fmax(pk, fabs(x[i * m->nq + k]));
-        assert_true(v[NLSTATS_REC_PER * k + NLSTATS_REC_PEAK] == pk);
+        assert_true(v[NLSTATS_REC_PER * k + NLSTATS_REC_PEAK] == peak[k]);
+        assert_true(peak[k] >= pk);
     }
     assert_true(v[NLSTATS_REC_PGA(nq)] == rec->pga);
     /* served again: the same entry */
     size_t hits0, misses0, hits1, misses1;
     qcache_counts(qc, &hits0, &misses0);
-    assert_int_equal(nlstats_record(e, &p, rec, "elcentro", 4, qc, &w, &nq2), RFBI_OK);
+    assert_int_equal(nlstats_record(e, &p, rec, "elcentro", &to, qc, &w, &nq2), RFBI_OK);
     qcache_counts(qc, &hits1, &misses1);
     assert_int_equal(hits1, hits0 + 1);
     assert_ptr_equal(w, v);
     /* another substep count, another friction: other entries */
-    assert_int_equal(nlstats_record(e, &p, rec, "elcentro", 8, qc, &u, &nq2), RFBI_OK);
+    assert_int_equal(nlstats_record(e, &p, rec, "elcentro", &to8, qc, &u, &nq2), RFBI_OK);
     assert_ptr_not_equal(u, v);
     const problem p2 = a_problem(0.08);
-    assert_int_equal(nlstats_record(e, &p2, rec, "elcentro", 4, qc, &u, &nq2), RFBI_OK);
+    assert_int_equal(nlstats_record(e, &p2, rec, "elcentro", &to, qc, &u, &nq2), RFBI_OK);
     assert_true(u[NLSTATS_REC_PEAK] != v[NLSTATS_REC_PEAK]);
     free(x);
+    free(peak);
     model_free(m);
     record_free(rec);
     qcache_free(qc);

@@ -208,9 +208,12 @@ typedef struct {
     int same;
 } cmp_ctx;
 
-static int compare_row(void *ctx, size_t i, const double *x, int stuck, double F)
+static int compare_row(void *ctx, size_t i, double t, double ag, const double *x, int stuck,
+                       double F)
 {
     (void)F;
+    (void)t;
+    (void)ag;
     cmp_ctx *c = ctx;
     c->same = c->same && i == c->rows && memcmp(x, c->want + i * c->nq, c->nq * sizeof *x) == 0 &&
               stuck == c->stuck[i];
@@ -233,15 +236,20 @@ static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
         ag[i] = 3.0 * sin(0.07 * (double)i) * exp(-0.004 * (double)i);
     double *x = malloc(NPTS * m->nq * sizeof *x);
     int stuck[NPTS];
-    assert_int_equal(timehist_model_run(m, fmax, ag, NPTS, 0.01, 2, TIMEHIST_OMEGA_H, x, stuck,
-                                        NULL),
-                     RFBI_OK);
-    cmp_ctx c = {m->nq, 0, x, stuck, 1};
-    assert_int_equal(timehist_model_stream(m, fmax, ag, NPTS, 0.01, 2, TIMEHIST_OMEGA_H,
-                                           compare_row, &c),
-                     RFBI_OK);
-    assert_true(c.same);
-    assert_int_equal(c.rows, NPTS);
+    for (int method = TIMEHIST_EXACT; method <= TIMEHIST_RK4; method++) {
+        timehist_opts o;
+        timehist_opts_default(&o);
+        o.method = (timehist_method)method;
+        o.substeps = 2;
+        assert_int_equal(timehist_model_run(m, fmax, ag, NPTS, 0.01, &o, x, stuck, NULL, NULL),
+                         RFBI_OK);
+        cmp_ctx c = {m->nq, 0, x, stuck, 1};
+        assert_int_equal(timehist_model_stream(m, fmax, ag, NPTS, 0.01, &o, compare_row, &c,
+                                               NULL),
+                         RFBI_OK);
+        assert_true(c.same);
+        assert_int_equal(c.rows, NPTS);
+    }
     free(x);
     model_free(m);
 }

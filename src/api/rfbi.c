@@ -182,14 +182,15 @@ typedef struct {
     double t0, dt;
 } rows_ctx;
 
-static int keep_row(void *ctx, size_t i, const double *x, int stuck, double F)
+static int keep_row(void *ctx, size_t i, double t, double ag, const double *x, int stuck,
+                    double F)
 {
     (void)stuck;
     (void)F;
     const rows_ctx *r = ctx;
     double *row = r->out + i * r->cols;
-    row[0] = r->t0 + (double)i * r->dt;
-    row[1] = r->ag[i];
+    row[0] = r->t0 + t;
+    row[1] = ag;
     memcpy(row + 2, x, r->nq * sizeof *x);
     return RFBI_OK;
 }
@@ -215,9 +216,11 @@ int rfbi_timehist(rfbi_config *c, double **out, size_t *rows, size_t *cols)
     rows_ctx r = {NULL, ag, 2 + nq, nq, rec ? rec->t0 : 0.0, dt};
     if (st == RFBI_OK && !(r.out = malloc(npts * r.cols * sizeof *r.out)))
         st = RFBI_ENOMEM;
+    timehist_opts to;
+    config_timehist_opts(w, &to);
+    to.output_dt = 0.0; /* a row per point of the ground motion */
     if (st == RFBI_OK)
-        st = timehist_model_stream(mdl, fmax, ag, npts, dt, w->substeps, TIMEHIST_OMEGA_H,
-                                   keep_row, &r);
+        st = timehist_model_stream(mdl, fmax, ag, npts, dt, &to, keep_row, &r, NULL);
     model_free(mdl);
     record_free(rec);
     if (st != RFBI_OK) {

@@ -80,7 +80,7 @@ int rfbi_psd(rfbi_config *c, double f, double *row, size_t n);
 
 /*
  * The Monte Carlo ensemble of c (keys samples, seed, duration, transient,
- * dt, substeps, threads; mu on the isolated base), per output k:
+ * dt, substeps, integrator, threads; mu on the isolated base), per output k:
  * stat[4 k + 0] sigma_mc, [4 k + 1] and [4 k + 2] its interval, [4 k + 3]
  * the equivalent-linearization sigma of the same mu; stat holds n >= 4 nq.
  * Errors: as rfbi_sigma.
@@ -89,7 +89,9 @@ int rfbi_montecarlo(rfbi_config *c, double *stat, size_t n);
 
 /*
  * The nonlinear stick-slip history of c under its record (record=FILE or
- * sample): *rows rows of *cols values, row i = t, ag, then every output of
+ * sample), integrated exactly (integrator=rk4: the check; substeps a
+ * floor): *rows rows of *cols values, one a point of the ground motion
+ * (output_dt is not used), row i = t, ag, then every output of
  * rfbi_output_name's order at t.  *out is allocated (free it with
  * rfbi_free).  Errors: RFBI_EINVAL (no record, a bad record: the message
  * names file:line), and the integrator's.

@@ -25,15 +25,16 @@ static const cli_command command = {
     "json add the mean peak over the window with its interval, the peak predicted\n"
     "as Davenport's peak factor times sigma_el, and sigma_el of the sampled\n"
     "spectrum (the discrete frequencies the samples carry).  Each sample is\n"
-    "integrated from rest; the transient is discarded and 'duration' seconds are\n"
-    "averaged.  Runs on threads= threads (0: one per processor); a progress bar on\n"
-    "stderr when it is a terminal.  The numbers do not depend on the number of\n"
-    "threads.\n",
+    "integrated from rest, one exact step per sample step (integrator=rk4: the\n"
+    "check), the peaks those of the continuous motion; the transient is discarded\n"
+    "and 'duration' seconds are averaged.  Runs on threads= threads (0: one per\n"
+    "processor); a progress bar on stderr when it is a terminal.  The numbers do\n"
+    "not depend on the number of threads.\n",
     CLI_OPT_CONFIG | CLI_OPT_FORMAT,
     1u << CLI_TABLE | 1u << CLI_CSV | 1u << CLI_JSON,
     CLI_TABLE,
     CLI_KEYS_BUILDING " mu " CLI_KEYS_INPUT " method samples seed duration transient dt "
-    "substeps threads",
+    "substeps integrator threads",
     0,
 };
 

@@ -1,7 +1,8 @@
 /*
  * cmd_timehist.c — rfbi timehist: the nonlinear stick-slip response of one
  * configuration to a recorded motion or to a sample of its input spectrum,
- * as csv: the peaks first (comments), then a row per record step.
+ * as csv: the slip fraction and the continuous peaks first (comments), then
+ * a row per record step or per output_dt.
  */
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -20,73 +21,82 @@ static const cli_command command = {
     "Integrates the nonlinear stick-slip model (the friction mu' M_t g on the base\n"
     "itself, not its linearization) under a recorded ground motion (an AT2 file or\n"
     "columns; a name without '/' is looked up in records=) or under record=sample,\n"
-    "a sample of the input spectrum of duration= seconds at step dt= (seed=).\n"
-    "Prints csv: t, ag, y.., v.., a.. and, isolated, stuck (1 while the base\n"
-    "sticks) and the friction force F; the peaks of each column and the fraction\n"
-    "of the rows at which the base slides come first, as comments.\n",
+    "a sample of the input spectrum of duration= seconds at step dt= (seed=).  The\n"
+    "ground acceleration is taken linear between the record's points and each step is\n"
+    "exact (integrator=exact; integrator=rk4 is the check), the stick-slip\n"
+    "transitions located inside it.  Prints csv: t, ag, y.., v.., a.. and, isolated,\n"
+    "stuck (1 while the base sticks) and the friction force F, a row every output_dt=\n"
+    "seconds (default: the record's step); first, as comments, the fraction of the\n"
+    "time the base slides and the peak of each column over the continuous motion,\n"
+    "with its time (the peaks do not depend on output_dt).\n",
     CLI_OPT_CONFIG | CLI_OPT_FORMAT,
     1u << CLI_CSV,
     CLI_CSV,
     CLI_KEYS_BUILDING " mu " CLI_KEYS_INPUT " record records column units seed duration dt "
-    "substeps",
+    "substeps integrator output_dt",
     0,
 };
 
 /* What the rows of the csv need as they come from the integration. */
 typedef struct {
     FILE *body;               /* the rows, kept in a temporary file */
-    const double *ag;
     size_t blk, ncol;
     int iso;
-    double t0, dt;
-    double *row, *peak, *tpeak; /* [ncol] */
-    size_t sliding;           /* rows at which the base slides */
+    double t0;
+    double *row;              /* [ncol] */
 } rows_ctx;
 
-/* One row of the csv, and the running peaks of every column. */
-static int write_row(void *ctx, size_t i, const double *x, int stuck, double F)
+/* One row of the csv. */
+static int write_row(void *ctx, size_t i, double t, double ag, const double *x, int stuck,
+                     double F)
 {
+    (void)i;
     rows_ctx *c = ctx;
-    c->row[0] = c->ag[i];
+    c->row[0] = ag;
     memcpy(c->row + 1, x, 3 * c->blk * sizeof *c->row); /* y, v, a: drifts are not columns */
     if (c->iso) {
         c->row[c->ncol - 2] = stuck;
         c->row[c->ncol - 1] = F;
-        c->sliding += !stuck;
     }
-    const double t = c->t0 + (double)i * c->dt;
-    fprintf(c->body, "%.6f", t);
-    for (size_t k = 0; k < c->ncol; k++) {
+    fprintf(c->body, "%.6f", c->t0 + t);
+    for (size_t k = 0; k < c->ncol; k++)
         fprintf(c->body, ",%.10e", c->row[k]);
-        if (fabs(c->row[k]) > c->peak[k]) {
-            c->peak[k] = fabs(c->row[k]);
-            c->tpeak[k] = t;
-        }
-    }
     fputc('\n', c->body);
     return ferror(c->body) ? RFBI_EIO : RFBI_OK;
 }
 
-/* The csv's head: the peaks, as comments, then the column names. */
-static void write_head(const config *c, const model *mdl, size_t npts, double dt,
-                       size_t substeps, const rows_ctx *r, sbuf *out)
+/* The csv's head: the slip fraction and the peaks, as comments, then the
+   column names. */
+static void write_head(const config *c, const model *mdl, const record *rec, size_t substeps,
+                       const rows_ctx *r, const timehist_summary *sum, sbuf *out)
 {
     const int iso = r->iso;
-    const size_t N = mdl->N, blk = r->blk;
+    const size_t N = mdl->N, blk = r->blk, npts = rec->n;
+    const double dt = rec->dt, T = (double)(npts - 1) * dt;
     char name[32];
     const char *unit;
-    sbuf_printf(out, "# rfbi timehist: %s, %s base, N = %zu, mu' = %g, %zu steps of %g s "
-                     "(%zu substeps)\n",
+    sbuf_printf(out, "# rfbi timehist: %s, %s base, N = %zu, mu' = %g, %zu points at %g s, "
+                     "%s, %zu step%s a point\n",
                 c->record, iso ? "isolated" : "fixed", N,
-                iso && c->prob.have_mu ? c->prob.mu : 0.0, npts, dt, substeps);
+                iso && c->prob.have_mu ? c->prob.mu : 0.0, npts, dt,
+                c->integrator == TIMEHIST_RK4 ? "rk4" : "exact", substeps,
+                substeps == 1 ? "" : "s");
     if (iso)
-        sbuf_printf(out, "# slip fraction = %.4f (of the %zu rows, the base slides at %zu)\n",
-                    (double)r->sliding / (double)npts, npts, r->sliding);
-    sbuf_printf(out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", r->peak[0], r->tpeak[0]);
+        sbuf_printf(out, "# slip fraction = %.4f (the base slides %.4f s of %.4f s; %zu "
+                         "transitions)\n",
+                    T > 0.0 ? sum->slip_time / T : 0.0, sum->slip_time, T, sum->transitions);
+    /* |ag| is largest at a point of the record (linear between them) */
+    double pga = 0.0, tpga = 0.0;
+    for (size_t i = 0; i < npts; i++)
+        if (fabs(rec->acc[i]) > pga) {
+            pga = fabs(rec->acc[i]);
+            tpga = (double)i * dt;
+        }
+    sbuf_printf(out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", pga, r->t0 + tpga);
     for (size_t k = 0; k < 3 * blk; k++) {
         model_output_label(N, c->prob.model.base, k, name, sizeof name, &unit);
-        sbuf_printf(out, "# peak |%s| = %.6e %s at t = %.4f s\n", name, r->peak[1 + k], unit,
-                    r->tpeak[1 + k]);
+        sbuf_printf(out, "# peak |%s| = %.6e %s at t = %.4f s\n", name, sum->peak[k], unit,
+                    r->t0 + sum->tpeak[k]);
     }
     sbuf_puts(out, "t,ag");
     for (size_t k = 0; k < 3 * blk; k++) {
@@ -136,33 +146,44 @@ int cmd_timehist(int argc, char **argv)
     double fmax = 0.0;
     size_t substeps = 0;
     model *mdl = NULL;
+    timehist_opts to;
+    config_timehist_opts(c, &to);
     if (rc == 0 &&
         (st = timehist_model_alloc(&c->prob.model, c->prob.have_mu, c->prob.mu, &mdl, &fmax)) !=
             RFBI_OK)
         rc = cli_fail("timehist: %s", rfbi_strerror(st));
-    if (rc == 0 &&
-        timehist_model_substeps(mdl, dt, c->substeps, TIMEHIST_OMEGA_H, &substeps) != RFBI_OK) {
-        cli_fail("command line: the step %g s needs a million or more RK4 substeps for the "
-                 "building's highest frequency", dt);
+    if (rc == 0 && (st = timehist_model_substeps(mdl, fmax, dt, &to, &substeps)) != RFBI_OK) {
+        if (st == RFBI_EINVAL) {
+            cli_fail("command line: the step %g s needs a million or more integration steps "
+                     "for the building's highest frequency", dt);
+            rc = CLI_EXIT_INPUT;
+        } else {
+            rc = cli_fail("timehist: %s", rfbi_strerror(st));
+        }
+    }
+    if (rc == 0 && to.output_dt > 0.0 && to.method == TIMEHIST_RK4) {
+        cli_fail("command line: key 'output_dt': needs integrator=exact (rk4 gives the "
+                 "record's points)");
         rc = CLI_EXIT_INPUT;
     }
     /* the rows go to a temporary file as they are computed (the memory is
        the record's, whatever its length) and to stdout only when all are */
-    rows_ctx r = {NULL, ag, 0, 0, c->prob.model.base == MODEL_BASE_ISOLATED, rec ? rec->t0 : 0.0,
-                  dt, NULL, NULL, NULL, 0};
+    rows_ctx r = {NULL, 0, 0, c->prob.model.base == MODEL_BASE_ISOLATED, rec ? rec->t0 : 0.0,
+                  NULL};
+    timehist_summary sum = {NULL, NULL, 0.0, 0, 0.0, 0};
     if (rc == 0) {
         r.blk = r.iso ? mdl->N + 1 : mdl->N;
         r.ncol = 1 + 3 * r.blk + (r.iso ? 2 : 0); /* ag, y, v, a, stuck, F */
         r.row = malloc(r.ncol * sizeof *r.row);
-        r.peak = calloc(r.ncol, sizeof *r.peak);
-        r.tpeak = calloc(r.ncol, sizeof *r.tpeak);
+        sum.peak = malloc(mdl->nq * sizeof *sum.peak);
+        sum.tpeak = malloc(mdl->nq * sizeof *sum.tpeak);
         r.body = tmpfile();
-        if (!r.row || !r.peak || !r.tpeak || !r.body)
+        if (!r.row || !sum.peak || !sum.tpeak || !r.body)
             rc = cli_fail("timehist: %s", r.body ? rfbi_strerror(RFBI_ENOMEM)
                                                  : "cannot open a temporary file");
     }
-    if (rc == 0 && (st = timehist_model_stream(mdl, fmax, ag, npts, dt, c->substeps,
-                                               TIMEHIST_OMEGA_H, write_row, &r)) != RFBI_OK)
+    if (rc == 0 && (st = timehist_model_stream(mdl, fmax, ag, npts, dt, &to, write_row, &r,
+                                               &sum)) != RFBI_OK)
         rc = cli_fail("timehist: %s", st == RFBI_EIO ? "cannot write a temporary file"
                                                      : rfbi_strerror(st));
 
@@ -170,7 +191,7 @@ int cmd_timehist(int argc, char **argv)
     if (rc == 0) {
         sbuf head;
         sbuf_init(&head);
-        write_head(c, mdl, npts, dt, substeps, &r, &head);
+        write_head(c, mdl, rec, substeps, &r, &sum, &head);
         rc = cli_emit(&head);
         sbuf_free(&head);
     }
@@ -179,8 +200,8 @@ int cmd_timehist(int argc, char **argv)
     if (r.body)
         fclose(r.body);
     free(r.row);
-    free(r.peak);
-    free(r.tpeak);
+    free(sum.peak);
+    free(sum.tpeak);
     model_free(mdl);
     record_free(rec);
     free(c);

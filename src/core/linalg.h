@@ -17,6 +17,15 @@
 void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *B, double *C);
 
 /*
+ * y (m) = A (m x k, column-major) x (k), y not aliasing A or x: four rows at
+ * a time, each row's sum in registers over the columns in order (so the sum
+ * is the plain left-to-right one, whatever m).  For the small products
+ * inside the time steppers, where the column-by-column update of y is bound
+ * by its store-to-load latency.  Never fails.
+ */
+void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y);
+
+/*
  * Solve T X + X B' = C in place (C is m x n, leading dimension m) for
  * quasi-triangular real Schur forms T (m x m) and B (n x n), by
  * LAPACKE_dtrsyl; the scale LAPACK applies against overflow is divided out.
@@ -32,5 +41,18 @@ int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B,
  * positive definite), RFBI_ELAPACK.
  */
 int linalg_spd_inverse(size_t n, double *A);
+
+/*
+ * E = e^A for an n x n A (column-major), by scaling and squaring
+ * (Moler & Van Loan, SIAM Review 45, 2003, "Nineteen dubious ways",
+ * methods 3 and 1): A / 2^s with s the least making its 1-norm <= 1/2, the
+ * Taylor series of that summed until a term adds less than DBL_EPSILON / 4
+ * of the sum's norm (the remainder is then below the last term: the terms
+ * fall at least by half each), then squared s times.  work: 2 n^2 doubles.
+ * Errors: RFBI_EINVAL (A not finite, or its norm above 2^1000),
+ * RFBI_ENOCONV (the series needs more than 40 terms: cannot happen for a
+ * finite A).
+ */
+int linalg_expm(size_t n, const double *A, double *E, double *work);
 
 #endif

@@ -334,9 +334,12 @@ static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const fig
             st = timehist_model_alloc(&c->prob.model, c->prob.have_mu, c->prob.mu, &m, &fcap);
             if (st == RFBI_OK && !(x = malloc(rec[ci]->n * m->nq * sizeof *x)))
                 st = RFBI_ENOMEM;
+            timehist_opts to;
+            config_timehist_opts(c, &to);
+            to.output_dt = 0.0; /* the plotted points are the record's */
             if (st == RFBI_OK)
-                st = timehist_model_run(m, fcap, rec[ci]->acc, rec[ci]->n, dt, c->substeps,
-                                        TIMEHIST_OMEGA_H, x, NULL, NULL);
+                st = timehist_model_run(m, fcap, rec[ci]->acc, rec[ci]->n, dt, &to, x, NULL, NULL,
+                                        NULL);
             size_t j = 0;
             for (size_t i = 0; st == RFBI_OK && i < rec[ci]->n; i += every) {
                 const double t = t0 + (double)i * dt;
@@ -365,7 +368,9 @@ static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const fig
                 config_montecarlo_opts(&cc[ci], &mo);
                 st = nlstats_mc(e, &pr, &mo, qc, &sv, &nq);
             } else {
-                st = nlstats_record(e, &pr, rec[ci], reckey[ci], cc[ci].substeps, qc, &sv, &nq);
+                timehist_opts to;
+                config_timehist_opts(&cc[ci], &to);
+                st = nlstats_record(e, &pr, rec[ci], reckey[ci], &to, qc, &sv, &nq);
             }
             for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
                 const size_t k = (size_t)idx[ci][q];

@@ -19,7 +19,7 @@ enum {
     K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
     K_INPUT, K_G0, K_S0, K_FC, K_XI_C, K_FG, K_XI_G, K_FM, K_XI_M, K_METHOD, K_FMIN,
     K_FMAX, K_POINTS, K_RECORD, K_RECORDS, K_COLUMN, K_UNITS, K_SEED, K_DURATION, K_DT,
-    K_SUBSTEPS, K_SAMPLES, K_TRANSIENT, K_THREADS, K_H, K_COUNT
+    K_SUBSTEPS, K_INTEGRATOR, K_OUTPUT_DT, K_SAMPLES, K_TRANSIENT, K_THREADS, K_H, K_COUNT
 };
 
 _Static_assert(K_COUNT <= CONFIG_KEYS_MAX, "config.h: raise CONFIG_KEYS_MAX");
@@ -63,9 +63,13 @@ static const struct {
     [K_DURATION] = {"duration", 0, "timehist: length of record=sample; montecarlo: the "
                                    "averaging window after the transient, s (default 20)"},
     [K_DT] = {"dt", 0, "timehist, montecarlo: step of the samples, s (default 0.01)"},
-    [K_SUBSTEPS] = {"substeps", 0, "timehist, montecarlo: RK4 steps per record step, a floor "
-                                   "raised to keep omega_max h <= 0.25 (default 4 in timehist, 1 "
-                                   "in montecarlo)"},
+    [K_SUBSTEPS] = {"substeps", 0, "timehist, montecarlo: integration steps per record step, a "
+                                   "floor raised to keep omega_max h <= 1 (exact) or 0.25 (rk4) "
+                                   "(default 1)"},
+    [K_INTEGRATOR] = {"integrator", 0, "timehist, montecarlo: exact (one exact step per record "
+                                       "step, the default) | rk4 (the check)"},
+    [K_OUTPUT_DT] = {"output_dt", 0, "timehist: the csv's sampling, s (default: the record's "
+                                     "step; peaks do not depend on it)"},
     [K_SAMPLES] = {"samples", 0, "montecarlo: ensemble size (10..1000000; default 200; 16 bytes "
                                  "an output a sample)"},
     [K_TRANSIENT] = {"transient", 0, "montecarlo: discarded start, s, or auto (default auto: "
@@ -138,7 +142,7 @@ void config_default(config *c)
     c->duration = 20.0;
     c->story_h = 3.0;
     c->dt = 0.01;
-    c->substeps = 4;
+    c->substeps = 1;
     c->samples = 200;
     c->transient = -1.0;
     c->threads = 0;
@@ -332,6 +336,15 @@ int config_set(config *c, const char *key, const char *value, const char *where,
     case K_DURATION: st = num(key, value, POS, &c->duration, err, errlen); break;
     case K_DT: st = num(key, value, POS, &c->dt, err, errlen); break;
     case K_SUBSTEPS: st = integer(key, value, 1, 1000, &c->substeps, err, errlen); break;
+    case K_INTEGRATOR:
+        if (strcmp(value, "exact") == 0)
+            c->integrator = TIMEHIST_EXACT;
+        else if (strcmp(value, "rk4") == 0)
+            c->integrator = TIMEHIST_RK4;
+        else
+            st = fail(err, errlen, "key 'integrator': value '%s' is not exact or rk4", value);
+        break;
+    case K_OUTPUT_DT: st = num(key, value, POS, &c->output_dt, err, errlen); break;
     case K_SAMPLES: st = integer(key, value, 10, 1000000L, &c->samples, err, errlen); break;
     case K_TRANSIENT:
         if (strcmp(value, "auto") == 0)
@@ -514,9 +527,11 @@ int config_canonical(const config *c, sbuf *out)
 {
     problem_canonical(&c->prob, out);
     sbuf_printf(out, " record=%s records=%s column=%zu units=%.17g seed=%zu duration=%.17g "
-                     "dt=%.17g substeps=%zu samples=%zu transient=%.17g",
+                     "dt=%.17g substeps=%zu integrator=%s output_dt=%.17g samples=%zu "
+                     "transient=%.17g",
                 c->record, c->records, c->column, c->units, c->seed, c->duration, c->dt,
-                c->substeps, c->samples, c->transient);
+                c->substeps, c->integrator == TIMEHIST_RK4 ? "rk4" : "exact", c->output_dt,
+                c->samples, c->transient);
     return sbuf_status(out);
 }
 
@@ -528,8 +543,17 @@ void config_montecarlo_opts(const config *c, montecarlo_opts *o)
     o->duration = c->duration;
     o->transient = c->transient;
     o->dt = c->dt;
-    o->substeps = config_key_set(c, "substeps") ? c->substeps : 1;
+    o->substeps = c->substeps;
+    o->method = c->integrator;
     o->threads = c->threads;
+}
+
+void config_timehist_opts(const config *c, timehist_opts *o)
+{
+    timehist_opts_default(o);
+    o->method = c->integrator;
+    o->substeps = c->substeps;
+    o->output_dt = c->output_dt;
 }
 
 int config_record_read(const config *c, record **out, char *key, size_t keysize, char *err,

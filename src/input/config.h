@@ -44,7 +44,9 @@ typedef struct {
     double units;              /* record units to m/s^2 */
     size_t seed;               /* record=sample */
     double duration, dt;       /* record=sample, s */
-    size_t substeps;           /* integration steps per record step */
+    size_t substeps;           /* integration steps per record step (a floor) */
+    timehist_method integrator; /* exact (default) or rk4 */
+    double output_dt;          /* timehist: the csv's sampling, s (0: the record's step) */
     size_t samples;            /* montecarlo: ensemble size */
     double transient;          /* montecarlo: discarded start, s (< 0: automatic) */
     size_t threads;            /* montecarlo: 0 = one per processor */
@@ -96,9 +98,14 @@ int config_finish(config *c, char *err, size_t errlen);
 int config_canonical(const config *c, sbuf *out);
 
 /* The Monte Carlo options of a finished configuration: samples, seed,
-   duration, transient, dt, threads, and substeps when set (else 1: the
-   run's own rule, omega_max h <= 0.25, decides).  Never fails. */
+   duration, transient, dt, threads, substeps (a floor: the run's own rule,
+   omega_max h <= 1 exact or 0.25 rk4, raises it) and the integrator.
+   Never fails. */
 void config_montecarlo_opts(const config *c, montecarlo_opts *o);
+
+/* The time-history options of a finished configuration: integrator,
+   substeps, output_dt; rows and peaks from the start.  Never fails. */
+void config_timehist_opts(const config *c, timehist_opts *o);
 
 /*
  * Read the record of c (record=, records=, column=, units=) into *out

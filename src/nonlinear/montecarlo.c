@@ -29,6 +29,7 @@ void montecarlo_opts_default(montecarlo_opts *o)
     o->transient = -1.0;
     o->dt = 0.01;
     o->substeps = 1;
+    o->method = TIMEHIST_EXACT;
     o->omega_h = TIMEHIST_OMEGA_H;
     o->decay = 1e-6;
     o->confidence = 0.95;
@@ -40,6 +41,7 @@ static int opts_check(const montecarlo_opts *o)
     if (!o || o->samples < MONTECARLO_SAMPLES_MIN || !(o->duration > 0.0) ||
         !isfinite(o->duration) || !isfinite(o->transient) || !(o->dt > 0.0) ||
         !isfinite(o->dt) || o->substeps < 1 || !(o->omega_h > 0.0) || !(o->omega_h <= 1.0) ||
+        (o->method != TIMEHIST_EXACT && o->method != TIMEHIST_RK4) ||
         !(o->decay > 0.0) || !(o->decay < 1.0) || !(o->confidence > 0.0) ||
         !(o->confidence < 1.0))
         return RFBI_EINVAL;
@@ -75,6 +77,16 @@ static int slowest_decay(size_t ns, const double *A, double *rho)
     return st;
 }
 
+/* The time-history options of a run of o, peaks from point `from`. */
+static void plan_timehist_opts(const montecarlo_opts *o, size_t from, timehist_opts *to)
+{
+    timehist_opts_default(to);
+    to->method = o->method;
+    to->substeps = o->substeps;
+    to->omega_h = o->omega_h;
+    to->from = from;
+}
+
 int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_opts *o,
                          montecarlo_plan *out)
 {
@@ -97,7 +109,9 @@ int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_
     montecarlo_plan p;
     p.omega_max = wmax;
     p.rho = rho;
-    if (timehist_model_substeps(mdl, o->dt, o->substeps, o->omega_h, &p.substeps) != RFBI_OK)
+    timehist_opts to;
+    plan_timehist_opts(o, 0, &to);
+    if (timehist_model_substeps(mdl, 0.0, o->dt, &to, &p.substeps) != RFBI_OK)
         return RFBI_EINVAL;
     p.h = o->dt / (double)p.substeps;
     const double tr = o->transient < 0.0 ? lnd / (2.0 * rho) : o->transient;
@@ -135,13 +149,13 @@ typedef struct run_shared run_shared;
 typedef struct {
     run_shared *sh;
     sample_workspace *sw;
-    timehist_workspace *tw;
-    double *ag, *qdd, *x;     /* [m], [n], [nq] */
+    timehist_runner *tr;
+    double *ag;               /* [m] */
+    double *ms;               /* the row being summed */
 } run_worker;
 
 struct run_shared {
     const model *mdl;
-    timehist_system sys;
     const montecarlo_opts *o;
     const montecarlo_plan *plan;
     montecarlo_progress progress;
@@ -150,43 +164,37 @@ struct run_shared {
     size_t first;             /* this process's first sample (dist.h) */
 };
 
+/* A row of the window: its squares summed. */
+static int ms_row(void *ctx, size_t i, double t, double ag, const double *x, int stuck, double F)
+{
+    (void)i;
+    (void)t;
+    (void)ag;
+    (void)stuck;
+    (void)F;
+    const run_worker *w = ctx;
+    const size_t nq = w->sh->mdl->nq;
+    for (size_t k = 0; k < nq; k++)
+        w->ms[k] += x[k] * x[k];
+    return RFBI_OK;
+}
+
 /* Sample i into row i of ms and peak. */
 static int run_sample(run_worker *w, size_t i)
 {
     const run_shared *sh = w->sh;
     const montecarlo_plan *p = sh->plan;
-    const model *mdl = sh->mdl;
-    const size_t nq = mdl->nq;
-    double *ms = sh->ms + i * nq, *pk = sh->peak + i * nq;
+    const size_t nq = sh->mdl->nq;
+    w->ms = sh->ms + i * nq;
+    memset(w->ms, 0, nq * sizeof *w->ms);
+    timehist_summary sum = {sh->peak + i * nq, NULL, 0.0, 0, 0.0, 0};
     int st = sample_draw(w->sw, sh->o->seed, (uint64_t)i, w->ag);
     if (st == RFBI_OK)
-        st = timehist_start(w->tw, &sh->sys, NULL, NULL, w->ag[0]);
+        st = timehist_runner_run(w->tr, w->ag, p->n_transient + p->n_window, ms_row, w, &sum);
     if (st != RFBI_OK)
         return st;
-    memset(ms, 0, nq * sizeof *ms);
-    memset(pk, 0, nq * sizeof *pk);
-    const size_t npts = p->n_transient + p->n_window;
-    const double *ag = w->ag;
-    for (size_t j = 0; j < npts; j++) {
-        if (j >= p->n_transient) {
-            timehist_state s;
-            timehist_get(w->tw, &s);
-            timehist_accel(w->tw, &sh->sys, ag[j], w->qdd);
-            model_state_outputs(mdl, s.q, s.v, w->qdd, ag[j], w->x);
-            for (size_t k = 0; k < nq; k++) {
-                ms[k] += w->x[k] * w->x[k];
-                if (fabs(w->x[k]) > pk[k])
-                    pk[k] = fabs(w->x[k]);
-            }
-        }
-        if (j + 1 == npts)
-            break;
-        if ((st = timehist_advance(w->tw, &sh->sys, sh->o->dt, p->substeps, ag[j], ag[j + 1])) !=
-            RFBI_OK)
-            return st;
-    }
     for (size_t k = 0; k < nq; k++)
-        ms[k] /= (double)p->n_window;
+        w->ms[k] /= (double)p->n_window;
     return RFBI_OK;
 }
 
@@ -207,10 +215,8 @@ static void run_progress(void *ctx, size_t done, size_t total)
 static void worker_release(run_worker *w)
 {
     sample_workspace_free(w->sw);
-    timehist_workspace_free(w->tw);
+    timehist_runner_free(w->tr);
     free(w->ag);
-    free(w->qdd);
-    free(w->x);
 }
 
 int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
@@ -225,8 +231,9 @@ int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
     size_t first, count; /* this process's block of the samples (all when alone) */
     dist_block(o->samples, &first, &count);
     const size_t nt = pool_threads(o->threads, count);
-    run_shared sh = {mdl, {mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax}, o, plan, progress,
-                     ctx, ms, peak, first};
+    run_shared sh = {mdl, o, plan, progress, ctx, ms, peak, first};
+    timehist_opts to;
+    plan_timehist_opts(o, plan->n_transient, &to);
     run_worker *wk = calloc(nt, sizeof *wk);
     void **ws = calloc(nt, sizeof *ws);
     int st = wk && ws ? RFBI_OK : RFBI_ENOMEM;
@@ -237,14 +244,11 @@ int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
         ws[t] = w;
         st = sample_workspace_alloc(sp, plan->m, o->dt, &w->sw);
         if (st == RFBI_OK)
-            st = timehist_workspace_alloc(mdl->n, &w->tw);
-        if (st == RFBI_OK) {
-            w->ag = malloc(plan->m * sizeof *w->ag);
-            w->qdd = malloc(mdl->n * sizeof *w->qdd);
-            w->x = malloc(mdl->nq * sizeof *w->x);
-            if (!w->ag || !w->qdd || !w->x)
-                st = RFBI_ENOMEM;
-        }
+            st = timehist_runner_alloc(mdl, fmax, o->dt, &to, &w->tr);
+        if (st == RFBI_OK && timehist_runner_substeps(w->tr) != plan->substeps)
+            st = RFBI_EINVAL; /* a plan for other options */
+        if (st == RFBI_OK && !(w->ag = malloc(plan->m * sizeof *w->ag)))
+            st = RFBI_ENOMEM;
     }
     size_t badl = 0;
     if (st == RFBI_OK) {

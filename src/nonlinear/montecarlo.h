@@ -6,10 +6,12 @@
  * ensemble statistics of every output set beside the linearized ones.
  *
  * One sample.  Sample i of the stream `seed` is m points at step dt (its
- * period P = m dt), integrated from rest with the step h = dt / substeps;
+ * period P = m dt), integrated from rest with the step h = dt / substeps
+ * (timehist.h: exact, or RK4 as the check);
  * the first `transient` seconds are discarded and over the next `duration`
  * seconds (the window) each output x gives its mean square
- * ms_i = mean of x(t_j)^2 over the window's points and its peak max |x(t_j)|.
+ * ms_i = mean of x(t_j)^2 over the window's points and its peak, the
+ * largest |x(t)| of the continuous motion over the window (timehist.h).
  * Outputs are those of model.h (model_state_outputs), absolute accelerations
  * including the friction force.
  *
@@ -27,7 +29,8 @@
  * ln(1 / decay) / (2 rho), rho the slowest decay rate of the linear parts
  * (the structure without friction and, with friction, the stuck building),
  * so the start-from-rest error in the variance, ~exp(-2 rho t), is below
- * `decay`; the integration step keeps omega_max h <= omega_h (RK4 then adds
+ * `decay`; the integration step keeps omega_max h <= STICKSLIP_OMEGA_H
+ * (exact: the bound of its in-step series) or omega_h (RK4, which then adds
  * a numerical damping ratio of about (omega h)^5 / 144 <= 7e-6 at 0.25);
  * the period P is at least the simulated length and at least
  * ln(1 / decay) / rho, so that the frequency spacing 1 / P resolves every
@@ -65,7 +68,8 @@ typedef struct {
     double transient;    /* discarded start, s; < 0: automatic (above) */
     double dt;           /* sample step, s */
     size_t substeps;     /* at least this many integration steps per dt */
-    double omega_h;      /* largest omega_max h (default TIMEHIST_OMEGA_H, 0.25) */
+    timehist_method method; /* the integrator (default TIMEHIST_EXACT) */
+    double omega_h;      /* RK4's largest omega_max h (default TIMEHIST_OMEGA_H, 0.25) */
     double decay;        /* automatic transient and period (default 1e-6) */
     double confidence;   /* of the intervals (default 0.95) */
     size_t threads;      /* 0: one per online processor */
@@ -76,7 +80,7 @@ typedef struct {
 size_t montecarlo_threads(const montecarlo_opts *o);
 
 /* samples 200, seed 1, duration 20 s, transient automatic, dt 0.01 s,
-   substeps 1, omega_h 0.25, decay 1e-6, confidence 0.95, threads 0. */
+   substeps 1, exact, omega_h 0.25, decay 1e-6, confidence 0.95, threads 0. */
 void montecarlo_opts_default(montecarlo_opts *o);
 
 /* What a run will do, from montecarlo_plan_init. */
@@ -176,7 +180,7 @@ typedef struct {
     double *ms, *peak;         /* [samples x nq], owned */
     double *lambda;            /* [3 nq] sampled-spectrum moments of the EL outputs */
     double seconds_el, seconds_mc; /* wall time of each */
-    double steps;              /* RK4 steps of the whole ensemble */
+    double steps;              /* integration steps of the whole ensemble */
     size_t bad;                /* the lowest failing sample; SIZE_MAX when none failed */
 } montecarlo_result;
 

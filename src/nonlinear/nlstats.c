@@ -88,42 +88,28 @@ int nlstats_mc(engine *e, const problem *p, const montecarlo_opts *o, qcache *qc
     return st;
 }
 
-typedef struct {
-    size_t nq;
-    double *peak; /* [nq] the running max |x| */
-} peak_ctx;
-
-/* A history's row: the running peaks (the history itself is not kept). */
-static int peak_row(void *ctx, size_t i, const double *x, int stuck, double F)
-{
-    (void)i;
-    (void)stuck;
-    (void)F;
-    const peak_ctx *c = ctx;
-    for (size_t k = 0; k < c->nq; k++)
-        c->peak[k] = fmax(c->peak[k], fabs(x[k]));
-    return RFBI_OK;
-}
-
 /* The history of c under rec, its peaks, and the prediction (every output). */
-static int record_compute(engine *e, const problem *c, const record *rec, size_t substeps,
-                          double T, double *out, size_t *nq)
+static int record_compute(engine *e, const problem *c, const record *rec,
+                          const timehist_opts *to, double T, double *out, size_t *nq)
 {
     model *m = NULL;
     double fcap, *pk = NULL, *row = NULL, *lam = NULL, *sigma = NULL;
     engine_result r, rp;
     int st = timehist_model_alloc(&c->model, c->have_mu, c->mu, &m, &fcap);
     if (st == RFBI_OK) {
-        pk = calloc(m->nq, sizeof *pk);
+        pk = malloc(m->nq * sizeof *pk);
         row = malloc((m->nq + 1) * sizeof *row);
         lam = malloc(3 * m->nq * sizeof *lam);
         sigma = malloc(m->nq * sizeof *sigma);
         st = pk && row && lam && sigma ? RFBI_OK : RFBI_ENOMEM;
     }
-    peak_ctx pc = {m ? m->nq : 0, pk};
+    /* the peaks of the continuous motion, from the start (the rows are not kept) */
+    timehist_summary sum = {pk, NULL, 0.0, 0, 0.0, 0};
+    timehist_opts o = *to;
+    o.output_dt = 0.0;
+    o.from = 0;
     if (st == RFBI_OK)
-        st = timehist_model_stream(m, fcap, rec->acc, rec->n, rec->dt, substeps,
-                                   TIMEHIST_OMEGA_H, peak_row, &pc);
+        st = timehist_model_stream(m, fcap, rec->acc, rec->n, rec->dt, &o, NULL, NULL, &sum);
     /* the prediction: sigma, and the moments of the spectrum on a fine grid
        (16384 points at 0.01 s: f_j = j / 163.84 s up to 50 Hz) */
     if (st == RFBI_OK)
@@ -207,14 +193,15 @@ static int record_measures(const record *rec, double *arias, double *fpeak)
 }
 
 int nlstats_record(engine *e, const problem *p, const record *rec, const char *rec_key,
-                   size_t substeps, qcache *qc, const double **v, size_t *nq)
+                   const timehist_opts *to, qcache *qc, const double **v, size_t *nq)
 {
-    if (!e || !p || !rec || !rec_key || !qc || !v || !nq)
+    if (!e || !p || !rec || !rec_key || !to || !qc || !v || !nq)
         return RFBI_EINVAL;
     sbuf key;
     size_t n;
     int st = key_init("record", p, &key);
-    sbuf_printf(&key, " record=%s substeps=%zu", rec_key, substeps);
+    sbuf_printf(&key, " record=%s substeps=%zu integrator=%s", rec_key, to->substeps,
+                to->method == TIMEHIST_RK4 ? "rk4" : "exact");
     const double *hit = key_lookup(qc, &key, &st, &n);
     if (hit) {
         *v = hit;
@@ -230,7 +217,7 @@ int nlstats_record(engine *e, const problem *p, const record *rec, const char *r
         st = record_significant_duration(rec, 0.05, 0.95, &T);
     size_t q = 0;
     if (st == RFBI_OK)
-        st = record_compute(e, p, rec, substeps, T, out, &q);
+        st = record_compute(e, p, rec, to, T, out, &q);
     if (st == RFBI_OK)
         st = record_measures(rec, &out[NLSTATS_REC_ARIAS(q)], &out[NLSTATS_REC_FPEAK(q)]);
     if (st == RFBI_OK)

@@ -34,7 +34,7 @@ enum {
 /* Per output k of a record vector v, v[NLSTATS_REC_PER * k + j], and after
    the nq outputs NLSTATS_REC_EXTRA values of the record itself: */
 enum {
-    NLSTATS_REC_PEAK = 0, /* max |x| of the nonlinear response to the record */
+    NLSTATS_REC_PEAK = 0, /* max |x(t)| of the nonlinear response to the record */
     NLSTATS_REC_PRED,     /* Der Kiureghian's factor over D_5-95 x the EL sigma of c's input */
     NLSTATS_REC_PER
 };
@@ -57,13 +57,15 @@ int nlstats_mc(engine *e, const problem *p, const montecarlo_opts *o, qcache *qc
 
 /*
  * The record vector of problem p under the record rec (read by the caller),
- * integrated through the stick-slip model with substeps integration steps
- * per record step; the prediction uses p's input spectrum.  rec_key names
+ * integrated through the stick-slip model with the integrator and substeps
+ * of `to` (its output_dt and from are not used: the peaks are those of the
+ * continuous motion over the whole record); the prediction uses p's input
+ * spectrum.  rec_key names
  * the record in the cache key (its path, column and units: two records with
  * the same rec_key must be the same).  Errors: RFBI_EINVAL (NULL), and those
  * of timehist and engine.
  */
 int nlstats_record(engine *e, const problem *p, const record *rec, const char *rec_key,
-                   size_t substeps, qcache *qc, const double **v, size_t *nq);
+                   const timehist_opts *to, qcache *qc, const double **v, size_t *nq);
 
 #endif

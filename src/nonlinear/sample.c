@@ -87,12 +87,20 @@ int sample_draw(sample_workspace *w, uint64_t seed, uint64_t index, double *a)
     s = splitmix64(&s) ^ (index * 0xD1B54A32D192ED03ull);
     const size_t m = w->m;
     for (size_t k = 0; k <= m / 2; k++) {
-        const double u = (double)(splitmix64(&s) >> 11) * 0x1.0p-53; /* [0, 1) */
-        const double phi = 2.0 * M_PI * u;
+        /* e^{i phi}, phi uniform, without trigonometry (von Neumann 1951):
+           (x, y) uniform in the unit disk has a uniform angle theta, and
+           phi = 2 theta has cos phi = (x^2 - y^2) / r^2, sin phi = 2 x y / r^2;
+           only + - x /, so the same on every machine */
+        double x, y, r2;
+        do {
+            x = (double)(splitmix64(&s) >> 11) * 0x1.0p-52 - 1.0; /* [-1, 1) */
+            y = (double)(splitmix64(&s) >> 11) * 0x1.0p-52 - 1.0;
+            r2 = x * x + y * y;
+        } while (!(r2 > 0.0 && r2 <= 1.0));
         /* c2r computes x_j = X_0 + 2 Re sum X_k e^{2 pi i jk/m} + X_{m/2}(-1)^j */
-        const double half = 0.5 * w->amp[k];
-        w->spec[k][0] = half * cos(phi);
-        w->spec[k][1] = half * sin(phi);
+        const double half = 0.5 * w->amp[k] / r2;
+        w->spec[k][0] = half * (x * x - y * y);
+        w->spec[k][1] = half * (2.0 * x * y);
     }
     fftw_execute(w->plan);
     memcpy(a, w->out, m * sizeof(double));

@@ -7,8 +7,10 @@
  *     A_k = sqrt(2 Phi_g(f_k) df),  f_k = k df,  t_j = j dt,  df = 1 / (M dt),
  *
  * the phases phi_k independent and uniform on [0, 2 pi) from a seeded
- * generator (splitmix64: the same seed gives the same sample on any
- * machine).  The sum is one inverse real FFT (FFTW3).  Each sample is
+ * generator (splitmix64), e^{i phi_k} drawn without trigonometry (twice
+ * the angle of a point uniform in the unit disk: von Neumann, NBS Appl.
+ * Math. Ser. 12, 1951), so the same seed gives the same sample on any
+ * machine, whatever its libm.  The sum is one inverse real FFT (FFTW3).  Each sample is
  * periodic with period M dt, its mean square over a period is exactly
  * sum A_k^2 / 2 = sum Phi_g(f_k) df, and it is Gaussian in the limit of
  * many terms.

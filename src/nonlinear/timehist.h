@@ -1,39 +1,39 @@
 /*
  * timehist.h — nonlinear time histories of a linear structure with Coulomb
  * friction on degree of freedom 0, with true stick-slip (MODEL.md,
- * "Nonlinear (time history)"):
+ * "Nonlinear (time history)"; the equations in stickslip.h).
  *
- *     M q'' + C q' + K q + e_0 F = -r yg''(t),
- *     sliding:  F = fmax sgn(q_0'),
- *     sticking: q_0' = q_0'' = 0 and F is whatever holds the base, as long
- *               as |F| <= fmax (then it slips, in the direction of F).
- *
- * For the R-FBI building, q = (y_b, y_1..y_N) with the summed matrices of
- * model.h less the equivalent damper, and fmax = mu' M_t g.  Integration:
- * classical Runge-Kutta (4th order) on a fixed step h, the ground
- * acceleration linear within each step (the usual reading of a record or a
- * sample; against a smooth forcing it is an O(h^2) approximation, so substep
- * a record rather than resample it); the transitions are located inside
- * the step (slip to stick or reversal: q_0' = 0; stick to slip:
- * |F| = fmax) by the Illinois method on the step fraction, to a fraction
- * tolerance of 64 DBL_EPSILON, and integration restarts there in the new
- * regime.  The work of the ground, the viscous and friction dissipation are
- * integrated with the state, for the energy balance
+ * Two integrators.  The default is the exact stepper of stickslip.h: one
+ * matrix-vector product a step, the transitions located on the exact
+ * motion.  The other, kept as an independent route for the tests (and
+ * integrator=rk4), is classical Runge-Kutta (4th order) on a fixed step h,
+ * the ground acceleration linear within each step; its transitions are
+ * located inside the step by the Illinois method on the step fraction, to a
+ * fraction tolerance of 64 DBL_EPSILON, and integration restarts there in
+ * the new regime.  The work of the ground, the viscous and friction
+ * dissipation are integrated with its state, for the energy balance
  *     E_in = kinetic + strain + viscous + friction.
+ *
+ * The model-level runs (timehist_runner) give the outputs of model.h at
+ * the record's points or every output_dt seconds, and the peak of every
+ * output over the continuous motion with its time: with the exact stepper,
+ * each step whose ends come within the factor 1 - (omega_max h)^2 / 4 of
+ * an output's running peak is searched inside, on the step's Taylor series
+ * (stickslip_series), for the extrema of that output.  A sinusoid at
+ * omega_max peaks at most 1 / cos(omega_max h / 2) ~ 1 + (omega_max h)^2 / 8
+ * above the larger of its values at a step's ends, so the test has a factor
+ * of two in hand; the peaks do not depend on the output sampling.  With
+ * RK4 the peaks are those of its substep points.
  */
 #ifndef TIMEHIST_H
 #define TIMEHIST_H
 
 #include "core/model.h"
+#include "nonlinear/stickslip.h"
 
 #include <stddef.h>
 
-typedef struct {
-    size_t n;             /* degrees of freedom */
-    const double *M, *C, *K;  /* [n x n] column-major; C without any friction */
-    const double *r;      /* [n] influence vector */
-    double fmax;          /* friction capacity on DOF 0 (0: no friction) */
-} timehist_system;
+typedef stickslip_system timehist_system;
 
 typedef struct timehist_workspace timehist_workspace;
 
@@ -86,8 +86,8 @@ void timehist_accel(timehist_workspace *w, const timehist_system *s, double ag, 
 void timehist_energy(const timehist_workspace *w, const timehist_system *s, double *kinetic,
                      double *strain);
 
-/* The largest omega * h the model-level runs allow: RK4 then adds a
-   numerical damping ratio of about (omega h)^5 / 144 <= 7e-6. */
+/* The largest omega * h RK4 runs allow: RK4 then adds a numerical damping
+   ratio of about (omega h)^5 / 144 <= 7e-6. */
 #define TIMEHIST_OMEGA_H 0.25
 
 /*
@@ -104,39 +104,85 @@ int timehist_model_alloc(const model_params *p, int have_mu, double mu, model **
    isolated, that of its stuck (fixed-base) building. */
 double timehist_model_omega_max(const model *mdl);
 
+typedef enum { TIMEHIST_EXACT = 0, TIMEHIST_RK4 = 1 } timehist_method;
+
+/* How a model-level run integrates and what it gives. */
+typedef struct {
+    timehist_method method;
+    size_t substeps;   /* steps per record step: a floor, raised to meet
+                          omega_max h <= STICKSLIP_OMEGA_H (exact) or omega_h (RK4) */
+    double omega_h;    /* RK4's bound (TIMEHIST_OMEGA_H) */
+    double output_dt;  /* a row every output_dt s (exact only); 0: at every record point */
+    size_t from;       /* rows and peaks from record point `from` on (t >= from dt) */
+} timehist_opts;
+
+/* exact, substeps 1, omega_h TIMEHIST_OMEGA_H, output_dt 0, from 0. */
+void timehist_opts_default(timehist_opts *o);
+
 /*
- * The RK4 steps per dt the model-level runs use: max(substeps,
- * ceil(omega_max dt / omega_h)).  Errors: RFBI_EINVAL (a million or more).
+ * The integration steps per record step dt that o gives for mdl with
+ * friction fmax.  Errors: RFBI_EINVAL (a million or more, or bad
+ * arguments), and those of stickslip_omega_max.
  */
-int timehist_model_substeps(const model *mdl, double dt, size_t substeps, double omega_h,
+int timehist_model_substeps(const model *mdl, double fmax, double dt, const timehist_opts *o,
                             size_t *out);
 
+/* Called with each row: its index, time (s from the record's start) and
+   ground acceleration, the nq outputs (valid for the call only), the stick
+   state and the friction force; a status other than RFBI_OK stops the run
+   with it. */
+typedef int (*timehist_row_fn)(void *ctx, size_t i, double t, double ag, const double *x,
+                               int stuck, double F);
+
+/* What a run found besides its rows. */
+typedef struct {
+    double *peak, *tpeak; /* [nq], the caller's (NULL: not wanted): max |x| from
+                             `from` on and its time */
+    double slip_time;     /* seconds the base slid, from `from` on */
+    size_t transitions;   /* stick/slip changes and reversals, the whole run */
+    double steps;         /* integration steps, the whole run */
+    size_t rows;          /* rows given */
+} timehist_summary;
+
+typedef struct timehist_runner timehist_runner;
+
 /*
- * The whole history of a built model (c_e = 0: the friction fmax = mu' M_t g
- * itself on the isolated base; 0 for none) under the ground acceleration
- * ag[0..npts-1] at step dt (linear between points), from rest, with
- * timehist_model_substeps steps per dt.  out: [npts x nq] row-major, row i
- * the outputs of model.h at t = i dt (model_state_outputs); stuck, F:
- * [npts] or NULL, the stick state and the friction force.  Allocates its
- * workspace.  Errors: RFBI_EINVAL, RFBI_ENOMEM, and those of timehist_start
- * / timehist_step.
+ * A runner of model mdl (built with c_e = 0; friction fmax on the isolated
+ * base, 0 for none) for records at step dt under options o: the stepper,
+ * its output maps and scratch, so that runs never allocate.  mdl must
+ * outlive it.  Errors: RFBI_EINVAL (bad arguments, output_dt with RK4 or
+ * not positive), RFBI_ENOMEM, and those of stickslip_alloc.
+ */
+int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehist_opts *o,
+                          timehist_runner **out);
+
+/* NULL-safe; takes a half-built runner. */
+void timehist_runner_free(timehist_runner *r);
+
+/* The integration steps per record step the runner takes. */
+size_t timehist_runner_substeps(const timehist_runner *r);
+
+/*
+ * The history under ag[0..npts-1] (linear between points), from rest: row
+ * (may be NULL) called with each row, sum (may be NULL) filled.  Never
+ * allocates.  Errors: RFBI_EINVAL (npts < 1), those of the steppers, and
+ * row's.
+ */
+int timehist_runner_run(timehist_runner *r, const double *ag, size_t npts, timehist_row_fn row,
+                        void *ctx, timehist_summary *sum);
+
+/* A runner allocated, run once and freed.  Errors: those of both. */
+int timehist_model_stream(const model *mdl, double fmax, const double *ag, size_t npts,
+                          double dt, const timehist_opts *o, timehist_row_fn row, void *ctx,
+                          timehist_summary *sum);
+
+/*
+ * The rows at the record's points kept: out [npts x nq] row-major (row i the
+ * outputs at t = i dt); stuck, F: [npts] or NULL.  o->output_dt must be 0
+ * and o->from 0.  Errors: those of timehist_model_stream.
  */
 int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
-                       size_t substeps, double omega_h, double *out, int *stuck, double *F);
-
-/* Called with each row of a history: i, the nq outputs at t = i dt (valid
-   for the call only), the stick state and the friction force; a status
-   other than RFBI_OK stops the run with it. */
-typedef int (*timehist_row_fn)(void *ctx, size_t i, const double *x, int stuck, double F);
-
-/*
- * The same history handed to row one step at a time instead of kept: the
- * memory is the model's and the workspace's, whatever npts (what a caller
- * keeps is its own).  timehist_model_run is this with every row stored.
- * Errors: those of timehist_model_run, and row's.
- */
-int timehist_model_stream(const model *mdl, double fmax, const double *ag, size_t npts,
-                          double dt, size_t substeps, double omega_h, timehist_row_fn row,
-                          void *ctx);
+                       const timehist_opts *o, double *out, int *stuck, double *F,
+                       timehist_summary *sum);
 
 #endif

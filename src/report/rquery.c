@@ -374,8 +374,10 @@ static int number(rquery *q, const char *fn, const char *const *w, const char *k
         size_t nq;
         if ((st = rquery_record_of(q, err, errlen)) != RFBI_OK)
             return st;
-        if ((st = nlstats_record(q->e, &q->c->prob, q->rec, q->reckey, q->c->substeps, q->nl, &v,
-                                 &nq)) != RFBI_OK) {
+        timehist_opts to;
+        config_timehist_opts(q->c, &to);
+        if ((st = nlstats_record(q->e, &q->c->prob, q->rec, q->reckey, &to, q->nl, &v, &nq)) !=
+            RFBI_OK) {
             if (!err[0])
                 snprintf(err, errlen, "%s", rfbi_strerror(st));
             return st;

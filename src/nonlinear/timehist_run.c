@@ -1,0 +1,591 @@
+/*
+ * timehist_run.c — the model-level runs of timehist.h: a built model under
+ * a record or a sample, through the exact stepper (stickslip.h) or RK4
+ * (timehist.c), with its rows and its continuous peaks.
+ */
+#include "nonlinear/timehist.h"
+#include "core/errors.h"
+#include "core/poly.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { SERIES_MAX = 41 }; /* stickslip.c's K_MAX + 1 */
+
+struct timehist_runner {
+    const model *mdl;
+    timehist_opts o;
+    size_t n, ns, nq, sub;
+    double dt, h, fmax, cflag, hflag;
+    stickslip *ss;                 /* exact */
+    timehist_workspace *tw;        /* RK4 */
+    timehist_system sys;
+    double *L[2], *la[2], *lf[2];  /* outputs o = L x + la a + d lf, per phase */
+    double *Aq[2];                 /* [n x ns] row-major: q'' = Aq x + bq a + d fq */
+    double *bq[2], *fq[2];         /* [n] */
+    double *R[2], *Rb[2], *Rf[2];  /* each output's rows L and L A (stickslip_rows,
+                                      for its slope): [nq x 2 x ns], [nq x 2] */
+    size_t K;
+    double *o0, *o1, *orow, *x, *qdd, *P, *tP, *lrow;
+    unsigned char *flag;           /* [nq] outputs near their peak in a segment */
+    double pk[SERIES_MAX], dp[SERIES_MAX];
+};
+
+void timehist_opts_default(timehist_opts *o)
+{
+    *o = (timehist_opts){TIMEHIST_EXACT, 1, TIMEHIST_OMEGA_H, 0.0, 0};
+}
+
+static int opts_ok(const timehist_opts *o)
+{
+    return o && o->substeps >= 1 && (o->method == TIMEHIST_EXACT || o->method == TIMEHIST_RK4) &&
+           o->omega_h > 0.0 && o->output_dt >= 0.0 && isfinite(o->output_dt) &&
+           (o->output_dt == 0.0 || o->method == TIMEHIST_EXACT);
+}
+
+int timehist_model_substeps(const model *mdl, double fmax, double dt, const timehist_opts *o,
+                            size_t *out)
+{
+    if (!mdl || !out || !(dt > 0.0) || !opts_ok(o) || !(fmax >= 0.0))
+        return RFBI_EINVAL;
+    double wmax = timehist_model_omega_max(mdl), bound = o->omega_h;
+    if (o->method == TIMEHIST_EXACT) {
+        const timehist_system s = {mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
+        int st = stickslip_omega_max(&s, &wmax);
+        if (st != RFBI_OK)
+            return st;
+        /* the stepper checks omega_max h <= the bound to rounding: keep clear */
+        bound = STICKSLIP_OMEGA_H * (1.0 - 16.0 * DBL_EPSILON);
+    }
+    const double need = ceil(wmax * dt / bound);
+    if (!(need < 1e6))
+        return RFBI_EINVAL;
+    *out = need > (double)o->substeps ? (size_t)need : o->substeps;
+    return RFBI_OK;
+}
+
+void timehist_runner_free(timehist_runner *r)
+{
+    if (!r)
+        return;
+    stickslip_free(r->ss);
+    timehist_workspace_free(r->tw);
+    for (int p = 0; p < 2; p++) {
+        free(r->L[p]);
+        free(r->la[p]);
+        free(r->lf[p]);
+        free(r->Aq[p]);
+        free(r->bq[p]);
+        free(r->fq[p]);
+        free(r->R[p]);
+        free(r->Rb[p]);
+        free(r->Rf[p]);
+    }
+    free(r->lrow);
+    free(r->flag);
+    free(r->o0);
+    free(r->o1);
+    free(r->orow);
+    free(r->x);
+    free(r->qdd);
+    free(r->P);
+    free(r->tP);
+    free(r);
+}
+
+/* The output maps of the phases: model_state_outputs is linear in
+   (q, q', q'', yg''), and q'' is the phase's A x + b a + d f. */
+static void output_maps(timehist_runner *r)
+{
+    const size_t n = r->n, ns = r->ns, nq = r->nq;
+    double *z = r->x, *qdd = r->qdd;
+    for (int p = 0; p < 2; p++) {
+        const stickslip_phase ph = stickslip_phase_of(r->ss, p);
+        for (size_t j = 0; j < ns; j++) {
+            memset(z, 0, ns * sizeof *z);
+            z[j] = 1.0;
+            for (size_t i = 0; i < n; i++)
+                qdd[i] = ph.A[n + i + j * ns];
+            model_state_outputs(r->mdl, z, z + n, qdd, 0.0, r->L[p] + j * nq);
+        }
+        memset(z, 0, ns * sizeof *z);
+        for (size_t i = 0; i < n; i++)
+            qdd[i] = ph.b[n + i];
+        model_state_outputs(r->mdl, z, z + n, qdd, 1.0, r->la[p]);
+        for (size_t i = 0; i < n; i++)
+            qdd[i] = ph.f[n + i];
+        model_state_outputs(r->mdl, z, z + n, qdd, 0.0, r->lf[p]);
+        for (size_t i = 0; i < n; i++) {
+            for (size_t j = 0; j < ns; j++)
+                r->Aq[p][i * ns + j] = ph.A[n + i + j * ns];
+            r->bq[p][i] = ph.b[n + i];
+            r->fq[p][i] = ph.f[n + i];
+        }
+        /* each output's rows */
+        for (size_t k = 0; k < nq; k++) {
+            for (size_t j = 0; j < ns; j++)
+                r->lrow[j] = r->L[p][k + j * nq];
+            stickslip_rows(r->ss, p, r->lrow, 1, r->R[p] + k * 2 * ns, r->Rb[p] + k * 2,
+                           r->Rf[p] + k * 2);
+        }
+    }
+}
+
+int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehist_opts *o,
+                          timehist_runner **out)
+{
+    if (!out)
+        return RFBI_EINVAL;
+    *out = NULL;
+    if (!mdl || !(fmax >= 0.0) || (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED) ||
+        !(dt > 0.0) || !opts_ok(o))
+        return RFBI_EINVAL;
+    timehist_runner *r = calloc(1, sizeof *r);
+    if (!r)
+        return RFBI_ENOMEM;
+    r->mdl = mdl;
+    r->o = *o;
+    r->n = mdl->n;
+    r->ns = 2 * mdl->n;
+    r->nq = mdl->nq;
+    r->dt = dt;
+    r->fmax = fmax;
+    r->sys = (timehist_system){mdl->n, mdl->Ms, mdl->Cs, mdl->Ks, mdl->r, fmax};
+    int st = timehist_model_substeps(mdl, fmax, dt, o, &r->sub);
+    if (st == RFBI_OK) {
+        r->h = dt / (double)r->sub;
+        const size_t nq = r->nq, ns = r->ns;
+        int ok = (r->o0 = malloc(nq * sizeof(double))) && (r->o1 = malloc(nq * sizeof(double))) &&
+                 (r->orow = malloc(nq * sizeof(double))) &&
+                 (r->x = malloc(ns * sizeof(double))) &&
+                 (r->qdd = malloc(r->n * sizeof(double))) &&
+                 (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
+                 (r->flag = malloc(nq));
+        for (int p = 0; p < 2 && ok; p++)
+            ok = (r->L[p] = malloc(nq * ns * sizeof(double))) &&
+                 (r->la[p] = malloc(nq * sizeof(double))) &&
+                 (r->lf[p] = malloc(nq * sizeof(double)));
+        st = ok ? RFBI_OK : RFBI_ENOMEM;
+    }
+    if (st == RFBI_OK && o->method == TIMEHIST_EXACT) {
+        st = stickslip_alloc(&r->sys, r->h, &r->ss);
+        if (st == RFBI_OK) {
+            const size_t n = r->n, ns = r->ns, nq = r->nq;
+            r->K = stickslip_order(r->ss);
+            int ok = r->K + 1 <= SERIES_MAX && (r->lrow = malloc(ns * sizeof(double)));
+            for (int p = 0; p < 2 && ok; p++)
+                ok = (r->Aq[p] = malloc(n * ns * sizeof(double))) &&
+                     (r->bq[p] = malloc(n * sizeof(double))) &&
+                     (r->fq[p] = malloc(n * sizeof(double))) &&
+                     (r->R[p] = malloc(nq * 2 * ns * sizeof(double))) &&
+                     (r->Rb[p] = malloc(nq * 2 * sizeof(double))) &&
+                     (r->Rf[p] = malloc(nq * 2 * sizeof(double)));
+            st = ok ? RFBI_OK : RFBI_ENOMEM;
+        }
+        if (st == RFBI_OK) {
+            output_maps(r);
+            double wmax;
+            st = stickslip_omega_max(&r->sys, &wmax);
+            const double wh = wmax * r->h;
+            r->cflag = 1.0 - 0.25 * wh * wh;
+            /* the cubic Hermite interpolant of a step's ends is within
+               (omega h)^4 / 384 of a sinusoid at omega (its error term,
+               h^4 max |y''''| / 384): a margin of four times that */
+            r->hflag = 1.0 - 4.0 * wh * wh * wh * wh / 384.0;
+        }
+    } else if (st == RFBI_OK) {
+        st = timehist_workspace_alloc(mdl->n, &r->tw);
+    }
+    if (st != RFBI_OK) {
+        timehist_runner_free(r);
+        return st;
+    }
+    *out = r;
+    return RFBI_OK;
+}
+
+size_t timehist_runner_substeps(const timehist_runner *r) { return r->sub; }
+
+/* The outputs of state x in phase p (direction d) at ground a into o: q''
+   from the phase's rows, then model_state_outputs. */
+static void outputs(const timehist_runner *r, int p, int d, const double *x, double a, double *o)
+{
+    const size_t n = r->n, ns = r->ns;
+    const double *Aq = r->Aq[p], *bq = r->bq[p], *fq = r->fq[p];
+    double *qdd = r->qdd;
+    for (size_t i = 0; i < n; i++) {
+        const double *row = Aq + i * ns;
+        double v = bq[i] * a + (double)d * fq[i];
+        for (size_t j = 0; j < ns; j++)
+            v += row[j] * x[j];
+        qdd[i] = v;
+    }
+    model_state_outputs(r->mdl, x, x + n, qdd, a, o);
+}
+
+static void peak_at(timehist_runner *r, size_t k, double v, double t)
+{
+    if (fabs(v) > r->P[k]) {
+        r->P[k] = fabs(v);
+        r->tP[k] = t;
+    }
+}
+
+/* The slope of output k at the state x of segment g (phase rows R_1). */
+static double slope(const timehist_runner *r, const stickslip_segment *g, size_t k,
+                    const double *x, double a)
+{
+    const int p = g->phase == STICKSLIP_STICK;
+    const size_t ns = r->ns;
+    const double *R1 = r->R[p] + (k * 2 + 1) * ns;
+    double v = r->Rb[p][k * 2] * a + (double)g->dir * r->Rf[p][k * 2] + r->la[p][k] * g->s;
+    for (size_t q = 0; q < ns; q++)
+        v += R1[q] * x[q];
+    return v;
+}
+
+/* The extremum of |y| on (0, len) of the cubic Hermite interpolant of
+   y(0) = y0, y(len) = y1, y'(0) = d0, y'(len) = d1 (d0 d1 < 0): the root of
+   its derivative, a quadratic, that lies inside. */
+static double hermite_max(double y0, double y1, double d0, double d1, double len)
+{
+    /* y(u len) = y0 + d0 len u + c u^2 + e u^3, u in (0, 1) */
+    const double D0 = d0 * len, D1 = d1 * len;
+    const double c = 3.0 * (y1 - y0) - 2.0 * D0 - D1, e = 2.0 * (y0 - y1) + D0 + D1;
+    /* y'(u) / len = D0 + 2 c u + 3 e u^2 = 0 */
+    double best = fmax(fabs(y0), fabs(y1));
+    const double qa = 3.0 * e, qb = 2.0 * c, qc = D0;
+    double roots[2];
+    int nr = 0;
+    if (fabs(qa) <= 64.0 * DBL_EPSILON * (fabs(qb) + fabs(qc))) {
+        if (qb != 0.0)
+            roots[nr++] = -qc / qb;
+    } else {
+        const double disc = qb * qb - 4.0 * qa * qc;
+        if (disc >= 0.0) {
+            const double sq = sqrt(disc), q = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
+            if (q != 0.0) {
+                roots[nr++] = q / qa;
+                roots[nr++] = qc / q;
+            }
+        }
+    }
+    for (int j = 0; j < nr; j++)
+        if (roots[j] > 0.0 && roots[j] < 1.0) {
+            const double u = roots[j];
+            best = fmax(best, fabs(y0 + u * (D0 + u * (c + u * e))));
+        }
+    return best;
+}
+
+/* The extremum of output k inside segment i (g), where its slope goes from
+   d0 to d1 of the other sign: its series from the state's (shared by the
+   outputs searched in the segment), y(tau) = L_k x(tau) + la a(tau) + d lf. */
+static int refine(timehist_runner *r, size_t i, const stickslip_segment *g, size_t k, double d0,
+                  double d1)
+{
+    const int p = g->phase == STICKSLIP_STICK;
+    const size_t nq = r->nq, ns = r->ns;
+    size_t K = 0;
+    const double *c = stickslip_series(r->ss, i, &K);
+    const double *L = r->L[p] + k;
+    for (size_t j = 0; j <= K; j++) {
+        double v = 0.0;
+        for (size_t q = 0; q < ns; q++)
+            v += L[q * nq] * c[j * ns + q];
+        r->pk[j] = v;
+    }
+    r->pk[0] += r->la[p][k] * g->a0 + (double)g->dir * r->lf[p][k];
+    r->pk[1] += r->la[p][k] * g->s;
+    for (size_t j = 0; j < K; j++)
+        r->dp[j] = (double)(j + 1) * r->pk[j + 1];
+    double tau;
+    int st = poly_root(r->dp, K - 1, 0.0, g->len, d0, d1, 64.0 * DBL_EPSILON * g->len, &tau);
+    if (st == RFBI_OK)
+        peak_at(r, k, poly_eval(r->pk, K, tau), g->t0 + tau);
+    return st;
+}
+
+/* The peaks over the last step's segments; r->o0 holds the outputs at the
+   step's start in the first segment's phase, r->o1 receives those at its
+   end in the last segment's.  An output is searched inside a segment when
+   an end comes within cflag of its running peak and its slope changes sign
+   (timehist.h). */
+static int step_peaks(timehist_runner *r)
+{
+    const stickslip_segment *sg;
+    const size_t nseg = stickslip_segments(r->ss, &sg), nq = r->nq;
+    for (size_t i = 0; i < nseg; i++) {
+        const stickslip_segment *g = &sg[i];
+        const int p = g->phase == STICKSLIP_STICK;
+        const double a1 = g->a0 + g->s * g->len;
+        if (i > 0)
+            outputs(r, p, g->dir, g->x0, g->a0, r->o0);
+        outputs(r, p, g->dir, g->x1, a1, r->o1);
+        /* the ends; then, only where an end is near its peak, the inside */
+        int any = 0;
+        const double t0 = g->t0, t1 = g->t0 + g->len, cf = r->cflag;
+        for (size_t k = 0; k < nq; k++) {
+            const double a = fabs(r->o0[k]), b = fabs(r->o1[k]);
+            double P = r->P[k];
+            if (a > P) {
+                P = a;
+                r->tP[k] = t0;
+            }
+            if (b > P) {
+                P = b;
+                r->tP[k] = t1;
+            }
+            r->P[k] = P;
+            const int f = (a >= cf * P) | (b >= cf * P);
+            r->flag[k] = (unsigned char)f;
+            any |= f;
+        }
+        if (!any || !(g->len > 0.0))
+            continue;
+        for (size_t k = 0; k < nq; k++) {
+            if (!r->flag[k])
+                continue;
+            const double d0 = slope(r, g, k, g->x0, g->a0), d1 = slope(r, g, k, g->x1, a1);
+            if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
+                hermite_max(r->o0[k], r->o1[k], d0, d1, g->len) >= r->hflag * r->P[k]) {
+                int st = refine(r, i, g, k, d0, d1);
+                if (st != RFBI_OK)
+                    return st;
+            }
+        }
+    }
+    return RFBI_OK;
+}
+
+/* The outputs of the exact stepper's current state at ground a into o. */
+static void state_outputs(timehist_runner *r, double a, double *o)
+{
+    stickslip_state s;
+    stickslip_get(r->ss, &s);
+    outputs(r, s.phase == STICKSLIP_STICK, s.dir, s.x, a, o);
+}
+
+/* The row between points at time tr (inside the last step), on the
+   series of the segment that holds it. */
+static int row_between(timehist_runner *r, double tr, double agt, size_t nrow,
+                       timehist_row_fn row, void *ctx)
+{
+    const stickslip_segment *sg;
+    const size_t nseg = stickslip_segments(r->ss, &sg);
+    size_t j = 0;
+    while (j + 1 < nseg && tr >= sg[j + 1].t0)
+        j++;
+    const double tau = fmax(0.0, fmin(tr - sg[j].t0, sg[j].len));
+    stickslip_eval(r->ss, j, tau, r->x);
+    const double a = sg[j].a0 + sg[j].s * tau;
+    const int p = sg[j].phase == STICKSLIP_STICK;
+    outputs(r, p, sg[j].dir, r->x, a, r->orow);
+    double F = r->fmax * (double)sg[j].dir;
+    if (p) {
+        const double *hx;
+        double ha;
+        stickslip_holding(r->ss, &hx, &ha);
+        F = ha * a;
+        for (size_t q = 0; q < r->ns; q++)
+            F += hx[q] * r->x[q];
+    }
+    return row(ctx, nrow, tr, agt, r->orow, p, F);
+}
+
+static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist_row_fn row,
+                     void *ctx, timehist_summary *sum)
+{
+    const size_t nq = r->nq, sub = r->sub;
+    const double dt = r->dt, odt = r->o.output_dt;
+    int st = stickslip_start(r->ss, NULL, NULL, ag[0], 0);
+    size_t nrow = 0;
+    double slip0 = 0.0;
+    const double tend = (double)(npts - 1) * dt;
+    int have = 0; /* r->o0 holds the outputs of the current state */
+    for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
+        stickslip_state s;
+        stickslip_get(r->ss, &s);
+        const double ti = (double)i * dt;
+        const int on = i >= r->o.from;
+        if (on) {
+            if (!have)
+                state_outputs(r, ag[i], r->o0);
+            have = 1;
+            if (i == r->o.from) {
+                slip0 = s.slip_time;
+                for (size_t k = 0; k < nq; k++) {
+                    r->P[k] = fabs(r->o0[k]);
+                    r->tP[k] = ti;
+                }
+            }
+            /* a row at this point: every point, or the output time that falls on it */
+            if (row && (odt == 0.0 || fabs((double)nrow * odt - ti) <= 64.0 * DBL_EPSILON * ti))
+                st = row(ctx, nrow++, ti, ag[i], r->o0, s.phase == STICKSLIP_STICK, s.F);
+        }
+        if (i + 1 == npts || st != RFBI_OK)
+            break;
+        const double d = ag[i + 1] - ag[i];
+        for (size_t k = 0; k < sub && st == RFBI_OK; k++) {
+            const double a0 = ag[i] + d * (double)k / (double)sub;
+            const double a1 = k + 1 == sub ? ag[i + 1] : ag[i] + d * (double)(k + 1) / (double)sub;
+            if (on && !have)
+                state_outputs(r, a0, r->o0);
+            st = stickslip_step(r->ss, a0, a1);
+            have = 0;
+            if (st != RFBI_OK || !on)
+                continue;
+            st = step_peaks(r);
+            /* the last segment's end is the new state's, in the same phase */
+            const stickslip_segment *sg;
+            const size_t nseg = stickslip_segments(r->ss, &sg);
+            stickslip_get(r->ss, &s);
+            if (sg[nseg - 1].phase == s.phase && sg[nseg - 1].dir == s.dir) {
+                double *t = r->o0;
+                r->o0 = r->o1;
+                r->o1 = t;
+                have = 1;
+            }
+            /* the rows between points, on the step's series */
+            const double t1 = ((double)i + (double)(k + 1) / (double)sub) * dt;
+            while (st == RFBI_OK && row && odt > 0.0) {
+                const double tr = (double)nrow * odt;
+                if (!(tr < t1 - 64.0 * DBL_EPSILON * t1) || tr > tend)
+                    break;
+                st = row_between(r, tr, ag[i] + d * (tr - ti) / dt, nrow, row, ctx);
+                nrow++;
+            }
+        }
+    }
+    if (sum && st == RFBI_OK) {
+        stickslip_state s;
+        stickslip_get(r->ss, &s);
+        sum->slip_time = s.slip_time - slip0;
+        sum->transitions = s.transitions;
+        sum->steps = (double)(npts - 1) * (double)sub;
+        sum->rows = nrow;
+        if (sum->peak)
+            memcpy(sum->peak, r->P, nq * sizeof *r->P);
+        if (sum->tpeak)
+            memcpy(sum->tpeak, r->tP, nq * sizeof *r->tP);
+    }
+    return st;
+}
+
+/* The RK4 outputs of the current state at ground a into o. */
+static void rk4_outputs(timehist_runner *r, double a, double *o)
+{
+    timehist_state s;
+    timehist_get(r->tw, &s);
+    timehist_accel(r->tw, &r->sys, a, r->qdd);
+    model_state_outputs(r->mdl, s.q, s.v, r->qdd, a, o);
+}
+
+static int run_rk4(timehist_runner *r, const double *ag, size_t npts, timehist_row_fn row,
+                   void *ctx, timehist_summary *sum)
+{
+    const size_t nq = r->nq, sub = r->sub;
+    const double dt = r->dt;
+    int st = timehist_start(r->tw, &r->sys, NULL, NULL, ag[0]);
+    double slip = 0.0;
+    size_t nrow = 0;
+    for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
+        const double ti = (double)i * dt;
+        timehist_state s;
+        timehist_get(r->tw, &s);
+        if (i >= r->o.from) {
+            rk4_outputs(r, ag[i], r->orow);
+            for (size_t k = 0; k < nq; k++)
+                if (i == r->o.from || fabs(r->orow[k]) > r->P[k]) {
+                    r->P[k] = fabs(r->orow[k]);
+                    r->tP[k] = ti;
+                }
+            if (row)
+                st = row(ctx, nrow++, ti, ag[i], r->orow, s.stuck, s.F);
+        }
+        if (i + 1 == npts || st != RFBI_OK)
+            break;
+        const double d = ag[i + 1] - ag[i];
+        for (size_t k = 0; k < sub && st == RFBI_OK; k++) {
+            const double a0 = ag[i] + d * (double)k / (double)sub;
+            const double a1 = k + 1 == sub ? ag[i + 1] : ag[i] + d * (double)(k + 1) / (double)sub;
+            timehist_get(r->tw, &s);
+            if (i >= r->o.from && r->fmax > 0.0 && !s.stuck)
+                slip += r->h;
+            st = timehist_step(r->tw, &r->sys, r->h, a0, a1);
+            if (st == RFBI_OK && i >= r->o.from && k + 1 < sub) {
+                rk4_outputs(r, a1, r->o1);
+                const double t = ((double)i + (double)(k + 1) / (double)sub) * dt;
+                for (size_t q = 0; q < nq; q++)
+                    peak_at(r, q, r->o1[q], t);
+            }
+        }
+    }
+    if (sum && st == RFBI_OK) {
+        timehist_state s;
+        timehist_get(r->tw, &s);
+        sum->slip_time = slip;
+        sum->transitions = s.transitions;
+        sum->steps = (double)(npts - 1) * (double)sub;
+        sum->rows = nrow;
+        if (sum->peak)
+            memcpy(sum->peak, r->P, nq * sizeof *r->P);
+        if (sum->tpeak)
+            memcpy(sum->tpeak, r->tP, nq * sizeof *r->tP);
+    }
+    return st;
+}
+
+int timehist_runner_run(timehist_runner *r, const double *ag, size_t npts, timehist_row_fn row,
+                        void *ctx, timehist_summary *sum)
+{
+    if (!r || !ag || npts < 1 || r->o.from >= npts)
+        return RFBI_EINVAL;
+    return r->o.method == TIMEHIST_EXACT ? run_exact(r, ag, npts, row, ctx, sum)
+                                         : run_rk4(r, ag, npts, row, ctx, sum);
+}
+
+int timehist_model_stream(const model *mdl, double fmax, const double *ag, size_t npts,
+                          double dt, const timehist_opts *o, timehist_row_fn row, void *ctx,
+                          timehist_summary *sum)
+{
+    timehist_runner *r = NULL;
+    int st = timehist_runner_alloc(mdl, fmax, dt, o, &r);
+    if (st == RFBI_OK)
+        st = timehist_runner_run(r, ag, npts, row, ctx, sum);
+    timehist_runner_free(r);
+    return st;
+}
+
+typedef struct {
+    size_t nq;
+    double *out, *F;
+    int *stuck;
+} store_ctx;
+
+/* timehist_model_run's rows: kept whole. */
+static int store_row(void *ctx, size_t i, double t, double ag, const double *x, int stuck,
+                     double F)
+{
+    (void)t;
+    (void)ag;
+    const store_ctx *c = ctx;
+    memcpy(c->out + i * c->nq, x, c->nq * sizeof *x);
+    if (c->stuck)
+        c->stuck[i] = stuck;
+    if (c->F)
+        c->F[i] = F;
+    return RFBI_OK;
+}
+
+int timehist_model_run(const model *mdl, double fmax, const double *ag, size_t npts, double dt,
+                       const timehist_opts *o, double *out, int *stuck, double *F,
+                       timehist_summary *sum)
+{
+    if (!mdl || !out || !o || o->output_dt != 0.0 || o->from != 0)
+        return RFBI_EINVAL;
+    store_ctx c = {mdl->nq, out, F, stuck};
+    return timehist_model_stream(mdl, fmax, ag, npts, dt, o, store_row, &c, sum);
+}

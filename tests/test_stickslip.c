@@ -1,0 +1,361 @@
+/*
+ * test_stickslip.c — the exact stick-slip stepper and the continuous peaks
+ * (stickslip.h, timehist.h), against closed forms and against RK4, the
+ * independent route of timehist.c:
+ *  - a forced friction oscillator, sticking and slipping: the exact step at
+ *    the record's step agrees with RK4 at 1600 substeps (omega h = 2e-5,
+ *    its error ~1e-11 of the motion) to 1e-8 of the largest |y|;
+ *  - the building (N = 5, mu' = 0.05) under El Centro 1940 and under 30 s
+ *    of SCT 1985 E-W (its strong part): every output at every record point
+ *    within 1e-8 of its largest value of RK4 at 256 substeps
+ *    (omega_max h = 0.007; measured 1.6e-10 and 3e-11);
+ *  - the energy balance E_in = kinetic + strain + viscous + friction closes
+ *    to 1e-12 of the energies involved (measured 1.2e-14), where RK4 leaves
+ *    1e-9 at 5 ms;
+ *  - a step of omega h = 1 in which the motion slips, sticks and slips again
+ *    gives three segments, the same end state when cut into 2, 4 or 8 steps,
+ *    and RK4's at 200000 substeps to 1e-10 (RK4's located transitions
+ *    converge at second order here: 7e-9, 3e-11, 3e-13 at 1e4, 1e5, 1e6);
+ *  - the continuous peak of a damped oscillator's step response is the
+ *    closed form (A / w^2)(1 + e^(-xi pi / sqrt(1 - xi^2))) at t = pi / w_d,
+ *    and its velocity's, to 1e-12 and 1e-9 s, whatever the output sampling,
+ *    where the record's points miss it by percents;
+ *  - the peaks under El Centro do not depend on the substeps (1, 2, 4) or the
+ *    output sampling (output_dt 5 ms and 50 ms) beyond 1e-10 of their value.
+ */
+#include "core/errors.h"
+#include "core/model.h"
+#include "nonlinear/record.h"
+#include "nonlinear/stickslip.h"
+#include "nonlinear/timehist.h"
+#include "testutil.h"
+
+#include <float.h>
+
+static const double MU = 0.05, W = 2.0 * M_PI; /* T = 1 s */
+
+static void test_a_forced_friction_oscillator_is_rk4_s_motion_to_1e_8(void **state)
+{
+    (void)state;
+    double M[1] = {1.0}, C[1] = {0.3}, K[1] = {W * W}, r[1] = {1.0};
+    const stickslip_system s = {1, M, C, K, r, MU * RFBI_G};
+    const double dt = 0.02;
+    enum { NPTS = 1000, SUB = 1600 };
+    double ag[NPTS];
+    for (size_t i = 0; i < NPTS; i++)
+        ag[i] = 3.0 * sin(1.3 * (double)i * dt) + 2.0 * sin(5.1 * (double)i * dt);
+    stickslip *w;
+    timehist_workspace *tw;
+    assert_int_equal(stickslip_alloc(&s, dt, &w), RFBI_OK);
+    assert_int_equal(timehist_workspace_alloc(1, &tw), RFBI_OK);
+    assert_int_equal(stickslip_start(w, NULL, NULL, ag[0], 0), RFBI_OK);
+    assert_int_equal(timehist_start(tw, &s, NULL, NULL, ag[0]), RFBI_OK);
+    double worst = 0.0, ymax = 0.0;
+    for (size_t i = 0; i + 1 < NPTS; i++) {
+        assert_int_equal(stickslip_step(w, ag[i], ag[i + 1]), RFBI_OK);
+        assert_int_equal(timehist_advance(tw, &s, dt, SUB, ag[i], ag[i + 1]), RFBI_OK);
+        stickslip_state a;
+        timehist_state b;
+        stickslip_get(w, &a);
+        timehist_get(tw, &b);
+        worst = fmax(worst, fabs(a.x[0] - b.q[0]));
+        ymax = fmax(ymax, fabs(b.q[0]));
+    }
+    stickslip_state a;
+    timehist_state b;
+    stickslip_get(w, &a);
+    timehist_get(tw, &b);
+    print_message("exact vs rk4: %.2e of %.3f m; %zu transitions\n", worst / ymax, ymax,
+                  a.transitions);
+    assert_true(worst <= 1e-8 * ymax);
+    assert_int_equal(a.transitions, b.transitions);
+    assert_true(a.transitions >= 10);
+    timehist_workspace_free(tw);
+    stickslip_free(w);
+}
+
+static const char *rec_path(const char *name)
+{
+    const char *dir = getenv("RFBI_RECORDS");
+    static char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir ? dir : "../shared/data/records", name);
+    return path;
+}
+
+static record *read_rec(const char *name, size_t column)
+{
+    record *rec = NULL;
+    int line = 0;
+    char err[512];
+    if (record_read(rec_path(name), RECORD_AUTO, column, RFBI_G, &rec, &line, err, sizeof err) !=
+        RFBI_OK)
+        fail_msg("%s: %s", rec_path(name), err);
+    return rec;
+}
+
+/* The largest difference of the two routes over outputs and points, each
+   relative to the output's largest |value|. */
+static double routes_differ(const double *ag, size_t npts, double dt)
+{
+    model_params p;
+    model_params_default(&p);
+    model_damping_set('A', p.n_stories, p.xi);
+    model *m = NULL;
+    double fcap;
+    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, &m, &fcap), RFBI_OK);
+    double *x = malloc(npts * m->nq * sizeof *x), *y = malloc(npts * m->nq * sizeof *y);
+    timehist_opts o;
+    timehist_opts_default(&o);
+    assert_int_equal(timehist_model_run(m, fcap, ag, npts, dt, &o, x, NULL, NULL, NULL), RFBI_OK);
+    o.method = TIMEHIST_RK4;
+    o.substeps = 256;
+    assert_int_equal(timehist_model_run(m, fcap, ag, npts, dt, &o, y, NULL, NULL, NULL), RFBI_OK);
+    double worst = 0.0;
+    for (size_t k = 0; k < m->nq; k++) {
+        double d = 0.0, big = 0.0;
+        for (size_t i = 0; i < npts; i++) {
+            d = fmax(d, fabs(x[i * m->nq + k] - y[i * m->nq + k]));
+            big = fmax(big, fabs(y[i * m->nq + k]));
+        }
+        worst = fmax(worst, d / big);
+    }
+    free(x);
+    free(y);
+    model_free(m);
+    return worst;
+}
+
+static void test_under_el_centro_and_sct_the_exact_step_is_rk4_s_to_1e_8(void **state)
+{
+    (void)state;
+    record *el = read_rec("elcentro-1940-NS.AT2", 0), *sct = read_rec("sct-1985-09-19.txt", 3);
+    const double de = routes_differ(el->acc, el->n, el->dt);
+    /* SCT from 45 s to 75 s, its strong part */
+    const size_t i0 = (size_t)(45.0 / sct->dt);
+    const double ds = routes_differ(sct->acc + i0, (size_t)(30.0 / sct->dt) + 1, sct->dt);
+    print_message("exact vs rk4: El Centro %.1e, SCT %.1e of each output's peak\n", de, ds);
+    assert_true(de <= 1e-8);
+    assert_true(ds <= 1e-8);
+    record_free(el);
+    record_free(sct);
+}
+
+static void test_the_energy_balance_closes_to_rounding(void **state)
+{
+    (void)state;
+    double M[4] = {3.0, 1.0, 1.0, 1.0}, C[4] = {0.6, 0.0, 0.0, 0.5};
+    double K[4] = {3.0 * pow(2.0 * M_PI / 2.0, 2), 0.0, 0.0, pow(2.0 * M_PI * 2.0, 2)};
+    double r[2] = {3.0, 1.0};
+    const stickslip_system s = {2, M, C, K, r, 0.1 * 3.0 * RFBI_G};
+    const double A = 0.3 * RFBI_G, wg = 2.0 * M_PI * 0.8, dt = 0.02;
+    stickslip *w;
+    assert_int_equal(stickslip_alloc(&s, dt, &w), RFBI_OK);
+    assert_int_equal(stickslip_start(w, NULL, NULL, 0.0, 1), RFBI_OK);
+    for (int i = 0; i < 200; i++)
+        assert_int_equal(stickslip_step(w, A * sin(wg * i * dt), A * sin(wg * (i + 1) * dt)),
+                         RFBI_OK);
+    stickslip_state st;
+    stickslip_get(w, &st);
+    const double *q = st.x, *v = st.x + 2;
+    double ke = 0.0, se = 0.0;
+    for (int j = 0; j < 2; j++)
+        for (int i = 0; i < 2; i++) {
+            ke += 0.5 * v[i] * M[i + 2 * j] * v[j];
+            se += 0.5 * q[i] * K[i + 2 * j] * q[j];
+        }
+    const double res = fabs(st.e_in - (ke + se + st.e_visc + st.e_fric)) /
+                       (fabs(st.e_in) + st.e_visc + st.e_fric);
+    print_message("energy residual %.1e (%zu transitions)\n", res, st.transitions);
+    assert_true(res <= 1e-12);
+    assert_true(st.transitions >= 4);
+    stickslip_free(w);
+}
+
+static void test_a_step_that_slips_sticks_and_slips_again_is_resolved(void **state)
+{
+    (void)state;
+    /* w = 1, h = 1 (omega h = 1), capacity 1: from q' = 0.3 sliding, the
+       friction and the ground ramp (0 to 3) stop the mass near t = 0.23,
+       the friction holds it until the holding force -(q + yg'') reaches -1
+       near t = 0.32, and it slides back */
+    double M[1] = {1.0}, C[1] = {0.0}, K[1] = {1.0}, r[1] = {1.0};
+    const stickslip_system s = {1, M, C, K, r, 1.0};
+    const double v0 = 0.3, a0 = 0.0, a1 = 3.0;
+    stickslip *w;
+    assert_int_equal(stickslip_alloc(&s, 1.0, &w), RFBI_OK);
+    assert_int_equal(stickslip_start(w, NULL, &v0, a0, 0), RFBI_OK);
+    assert_int_equal(stickslip_step(w, a0, a1), RFBI_OK);
+    const stickslip_segment *sg;
+    const size_t nseg = stickslip_segments(w, &sg);
+    assert_true(nseg >= 3);
+    assert_int_equal(sg[0].phase, STICKSLIP_SLIP);
+    assert_int_equal(sg[1].phase, STICKSLIP_STICK);
+    assert_int_equal(sg[2].phase, STICKSLIP_SLIP);
+    assert_int_equal(sg[0].dir, 1);
+    assert_int_equal(sg[2].dir, -1);
+    stickslip_state one;
+    stickslip_get(w, &one);
+    const double q1 = one.x[0], v1 = one.x[1];
+    for (int nh = 2; nh <= 8; nh *= 2) {
+        stickslip *u;
+        assert_int_equal(stickslip_alloc(&s, 1.0 / nh, &u), RFBI_OK);
+        assert_int_equal(stickslip_start(u, NULL, &v0, a0, 0), RFBI_OK);
+        for (int k = 0; k < nh; k++)
+            assert_int_equal(stickslip_step(u, a0 + (a1 - a0) * k / nh,
+                                            a0 + (a1 - a0) * (k + 1) / nh),
+                             RFBI_OK);
+        stickslip_state us;
+        stickslip_get(u, &us);
+        assert_true(fabs(us.x[0] - q1) <= 1e-14 && fabs(us.x[1] - v1) <= 1e-14);
+        stickslip_free(u);
+    }
+    timehist_workspace *tw;
+    assert_int_equal(timehist_workspace_alloc(1, &tw), RFBI_OK);
+    assert_int_equal(timehist_start(tw, &s, NULL, &v0, a0), RFBI_OK);
+    assert_int_equal(timehist_advance(tw, &s, 1.0, 200000, a0, a1), RFBI_OK);
+    stickslip_state a;
+    timehist_state b;
+    stickslip_get(w, &a);
+    timehist_get(tw, &b);
+    print_message("%zu segments; q %.12f vs %.12f, q' %.12f vs %.12f\n", nseg, a.x[0], b.q[0],
+                  a.x[1], b.v[0]);
+    assert_true(fabs(a.x[0] - b.q[0]) <= 1e-10 && fabs(a.x[1] - b.v[0]) <= 1e-10);
+    assert_int_equal(a.transitions, b.transitions);
+    timehist_workspace_free(tw);
+    stickslip_free(w);
+}
+
+typedef struct {
+    size_t rows;
+    double dmax; /* the largest |y1| of the rows */
+} rows_seen;
+
+static int count_row(void *ctx, size_t i, double t, double ag, const double *x, int stuck,
+                     double F)
+{
+    (void)i;
+    (void)t;
+    (void)ag;
+    (void)stuck;
+    (void)F;
+    rows_seen *c = ctx;
+    c->rows++;
+    c->dmax = fmax(c->dmax, fabs(x[0]));
+    return RFBI_OK;
+}
+
+static void test_a_step_response_peaks_at_the_closed_form_whatever_the_sampling(void **state)
+{
+    (void)state;
+    model_params p;
+    model_params_default(&p);
+    p.n_stories = 1;
+    p.base = MODEL_BASE_FIXED;
+    p.Ts = 1.3;
+    p.xi[0] = 0.05;
+    model *m = NULL;
+    double fcap;
+    assert_int_equal(timehist_model_alloc(&p, 0, 0.0, &m, &fcap), RFBI_OK);
+    const double A = 2.0, w = 2.0 * M_PI / p.Ts, xi = 0.05, wd = w * sqrt(1.0 - xi * xi);
+    const double ypk = A / (w * w) * (1.0 + exp(-xi * M_PI / sqrt(1.0 - xi * xi))), ty = M_PI / wd;
+    const double tv = atan(sqrt(1.0 - xi * xi) / xi) / wd;
+    const double vpk = A / wd * exp(-xi * w * tv) * sin(wd * tv);
+    enum { NPTS = 31 };
+    double ag[NPTS];
+    for (size_t i = 0; i < NPTS; i++)
+        ag[i] = A;
+    size_t vi = 0;
+    assert_int_equal(model_output_index(1, MODEL_BASE_FIXED, "v1", &vi), RFBI_OK);
+    const double odt[] = {0.0, 0.01, 0.25};
+    for (size_t c = 0; c < 3; c++) {
+        timehist_opts o;
+        timehist_opts_default(&o);
+        o.output_dt = odt[c];
+        double pk[8], tp[8];
+        timehist_summary sum = {pk, tp, 0.0, 0, 0.0, 0};
+        rows_seen seen = {0, 0.0};
+        assert_int_equal(
+            timehist_model_stream(m, fcap, ag, NPTS, 0.1, &o, count_row, &seen, &sum), RFBI_OK);
+        print_message("output_dt %g: %zu rows, peak y1 %.15e at %.12f (closed form %.15e at "
+                      "%.12f), rows' %.6e\n",
+                      odt[c], seen.rows, pk[0], tp[0], ypk, ty, seen.dmax);
+        assert_true(fabs(pk[0] - ypk) <= 1e-12 * ypk);
+        assert_true(fabs(tp[0] - ty) <= 1e-9);
+        assert_true(fabs(pk[vi] - vpk) <= 1e-12 * vpk);
+        assert_true(fabs(tp[vi] - tv) <= 1e-9);
+        assert_int_equal(seen.rows, c == 0 ? NPTS : c == 1 ? 301 : 13);
+        assert_true(seen.dmax <= pk[0]);
+        if (c == 0)
+            assert_true(seen.dmax < (1.0 - 1e-3) * ypk); /* the points miss it */
+    }
+    model_free(m);
+}
+
+static void test_peaks_do_not_depend_on_the_substeps_or_the_output_sampling(void **state)
+{
+    (void)state;
+    record *el = read_rec("elcentro-1940-NS.AT2", 0);
+    model_params p;
+    model_params_default(&p);
+    model_damping_set('A', p.n_stories, p.xi);
+    model *m = NULL;
+    double fcap;
+    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, &m, &fcap), RFBI_OK);
+    const size_t nq = m->nq;
+    double ref[64], tref[64], pk[64], tp[64];
+    const size_t sub[] = {1, 2, 4, 1, 1};
+    const double odt[] = {0.0, 0.0, 0.0, 0.005, 0.05};
+    double worst = 0.0, tworst = 0.0;
+    for (size_t c = 0; c < 5; c++) {
+        timehist_opts o;
+        timehist_opts_default(&o);
+        o.substeps = sub[c];
+        o.output_dt = odt[c];
+        timehist_summary sum = {c ? pk : ref, c ? tp : tref, 0.0, 0, 0.0, 0};
+        assert_int_equal(timehist_model_stream(m, fcap, el->acc, el->n, el->dt, &o, NULL, NULL,
+                                               &sum),
+                         RFBI_OK);
+        for (size_t k = 0; c && k < nq; k++) {
+            worst = fmax(worst, fabs(pk[k] - ref[k]) / ref[k]);
+            tworst = fmax(tworst, fabs(tp[k] - tref[k]));
+        }
+    }
+    print_message("peaks within %.1e, their times within %.1e s\n", worst, tworst);
+    assert_true(worst <= 1e-10);
+    assert_true(tworst <= 1e-6);
+    model_free(m);
+    record_free(el);
+}
+
+static void test_bad_steps_are_refused(void **state)
+{
+    (void)state;
+    double M[1] = {1.0}, C[1] = {0.0}, K[1] = {W * W}, r[1] = {1.0};
+    const stickslip_system s = {1, M, C, K, r, 1.0};
+    stickslip *w = NULL;
+    /* omega h = 2 pi * 0.2 > 1: the series would not be summed to rounding */
+    assert_int_equal(stickslip_alloc(&s, 0.2, &w), RFBI_EINVAL);
+    assert_null(w);
+    assert_int_equal(stickslip_alloc(&s, 0.0, &w), RFBI_EINVAL);
+    const stickslip_system neg = {1, M, C, K, r, -1.0};
+    assert_int_equal(stickslip_alloc(&neg, 0.01, &w), RFBI_EINVAL);
+    assert_int_equal(stickslip_alloc(&s, 0.01, &w), RFBI_OK);
+    assert_int_equal(stickslip_start(w, NULL, NULL, 0.0, 0), RFBI_OK);
+    assert_int_equal(stickslip_step(w, NAN, 0.0), RFBI_EINVAL);
+    stickslip_free(w);
+    stickslip_free(NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_a_forced_friction_oscillator_is_rk4_s_motion_to_1e_8),
+        cmocka_unit_test(test_under_el_centro_and_sct_the_exact_step_is_rk4_s_to_1e_8),
+        cmocka_unit_test(test_the_energy_balance_closes_to_rounding),
+        cmocka_unit_test(test_a_step_that_slips_sticks_and_slips_again_is_resolved),
+        cmocka_unit_test(test_a_step_response_peaks_at_the_closed_form_whatever_the_sampling),
+        cmocka_unit_test(test_peaks_do_not_depend_on_the_substeps_or_the_output_sampling),
+        cmocka_unit_test(test_bad_steps_are_refused),
+    };
+    return cmocka_run_group_tests_name("stickslip", tests, NULL, NULL);
+}
