@@ -189,6 +189,15 @@ static void bench_montecarlo(config *c)
     snprintf(v, sizeof v, "%zu", n1);
     config_set(c, "samples", v, "bench", err, sizeof err);
     mc_run(c, &r1);
+    /* the 958 samples of the 1 % ensemble before the exact stepper (issue
+       13: same configuration, same count), exact and RK4, both cores */
+    montecarlo_result f_ex, f_rk;
+    config_set(c, "samples", "958", "bench", err, sizeof err);
+    mc_run(c, &f_ex);
+    config_set(c, "integrator", "rk4", "bench", err, sizeof err);
+    mc_run(c, &f_rk);
+    config_set(c, "integrator", "exact", "bench", err, sizeof err);
+    config_set(c, "samples", v, "bench", err, sizeof err);
     config_set(c, "threads", "1", "bench", err, sizeof err);
     mc_run(c, &s1);
     /* the EL time: the median of many (one run is a millisecond) */
@@ -214,14 +223,25 @@ static void bench_montecarlo(config *c)
            r1.seconds_mc, 100.0 * widest(&r1));
     printf("| ratio MC / EL, 5 %% | %.0f |\n| ratio MC / EL, 1 %% | %.0f |\n",
            r5.seconds_mc / tel, r1.seconds_mc / tel);
-    printf("| integrator steps per second (RK4 with stick-slip, N = 5), both cores | %.3g |\n",
-           r1.steps / r1.seconds_mc);
+    const double pts = (double)(pl->n_transient + pl->n_window - 1);
+    printf("| record steps per second (exact stepper, N = 5), both cores | %.3g |\n",
+           (double)r1.opts.samples * pts / r1.seconds_mc);
+    printf("| Monte Carlo, 958 samples (the 1 %% count before the exact stepper), exact, both "
+           "cores | %.3g s (%.3g record steps/s) |\n",
+           f_ex.seconds_mc, 958.0 * pts / f_ex.seconds_mc);
+    printf("| the same 958 samples with integrator=rk4 (%zu substeps), both cores | %.3g s "
+           "(%.3g record steps/s; exact is %.1f times faster) |\n",
+           f_rk.plan.substeps, f_rk.seconds_mc, 958.0 * pts / f_rk.seconds_mc,
+           f_rk.seconds_mc / f_ex.seconds_mc);
+    printf("| ratio MC / EL, 958 samples, exact | %.0f |\n", f_ex.seconds_mc / tel);
     printf("| the 1 %% ensemble on one core | %.3g s |\n| speed-up from both cores | %.2f |\n",
            s1.seconds_mc, s1.seconds_mc / r1.seconds_mc);
     montecarlo_result_free(&pilot);
     montecarlo_result_free(&r5);
     montecarlo_result_free(&r1);
     montecarlo_result_free(&s1);
+    montecarlo_result_free(&f_ex);
+    montecarlo_result_free(&f_rk);
 }
 
 int main(void)

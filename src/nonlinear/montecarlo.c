@@ -151,7 +151,8 @@ typedef struct {
     sample_workspace *sw;
     timehist_runner *tr;
     double *ag;               /* [m] */
-    double *ms;               /* the row being summed */
+    double *ms;               /* [nq] the row being summed, this thread's (a row of the
+                                 shared array would share cache lines with the next) */
 } run_worker;
 
 struct run_shared {
@@ -185,7 +186,6 @@ static int run_sample(run_worker *w, size_t i)
     const run_shared *sh = w->sh;
     const montecarlo_plan *p = sh->plan;
     const size_t nq = sh->mdl->nq;
-    w->ms = sh->ms + i * nq;
     memset(w->ms, 0, nq * sizeof *w->ms);
     timehist_summary sum = {sh->peak + i * nq, NULL, 0.0, 0, 0.0, 0};
     int st = sample_draw(w->sw, sh->o->seed, (uint64_t)i, w->ag);
@@ -193,8 +193,9 @@ static int run_sample(run_worker *w, size_t i)
         st = timehist_runner_run(w->tr, w->ag, p->n_transient + p->n_window, ms_row, w, &sum);
     if (st != RFBI_OK)
         return st;
+    double *row = sh->ms + i * nq;
     for (size_t k = 0; k < nq; k++)
-        w->ms[k] /= (double)p->n_window;
+        row[k] = w->ms[k] / (double)p->n_window;
     return RFBI_OK;
 }
 
@@ -217,6 +218,7 @@ static void worker_release(run_worker *w)
     sample_workspace_free(w->sw);
     timehist_runner_free(w->tr);
     free(w->ag);
+    free(w->ms);
 }
 
 int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
@@ -247,7 +249,8 @@ int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
             st = timehist_runner_alloc(mdl, fmax, o->dt, &to, &w->tr);
         if (st == RFBI_OK && timehist_runner_substeps(w->tr) != plan->substeps)
             st = RFBI_EINVAL; /* a plan for other options */
-        if (st == RFBI_OK && !(w->ag = malloc(plan->m * sizeof *w->ag)))
+        if (st == RFBI_OK && (!(w->ag = malloc(plan->m * sizeof *w->ag)) ||
+                              !(w->ms = malloc(mdl->nq * sizeof *w->ms))))
             st = RFBI_ENOMEM;
     }
     size_t badl = 0;
