@@ -21,7 +21,8 @@ struct stickslip {
     double *A[2], *b[2], *f[2];    /* the phases (stickslip.h) */
     double *S[2];                  /* [ns x (ns + 3)]: Phi, G_0, G_1, G_f side by side */
     double *hx, ha;                /* holding force F = hx . x + ha a */
-    double *x;                     /* the state */
+    double *xbuf;                  /* the state at the start */
+    double *x;                     /* the state: xbuf, or a segment's slot */
     double *segx;                  /* [2 SEG_MAX x ns] each segment's x0 and x1 */
     stickslip_segment seg[SEG_MAX];
     size_t nseg;
@@ -51,7 +52,7 @@ void stickslip_free(stickslip *w)
     free(w->hx);
     free(w->Rv);
     free(w->Rh);
-    free(w->x);
+    free(w->xbuf);
     free(w->in);
     free(w->segx);
     free(w->series);
@@ -160,7 +161,7 @@ static int arrays_alloc(stickslip *w, size_t n)
     w->ns = ns;
     w->series_of = SIZE_MAX;
     int ok = (w->C = malloc(n * n * sizeof(double))) && (w->r = malloc(n * sizeof(double))) &&
-             (w->hx = malloc(ns * sizeof(double))) && (w->x = calloc(ns, sizeof(double))) &&
+             (w->hx = malloc(ns * sizeof(double))) && (w->x = w->xbuf = calloc(ns, sizeof(double))) &&
              (w->in = calloc(ns + 3, sizeof(double))) &&
              (w->segx = calloc(2 * SEG_MAX * ns, sizeof(double))) &&
              (w->series = calloc((K_MAX + 1) * ns, sizeof(double))) &&
@@ -297,6 +298,7 @@ int stickslip_start(stickslip *w, const double *q0, const double *v0, double ag0
     if (!w)
         return RFBI_EINVAL;
     const size_t n = w->n;
+    w->x = w->xbuf;
     memset(w->x, 0, w->ns * sizeof *w->x);
     if (q0)
         memcpy(w->x, q0, n * sizeof *w->x);
@@ -506,15 +508,17 @@ int stickslip_step(stickslip *w, double a0, double a1)
             return RFBI_ENOCONV; /* more transitions in one step than can be real */
         const size_t i = w->nseg++;
         stickslip_segment *g = &w->seg[i];
-        double *x0 = w->segx + 2 * i * ns, *x1 = x0 + ns;
-        memcpy(x0, w->x, ns * sizeof *x0);
+        /* segment 0 starts from the product's input, a later one from the
+           slot its event left the state in */
+        double *x0 = i == 0 ? w->in : w->x, *x1 = w->segx + (2 * i + 1) * ns;
+        if (i == 0)
+            memcpy(x0, w->x, ns * sizeof *x0);
         const double rem = h - done, as = a0 + s * done;
         *g = (stickslip_segment){w->t, rem, as, s, w->phase, w->dir, x0, x1};
         const int p = w->phase == STICKSLIP_STICK;
         if (i == 0) {
             /* x1 = Phi x0 + G_0 a0 + G_1 a1 + d G_f: one product with S */
             double *in = w->in;
-            memcpy(in, x0, ns * sizeof *in);
             in[ns] = a0;
             in[ns + 1] = a1;
             in[ns + 2] = (double)w->dir;
@@ -534,7 +538,7 @@ int stickslip_step(stickslip *w, double a0, double a1)
             }
         }
         if (!event) {
-            memcpy(w->x, x1, ns * sizeof *x1);
+            w->x = x1;
             segment_close(w, i);
             w->t = (double)++w->steps * h;
             w->F = w->phase == STICKSLIP_STICK ? Fend : w->fmax * (double)w->dir;
@@ -570,6 +574,7 @@ int stickslip_step(stickslip *w, double a0, double a1)
         series_eval(w, i, tau, x1);
         g->len = tau;
         segment_close(w, i);
+        w->x = w->segx + 2 * (i + 1) * ns; /* the next segment's start */
         memcpy(w->x, x1, ns * sizeof *x1);
         w->t += tau;
         done += tau;

@@ -30,6 +30,8 @@ struct timehist_runner {
     size_t K;
     double *o0, *o1, *orow, *x, *qdd, *P, *tP, *lrow;
     unsigned char *flag;           /* [nq] outputs near their peak in a segment */
+    double *dend;                  /* [nq] an output's slope at the last step's end ... */
+    size_t *dstep, nstep;          /* [nq] ... when dstep[k] is that step's number */
     double pk[SERIES_MAX], dp[SERIES_MAX];
 };
 
@@ -85,6 +87,8 @@ void timehist_runner_free(timehist_runner *r)
     }
     free(r->lrow);
     free(r->flag);
+    free(r->dend);
+    free(r->dstep);
     free(r->o0);
     free(r->o1);
     free(r->orow);
@@ -162,7 +166,8 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->x = malloc(ns * sizeof(double))) &&
                  (r->qdd = malloc(r->n * sizeof(double))) &&
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
-                 (r->flag = malloc(nq));
+                 (r->flag = malloc(nq)) && (r->dend = malloc(nq * sizeof(double))) &&
+                 (r->dstep = calloc(nq, sizeof(size_t)));
         for (int p = 0; p < 2 && ok; p++)
             ok = (r->L[p] = malloc(nq * ns * sizeof(double))) &&
                  (r->la[p] = malloc(nq * sizeof(double))) &&
@@ -313,10 +318,10 @@ static int refine(timehist_runner *r, size_t i, const stickslip_segment *g, size
    end in the last segment's.  An output is searched inside a segment when
    an end comes within cflag of its running peak and its slope changes sign
    (timehist.h). */
-static int step_peaks(timehist_runner *r)
+static int step_peaks(timehist_runner *r, int cont)
 {
     const stickslip_segment *sg;
-    const size_t nseg = stickslip_segments(r->ss, &sg), nq = r->nq;
+    const size_t nseg = stickslip_segments(r->ss, &sg), nq = r->nq, step = ++r->nstep;
     for (size_t i = 0; i < nseg; i++) {
         const stickslip_segment *g = &sg[i];
         const int p = g->phase == STICKSLIP_STICK;
@@ -348,7 +353,16 @@ static int step_peaks(timehist_runner *r)
         for (size_t k = 0; k < nq; k++) {
             if (!r->flag[k])
                 continue;
-            const double d0 = slope(r, g, k, g->x0, g->a0), d1 = slope(r, g, k, g->x1, a1);
+            /* the slope at the start is the last step's at its end when the
+               phase goes on (kept from there), else computed */
+            const double d0 = i == 0 && cont && r->dstep[k] + 1 == step
+                                  ? r->dend[k]
+                                  : slope(r, g, k, g->x0, g->a0);
+            const double d1 = slope(r, g, k, g->x1, a1);
+            if (i + 1 == nseg) {
+                r->dend[k] = d1;
+                r->dstep[k] = step;
+            }
             if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
                 hermite_max(r->o0[k], r->o1[k], d0, d1, g->len) >= r->hflag * r->P[k]) {
                 int st = refine(r, i, g, k, d0, d1);
@@ -429,15 +443,16 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
             break;
         const double d = ag[i + 1] - ag[i];
         for (size_t k = 0; k < sub && st == RFBI_OK; k++) {
-            const double a0 = ag[i] + d * (double)k / (double)sub;
+            const double a0 = k == 0 ? ag[i] : ag[i] + d * (double)k / (double)sub;
             const double a1 = k + 1 == sub ? ag[i + 1] : ag[i] + d * (double)(k + 1) / (double)sub;
+            const int cont = have; /* o0 is the last step's end, same phase */
             if (on && !have)
                 state_outputs(r, a0, r->o0);
             st = stickslip_step(r->ss, a0, a1);
             have = 0;
             if (st != RFBI_OK || !on)
                 continue;
-            st = step_peaks(r);
+            st = step_peaks(r, cont);
             /* the last segment's end is the new state's, in the same phase */
             const stickslip_segment *sg;
             const size_t nseg = stickslip_segments(r->ss, &sg);
