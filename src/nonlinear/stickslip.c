@@ -31,7 +31,7 @@ struct stickslip {
     double *Rv, Rvb[K_MAX + 1], Rvf[K_MAX + 1]; /* rows of q_0' while slipping */
     double *Rh, Rhb[K_MAX + 1], Rhf[K_MAX + 1]; /* rows of the holding force while stuck */
     double gp[K_MAX + 1];          /* an event's series */
-    double *in;                    /* [ns + 3] the product's input */
+    double *in, *in2;              /* [ns + 3] the product's input (in: segment 0's x0) */
     double t, F, e_in, e_visc, e_fric, slip_time, t_event, q0_event;
     int phase, dir, energy;
     size_t transitions, steps;     /* t = steps h at a step's end */
@@ -54,6 +54,7 @@ void stickslip_free(stickslip *w)
     free(w->Rh);
     free(w->xbuf);
     free(w->in);
+    free(w->in2);
     free(w->segx);
     free(w->series);
     free(w);
@@ -163,6 +164,7 @@ static int arrays_alloc(stickslip *w, size_t n)
     int ok = (w->C = malloc(n * n * sizeof(double))) && (w->r = malloc(n * sizeof(double))) &&
              (w->hx = malloc(ns * sizeof(double))) && (w->x = w->xbuf = calloc(ns, sizeof(double))) &&
              (w->in = calloc(ns + 3, sizeof(double))) &&
+             (w->in2 = calloc(ns + 3, sizeof(double))) &&
              (w->segx = calloc(2 * SEG_MAX * ns, sizeof(double))) &&
              (w->series = calloc((K_MAX + 1) * ns, sizeof(double))) &&
              (w->Rv = calloc((K_MAX + 1) * ns, sizeof(double))) &&
@@ -339,33 +341,40 @@ static size_t order_for(const stickslip *w, double tau)
     return K < 1 ? 1 : K;
 }
 
-/* The state's series of segment i to order K into w->series. */
-static void series_build(stickslip *w, size_t i, size_t K)
+/* The state's series about a base point of segment i to order K into
+   w->series: its start (end = 0: x0 at yg'' = a0) or its end (end = 1: x1
+   at a0 + s len, for going back from there); kept for the next request of
+   the same base and no higher order. */
+static void series_build_at(stickslip *w, size_t i, int end, size_t K)
 {
-    if (w->series_of == i && w->series_K >= K)
+    const size_t key = 2 * i + (size_t)end;
+    if (w->series_of == key && w->series_K >= K)
         return;
     const stickslip_segment *g = &w->seg[i];
     const size_t ns = w->ns;
     const int p = g->phase == STICKSLIP_STICK;
     const double *A = w->A[p];
+    const double ab = end ? g->a0 + g->s * g->len : g->a0;
     double *c = w->series;
-    memcpy(c, g->x0, ns * sizeof *c);
+    memcpy(c, end ? g->x1 : g->x0, ns * sizeof *c);
     for (size_t k = 1; k <= K; k++) {
         const double *prev = c + (k - 1) * ns;
         double *cur = c + k * ns;
         linalg_gemv(ns, ns, A, prev, cur);
         if (k == 1)
             for (size_t r = 0; r < ns; r++)
-                cur[r] += w->b[p][r] * g->a0 + (double)g->dir * w->f[p][r];
+                cur[r] += w->b[p][r] * ab + (double)g->dir * w->f[p][r];
         if (k == 2)
             for (size_t r = 0; r < ns; r++)
                 cur[r] += w->b[p][r] * g->s;
         for (size_t r = 0; r < ns; r++)
             cur[r] /= (double)k;
     }
-    w->series_of = i;
+    w->series_of = key;
     w->series_K = K;
 }
+
+static void series_build(stickslip *w, size_t i, size_t K) { series_build_at(w, i, 0, K); }
 
 const double *stickslip_series(stickslip *w, size_t i, size_t *K)
 {
@@ -376,16 +385,22 @@ const double *stickslip_series(stickslip *w, size_t i, size_t *K)
     return w->series;
 }
 
-/* x(tau) on segment i from its series (built to the order tau needs). */
-static void series_eval(stickslip *w, size_t i, double tau, double *x)
+/* x at tau from the base (end = 0: the start of segment i, tau >= 0; end = 1:
+   its end, tau <= 0) on the series of the order |tau| needs. */
+static void series_eval_at(stickslip *w, size_t i, int end, double tau, double *x)
 {
-    series_build(w, i, order_for(w, tau));
+    series_build_at(w, i, end, order_for(w, fabs(tau)));
     const size_t ns = w->ns, K = w->series_K;
     const double *c = w->series;
     memcpy(x, c + K * ns, ns * sizeof *x);
     for (size_t k = K; k-- > 0;)
         for (size_t r = 0; r < ns; r++)
             x[r] = x[r] * tau + c[k * ns + r];
+}
+
+static void series_eval(stickslip *w, size_t i, double tau, double *x)
+{
+    series_eval_at(w, i, 0, tau, x);
 }
 
 void stickslip_eval(stickslip *w, size_t i, double tau, double *x) { series_eval(w, i, tau, x); }
@@ -523,6 +538,16 @@ int stickslip_step(stickslip *w, double a0, double a1)
             in[ns + 1] = a1;
             in[ns + 2] = (double)w->dir;
             linalg_gemv(ns, ns + 3, w->S[p], in, x1);
+        } else if (done < rem) {
+            /* back to the step's start on this phase's motion through x0,
+               then the step's one product: the shorter series (in its own
+               buffer: segment 0 starts from w->in) */
+            double *in = w->in2;
+            series_eval(w, i, -done, in);
+            in[ns] = a0;
+            in[ns + 1] = a1;
+            in[ns + 2] = (double)w->dir;
+            linalg_gemv(ns, ns + 3, w->S[p], in, x1);
         } else {
             series_eval(w, i, rem, x1);
         }
@@ -570,8 +595,12 @@ int stickslip_step(stickslip *w, double a0, double a1)
             if (st != RFBI_OK)
                 return st;
         }
-        /* the state at the event, this segment cut there */
-        series_eval(w, i, tau, x1);
+        /* the state at the event, this segment cut there: forward from its
+           start or back from its end, whichever is nearer */
+        if (tau <= rem - tau)
+            series_eval(w, i, tau, x1);
+        else
+            series_eval_at(w, i, 1, tau - rem, x1);
         g->len = tau;
         segment_close(w, i);
         w->x = w->segx + 2 * (i + 1) * ns; /* the next segment's start */
