@@ -238,6 +238,15 @@ static void test_bad_record_files_exit_2_with_one_line(void **state)
     expect_input_error((const char *[]){"timehist", NULL}, "record=", NULL);
     expect_input_error((const char *[]){"timehist", "record=sample", "units=furlongs", NULL},
                        "'units'", NULL);
+    /* output_dt: rows only the exact stepper gives, and not more than a record's points */
+    expect_input_error((const char *[]){"timehist", "record=sample", "duration=2",
+                                        "output_dt=1e-9", NULL},
+                       "'output_dt'", NULL);
+    expect_input_error((const char *[]){"timehist", "record=sample", "duration=2",
+                                        "integrator=rk4", "output_dt=0.005", NULL},
+                       "'output_dt'", NULL);
+    expect_input_error((const char *[]){"timehist", "record=sample", "integrator=euler", NULL},
+                       "'integrator'", NULL);
 }
 
 static void test_montecarlo_csv_has_the_documented_header_and_the_el_sigma(void **state)

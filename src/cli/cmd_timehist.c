@@ -152,6 +152,18 @@ int cmd_timehist(int argc, char **argv)
         (st = timehist_model_alloc(&c->prob.model, c->prob.have_mu, c->prob.mu, &mdl, &fmax)) !=
             RFBI_OK)
         rc = cli_fail("timehist: %s", rfbi_strerror(st));
+    /* output_dt: the exact stepper's, and no more rows than a record may have points */
+    if (rc == 0 && to.output_dt > 0.0 && to.method == TIMEHIST_RK4) {
+        cli_fail("command line: key 'output_dt': needs integrator=exact (rk4 gives the "
+                 "record's points)");
+        rc = CLI_EXIT_INPUT;
+    }
+    if (rc == 0 && to.output_dt > 0.0 &&
+        !((double)(npts - 1) * dt / to.output_dt < (double)RECORD_POINTS_MAX)) {
+        cli_fail("command line: key 'output_dt': %g s gives more than %d rows over the "
+                 "record's %g s", to.output_dt, RECORD_POINTS_MAX, (double)(npts - 1) * dt);
+        rc = CLI_EXIT_INPUT;
+    }
     if (rc == 0 && (st = timehist_model_substeps(mdl, fmax, dt, &to, &substeps)) != RFBI_OK) {
         if (st == RFBI_EINVAL) {
             cli_fail("command line: the step %g s needs a million or more integration steps "
@@ -160,11 +172,6 @@ int cmd_timehist(int argc, char **argv)
         } else {
             rc = cli_fail("timehist: %s", rfbi_strerror(st));
         }
-    }
-    if (rc == 0 && to.output_dt > 0.0 && to.method == TIMEHIST_RK4) {
-        cli_fail("command line: key 'output_dt': needs integrator=exact (rk4 gives the "
-                 "record's points)");
-        rc = CLI_EXIT_INPUT;
     }
     /* the rows go to a temporary file as they are computed (the memory is
        the record's, whatever its length) and to stdout only when all are */

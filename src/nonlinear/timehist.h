@@ -165,8 +165,8 @@ size_t timehist_runner_substeps(const timehist_runner *r);
 /*
  * The history under ag[0..npts-1] (linear between points), from rest: row
  * (may be NULL) called with each row, sum (may be NULL) filled.  Never
- * allocates.  Errors: RFBI_EINVAL (npts < 1), those of the steppers, and
- * row's.
+ * allocates.  Errors: RFBI_EINVAL (npts < 1, or output_dt giving a billion
+ * rows or more), those of the steppers, and row's.
  */
 int timehist_runner_run(timehist_runner *r, const double *ag, size_t npts, timehist_row_fn row,
                         void *ctx, timehist_summary *sum);

@@ -556,8 +556,9 @@ static int run_rk4(timehist_runner *r, const double *ag, size_t npts, timehist_r
 int timehist_runner_run(timehist_runner *r, const double *ag, size_t npts, timehist_row_fn row,
                         void *ctx, timehist_summary *sum)
 {
-    if (!r || !ag || npts < 1 || r->o.from >= npts)
-        return RFBI_EINVAL;
+    if (!r || !ag || npts < 1 || r->o.from >= npts ||
+        (r->o.output_dt > 0.0 && !((double)(npts - 1) * r->dt / r->o.output_dt < 1e9)))
+        return RFBI_EINVAL; /* (a billion rows: not a history anyone means) */
     return r->o.method == TIMEHIST_EXACT ? run_exact(r, ag, npts, row, ctx, sum)
                                          : run_rk4(r, ag, npts, row, ctx, sum);
 }
