@@ -21,7 +21,10 @@
  *    and its velocity's, to 1e-12 and 1e-9 s, whatever the output sampling,
  *    where the record's points miss it by percents;
  *  - the peaks under El Centro do not depend on the substeps (1, 2, 4) or the
- *    output sampling (output_dt 5 ms and 50 ms) beyond 1e-10 of their value.
+ *    output sampling (output_dt 5 ms and 50 ms) beyond 1e-10 of their value;
+ *  - a stick or a slip of a few ms that begins and ends inside one record
+ *    step (both ends of the step on the same side) is found: the transitions
+ *    and the slip time do not depend on the steps a record step.
  */
 #include "core/errors.h"
 #include "core/model.h"
@@ -327,6 +330,63 @@ static void test_peaks_do_not_depend_on_the_substeps_or_the_output_sampling(void
     record_free(el);
 }
 
+/* Transitions, slip time and end state of the building (N = 5, set A, or
+   undamped) under El Centro with `sub` steps a record step. */
+static void el_centro_run(const record *el, double mu, int undamped, size_t sub,
+                          size_t *transitions, double *slip, double *yb)
+{
+    model_params p;
+    model_params_default(&p);
+    model_damping_set('A', p.n_stories, p.xi);
+    if (undamped) {
+        for (size_t j = 0; j < p.n_stories; j++)
+            p.xi[j] = 0.0;
+        p.xi_b = 0.0;
+    }
+    model *m = NULL;
+    double fcap;
+    assert_int_equal(timehist_model_alloc(&p, 1, mu, &m, &fcap), RFBI_OK);
+    double *x = malloc(el->n * m->nq * sizeof *x);
+    timehist_opts o;
+    timehist_opts_default(&o);
+    o.substeps = sub;
+    timehist_summary sum = {NULL, NULL, 0.0, 0, 0.0, 0};
+    assert_int_equal(timehist_model_run(m, fcap, el->acc, el->n, el->dt, &o, x, NULL, NULL, &sum),
+                     RFBI_OK);
+    *transitions = sum.transitions;
+    *slip = sum.slip_time;
+    *yb = x[(el->n - 1) * m->nq + m->N]; /* y_b at the end */
+    free(x);
+    model_free(m);
+}
+
+static void test_a_short_stick_or_slip_inside_one_step_is_found(void **state)
+{
+    (void)state;
+    /* under El Centro at mu' = 0.02 a 3.3 ms stick near 18.76 s, and in the
+       undamped building at 0.05 slips of a few ms near 7.08 s and 9.23 s,
+       fall inside one record step with both its ends on the same side: the
+       event function's excursion is found all the same, so the run does
+       not depend on the steps a record step (RK4 at 40 substeps counts 166
+       and 208 transitions too) */
+    record *el = read_rec("elcentro-1940-NS.AT2", 0);
+    const double mus[2] = {0.02, 0.05};
+    const size_t want[2] = {166, 208};
+    for (int c = 0; c < 2; c++) {
+        size_t t1, t8;
+        double s1, s8, y1, y8;
+        el_centro_run(el, mus[c], c, 1, &t1, &s1, &y1);
+        el_centro_run(el, mus[c], c, 8, &t8, &s8, &y8);
+        print_message("mu %.2f%s: %zu / %zu transitions, slip %.9f / %.9f s, yb %.3e / %.3e\n",
+                      mus[c], c ? " undamped" : "", t1, t8, s1, s8, y1, y8);
+        assert_int_equal(t1, want[c]);
+        assert_int_equal(t8, want[c]);
+        assert_true(fabs(s1 - s8) <= 1e-9);
+        assert_true(fabs(y1 - y8) <= 1e-10 * 0.1);
+    }
+    record_free(el);
+}
+
 static void test_bad_steps_are_refused(void **state)
 {
     (void)state;
@@ -355,6 +415,7 @@ int main(void)
         cmocka_unit_test(test_a_step_that_slips_sticks_and_slips_again_is_resolved),
         cmocka_unit_test(test_a_step_response_peaks_at_the_closed_form_whatever_the_sampling),
         cmocka_unit_test(test_peaks_do_not_depend_on_the_substeps_or_the_output_sampling),
+        cmocka_unit_test(test_a_short_stick_or_slip_inside_one_step_is_found),
         cmocka_unit_test(test_bad_steps_are_refused),
     };
     return cmocka_run_group_tests_name("stickslip", tests, NULL, NULL);

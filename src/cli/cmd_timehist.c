@@ -43,6 +43,7 @@ typedef struct {
     size_t blk, ncol;
     int iso;
     double t0;
+    int tdigits;              /* decimals of t: 6, or more for a finer sampling */
     double *row;              /* [ncol] */
 } rows_ctx;
 
@@ -58,7 +59,7 @@ static int write_row(void *ctx, size_t i, double t, double ag, const double *x, 
         c->row[c->ncol - 2] = stuck;
         c->row[c->ncol - 1] = F;
     }
-    fprintf(c->body, "%.6f", c->t0 + t);
+    fprintf(c->body, "%.*f", c->tdigits, c->t0 + t);
     for (size_t k = 0; k < c->ncol; k++)
         fprintf(c->body, ",%.10e", c->row[k]);
     fputc('\n', c->body);
@@ -166,8 +167,9 @@ int cmd_timehist(int argc, char **argv)
     }
     if (rc == 0 && (st = timehist_model_substeps(mdl, fmax, dt, &to, &substeps)) != RFBI_OK) {
         if (st == RFBI_EINVAL) {
-            cli_fail("command line: the step %g s needs a million or more integration steps "
-                     "for the building's highest frequency", dt);
+            cli_fail("command line: key '%s': the step %g s needs a million or more "
+                     "integration steps for the building's highest frequency",
+                     strcmp(c->record, "sample") == 0 ? "dt" : "record", dt);
             rc = CLI_EXIT_INPUT;
         } else {
             rc = cli_fail("timehist: %s", rfbi_strerror(st));
@@ -176,7 +178,11 @@ int cmd_timehist(int argc, char **argv)
     /* the rows go to a temporary file as they are computed (the memory is
        the record's, whatever its length) and to stdout only when all are */
     rows_ctx r = {NULL, 0, 0, c->prob.model.base == MODEL_BASE_ISOLATED, rec ? rec->t0 : 0.0,
-                  NULL};
+                  6, NULL};
+    /* t to 6 decimals, or to two digits below the rows' spacing */
+    const double spacing = to.output_dt > 0.0 ? to.output_dt : dt;
+    if (rc == 0 && spacing > 0.0 && spacing < 1e-4)
+        r.tdigits = (int)fmin(17.0, ceil(-log10(spacing)) + 2.0);
     timehist_summary sum = {NULL, NULL, 0.0, 0, 0.0, 0};
     if (rc == 0) {
         r.blk = r.iso ? mdl->N + 1 : mdl->N;

@@ -4,6 +4,7 @@
 #include "core/poly.h"
 #include "core/errors.h"
 
+#include <float.h>
 #include <math.h>
 
 double poly_eval(const double *c, size_t K, double t)
@@ -66,4 +67,42 @@ int poly_root(const double *c, size_t K, double lo, double hi, double plo, doubl
         v = eval_d(c, K, x, &d);
     }
     return RFBI_ENOCONV;
+}
+
+double poly_hermite_extremum(double y0, double y1, double d0, double d1, double len, double *t)
+{
+    *t = 0.0;
+    if (!((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) || !(len > 0.0))
+        return y0;
+    /* y(u len) = y0 + D0 u + c u^2 + e u^3, u in (0, 1); y'(u) / len =
+       D0 + 2 c u + 3 e u^2 = qa u^2 + qb u + qc, of opposite signs at 0 and
+       1: one root between, from the quadratic formula in its stable form
+       (Press et al., 5.6), bisection only if rounding puts it outside */
+    const double D0 = d0 * len, D1 = d1 * len;
+    const double c = 3.0 * (y1 - y0) - 2.0 * D0 - D1, e = 2.0 * (y0 - y1) + D0 + D1;
+    const double qa = 3.0 * e, qb = 2.0 * c, qc = D0;
+    double u = -1.0;
+    if (fabs(qa) <= 64.0 * DBL_EPSILON * (fabs(qb) + fabs(qc))) {
+        if (qb != 0.0)
+            u = -qc / qb;
+    } else {
+        const double disc = fmax(qb * qb - 4.0 * qa * qc, 0.0);
+        const double q = -0.5 * (qb + (qb >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+        const double r1 = q / qa, r2 = q != 0.0 ? qc / q : -1.0;
+        u = r1 >= 0.0 && r1 <= 1.0 ? r1 : r2;
+    }
+    if (!(u >= 0.0 && u <= 1.0)) {
+        double lo = 0.0, hi = 1.0;
+        const int up = D0 < 0.0; /* the derivative rises through its root */
+        for (int it = 0; it < 60; it++) {
+            const double m = 0.5 * (lo + hi), qm = qc + m * (qb + qa * m);
+            if ((qm > 0.0) == up)
+                hi = m;
+            else
+                lo = m;
+        }
+        u = 0.5 * (lo + hi);
+    }
+    *t = u * len;
+    return y0 + u * (D0 + u * (c + u * e));
 }

@@ -24,4 +24,13 @@ double poly_eval(const double *c, size_t K, double t);
 int poly_root(const double *c, size_t K, double lo, double hi, double plo, double phi,
               double tol, double *t);
 
+/*
+ * The cubic Hermite interpolant of y(0) = y0, y(len) = y1, y'(0) = d0,
+ * y'(len) = d1 with d0 d1 < 0 has exactly one stationary point inside
+ * (0, len): *t receives it and the return value is the interpolant there.
+ * Its error is at most len^4 max|y''''| / 384 (Burden & Faires, Numerical
+ * Analysis, Thm. 3.9).  Never fails (d0 d1 >= 0: *t = 0, returns y0).
+ */
+double poly_hermite_extremum(double y0, double y1, double d0, double d1, double len, double *t);
+
 #endif

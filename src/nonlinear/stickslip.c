@@ -30,8 +30,11 @@ struct stickslip {
     size_t series_of, series_K;    /* the segment it belongs to (SIZE_MAX: none), its order */
     double *Rv, Rvb[K_MAX + 1], Rvf[K_MAX + 1]; /* rows of q_0' while slipping */
     double *Rh, Rhb[K_MAX + 1], Rhf[K_MAX + 1]; /* rows of the holding force while stuck */
-    double gp[K_MAX + 1];          /* an event's series */
+    double gp[K_MAX + 1], dgp[K_MAX + 1]; /* an event's series, its derivative */
     double *in, *in2;              /* [ns + 3] the product's input (in: segment 0's x0) */
+    double eslope, eslope_s;       /* the event function's slope at the state (and the
+                                      ground's slope in it), ... */
+    int eslope_ok;                 /* ... when the last step ended without an event */
     double t, F, e_in, e_visc, e_fric, slip_time, t_event, q0_event;
     int phase, dir, energy;
     size_t transitions, steps;     /* t = steps h at a step's end */
@@ -275,6 +278,8 @@ int stickslip_alloc(const stickslip_system *s, double h, stickslip **out)
     return RFBI_OK;
 }
 
+double stickslip_omega(const stickslip *w) { return w->omega_max; }
+
 stickslip_phase stickslip_phase_of(const stickslip *w, int phase)
 {
     const int p = phase == STICKSLIP_STICK;
@@ -309,6 +314,7 @@ int stickslip_start(stickslip *w, const double *q0, const double *v0, double ag0
     w->t = w->e_in = w->e_visc = w->e_fric = w->slip_time = 0.0;
     w->t_event = w->q0_event = 0.0;
     w->transitions = w->steps = 0;
+    w->eslope_ok = 0;
     w->energy = energy != 0;
     w->nseg = 0;
     w->series_of = SIZE_MAX;
@@ -463,6 +469,18 @@ void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const dou
     }
 }
 
+/* The slope of a functional (rows R, Rb, Rf of stickslip_rows; la its own
+   weight on yg'') at state x under yg'' = a rising at s, in direction d. */
+static double fslope(const stickslip *w, const double *R, const double *Rb, const double *Rf,
+                     double la, int d, const double *x, double a, double s)
+{
+    const size_t ns = w->ns;
+    double v = Rb[0] * a + (double)d * Rf[0] + la * s;
+    for (size_t q = 0; q < ns; q++)
+        v += R[ns + q] * x[q];
+    return v;
+}
+
 /* 8-point Gauss-Legendre nodes (on [-1, 1], the positive half) and weights,
    Abramowitz & Stegun Table 25.4 */
 static const double GL_X[4] = {0.183434642495649804939476142360184, 0.525532409916328985817739049189246,
@@ -562,7 +580,61 @@ int stickslip_step(stickslip *w, double a0, double a1)
                 event = !(fabs(Fend) <= w->fmax);
             }
         }
+        /* both ends on the same side: an excursion across the limit inside
+           the segment (a short stick while sliding, a short slip while stuck)
+           is where the event function's slope changes sign, its extremum
+           then past the limit; the cubic Hermite of the ends screens, the
+           function's series decides */
+        double thi = rem, gthi = 0.0, sgi = 0.0;
+        if (!event && w->fmax > 0.0 && rem > 0.0) {
+            const double a1s = as + s * rem, d = (double)w->dir;
+            const int slip = w->phase == STICKSLIP_SLIP;
+            const double *R = slip ? w->Rv : w->Rh, *Rb = slip ? w->Rvb : w->Rhb,
+                         *Rf = slip ? w->Rvf : w->Rhf, la = slip ? 0.0 : w->ha;
+            /* (the slope at the start is the last step's at its end when the
+               step goes on in its phase, but for the ground's slope, which
+               changes at the record's point: that part is added anew) */
+            const double e0 = i == 0 && w->eslope_ok ? w->eslope + la * (s - w->eslope_s)
+                                                     : fslope(w, R, Rb, Rf, la, w->dir, x0, as, s);
+            const double e1 = fslope(w, R, Rb, Rf, la, w->dir, x1, a1s, s);
+            w->eslope = e1;
+            w->eslope_s = s;
+            /* (a slide that starts from rest, right after its transition,
+               has no excursion to find: its start is the event's) */
+            if (((e0 > 0.0 && e1 < 0.0) || (e0 < 0.0 && e1 > 0.0)) &&
+                !(slip && !(d * x0[n] > 0.0))) {
+                const double y0 = slip ? x0[n] : holding(w, x0, as);
+                const double y1 = slip ? x1[n] : Fend;
+                double tm;
+                const double ym = poly_hermite_extremum(y0, y1, e0, e1, rem, &tm);
+                const double rr = w->omega_max * rem;
+                const double scale = fmax(fmax(fabs(y0), fabs(y1)),
+                                          fmax(fabs(e0), fabs(e1)) * rem);
+                const double margin = (4.0 * rr * rr * rr * rr / 384.0 + 64.0 * DBL_EPSILON) *
+                                      scale;
+                const int maybe = slip ? d * ym <= margin : fabs(ym) >= w->fmax - margin;
+                if (maybe) {
+                    /* the function's own series, its extremum inside */
+                    double *gp = w->gp;
+                    stickslip_fseries(w, g, R, Rb, Rf, la, 0.0, gp);
+                    for (size_t k = 0; k < w->K; k++)
+                        w->dgp[k] = (double)(k + 1) * gp[k + 1];
+                    double tx;
+                    if (poly_root(w->dgp, w->K - 1, 0.0, rem, e0, e1, 64.0 * DBL_EPSILON * rem,
+                                  &tx) == RFBI_OK) {
+                        const double yx = poly_eval(gp, w->K, tx);
+                        if (slip ? !(d * yx > 0.0) : !(fabs(yx) <= w->fmax)) {
+                            event = 1;
+                            thi = tx;
+                            gthi = yx;
+                            sgi = yx > 0.0 ? 1.0 : -1.0;
+                        }
+                    }
+                }
+            }
+        }
         if (!event) {
+            w->eslope_ok = w->fmax > 0.0 && rem > 0.0;
             w->x = x1;
             segment_close(w, i);
             w->t = (double)++w->steps * h;
@@ -572,29 +644,32 @@ int stickslip_step(stickslip *w, double a0, double a1)
         /* the event function's series on the segment */
         const size_t K = w->K;
         double *gp = w->gp, g0, g1, sg = 0.0;
+        /* (the bracket: the segment, or its start to the inside extremum) */
+        const int inside = thi < rem;
         if (w->phase == STICKSLIP_SLIP) {
             stickslip_fseries(w, g, w->Rv, w->Rvb, w->Rvf, 0.0, 0.0, gp);
             for (size_t k = 0; k <= K; k++)
                 gp[k] *= (double)w->dir;
             g0 = gp[0];
-            g1 = (double)w->dir * x1[n];
+            g1 = (double)w->dir * (inside ? gthi : x1[n]);
         } else {
-            sg = Fend > 0.0 ? 1.0 : -1.0;
+            sg = inside ? sgi : Fend > 0.0 ? 1.0 : -1.0;
             stickslip_fseries(w, g, w->Rh, w->Rhb, w->Rhf, w->ha, 0.0, gp);
             for (size_t k = 0; k <= K; k++)
                 gp[k] *= sg;
             gp[0] -= w->fmax;
             g0 = gp[0];
-            g1 = sg * Fend - w->fmax;
+            g1 = sg * (inside ? gthi : Fend) - w->fmax;
         }
-        double tau = rem;
+        double tau = thi;
         if (w->phase == STICKSLIP_STICK && g0 >= 0.0) {
             tau = 0.0; /* at the holding limit already */
         } else if (g1 != 0.0) {
-            int st = poly_root(gp, K, 0.0, rem, g0, g1, 64.0 * DBL_EPSILON * rem, &tau);
+            int st = poly_root(gp, K, 0.0, thi, g0, g1, 64.0 * DBL_EPSILON * rem, &tau);
             if (st != RFBI_OK)
                 return st;
         }
+        w->eslope_ok = 0;
         /* the state at the event, this segment cut there: forward from its
            start or back from its end, whichever is nearer */
         if (tau <= rem - tau)

@@ -99,6 +99,9 @@ void stickslip_free(stickslip *w);
  */
 int stickslip_omega_max(const stickslip_system *s, double *out);
 
+/* omega_max of the stepper's system (stickslip_omega_max). */
+double stickslip_omega(const stickslip *w);
+
 /* The phase's system (valid while w lives). */
 stickslip_phase stickslip_phase_of(const stickslip *w, int phase);
 

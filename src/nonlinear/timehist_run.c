@@ -191,9 +191,7 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
         }
         if (st == RFBI_OK) {
             output_maps(r);
-            double wmax;
-            st = stickslip_omega_max(&r->sys, &wmax);
-            const double wh = wmax * r->h;
+            const double wh = stickslip_omega(r->ss) * r->h;
             r->cflag = 1.0 - 0.25 * wh * wh;
             /* the cubic Hermite interpolant of a step's ends is within
                (omega h)^4 / 384 of a sinusoid at omega (its error term,
@@ -249,40 +247,6 @@ static double slope(const timehist_runner *r, const stickslip_segment *g, size_t
     for (size_t q = 0; q < ns; q++)
         v += R1[q] * x[q];
     return v;
-}
-
-/* The extremum of |y| on (0, len) of the cubic Hermite interpolant of
-   y(0) = y0, y(len) = y1, y'(0) = d0, y'(len) = d1 (d0 d1 < 0): the root of
-   its derivative, a quadratic, that lies inside. */
-static double hermite_max(double y0, double y1, double d0, double d1, double len)
-{
-    /* y(u len) = y0 + d0 len u + c u^2 + e u^3, u in (0, 1) */
-    const double D0 = d0 * len, D1 = d1 * len;
-    const double c = 3.0 * (y1 - y0) - 2.0 * D0 - D1, e = 2.0 * (y0 - y1) + D0 + D1;
-    /* y'(u) / len = D0 + 2 c u + 3 e u^2 = 0 */
-    double best = fmax(fabs(y0), fabs(y1));
-    const double qa = 3.0 * e, qb = 2.0 * c, qc = D0;
-    double roots[2];
-    int nr = 0;
-    if (fabs(qa) <= 64.0 * DBL_EPSILON * (fabs(qb) + fabs(qc))) {
-        if (qb != 0.0)
-            roots[nr++] = -qc / qb;
-    } else {
-        const double disc = qb * qb - 4.0 * qa * qc;
-        if (disc >= 0.0) {
-            const double sq = sqrt(disc), q = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
-            if (q != 0.0) {
-                roots[nr++] = q / qa;
-                roots[nr++] = qc / q;
-            }
-        }
-    }
-    for (int j = 0; j < nr; j++)
-        if (roots[j] > 0.0 && roots[j] < 1.0) {
-            const double u = roots[j];
-            best = fmax(best, fabs(y0 + u * (D0 + u * (c + u * e))));
-        }
-    return best;
 }
 
 /* The extremum of output k inside segment i (g), where its slope goes from
@@ -363,8 +327,10 @@ static int step_peaks(timehist_runner *r, int cont)
                 r->dend[k] = d1;
                 r->dstep[k] = step;
             }
+            double th;
             if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
-                hermite_max(r->o0[k], r->o1[k], d0, d1, g->len) >= r->hflag * r->P[k]) {
+                fabs(poly_hermite_extremum(r->o0[k], r->o1[k], d0, d1, g->len, &th)) >=
+                    r->hflag * r->P[k]) {
                 int st = refine(r, i, g, k, d0, d1);
                 if (st != RFBI_OK)
                     return st;
@@ -415,6 +381,7 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
     const size_t nq = r->nq, sub = r->sub;
     const double dt = r->dt, odt = r->o.output_dt;
     int st = stickslip_start(r->ss, NULL, NULL, ag[0], 0);
+    r->nstep += 2; /* no slope kept from an earlier run serves this one */
     size_t nrow = 0;
     double slip0 = 0.0;
     const double tend = (double)(npts - 1) * dt;
