@@ -33,9 +33,16 @@
  * (omega_max tau)^(K+1) / (K+1)! <= DBL_EPSILON / 1024 (the margin for the
  * different scales of q and q').  A transition (q_0' through zero while
  * slipping; |F| reaching fmax while stuck) is a root of its functional's
- * series in tau, found by the Illinois method to 64 DBL_EPSILON of the
- * step; the state there is the series at the root, and the step goes on in
- * the new phase from it.
+ * series in tau, found by bracketed Newton (poly.h) to 64 DBL_EPSILON of
+ * the step; the state there is the series at the root (from the nearer end
+ * of the segment), and the step goes on in the new phase from it.  A
+ * transition is looked for where a segment's end is past the limit, and
+ * also where both ends are inside it but the event function's slope
+ * changes sign between them: an excursion across the limit and back within
+ * one step (a stick of a few ms while sliding, a short slip while stuck).
+ * The cubic Hermite of the ends screens it (within four times its error
+ * bound); the function's series decides, and the bracket is then the
+ * segment's start to the extremum.
  *
  * Dissipation.  The friction's work, fmax |q_0 change| over each slip, is
  * exact; with energy tracking on, the ground's input -int q'^T r yg'' dt
