@@ -86,14 +86,9 @@ static void write_head(const config *c, const model *mdl, const record *rec, siz
         sbuf_printf(out, "# slip fraction = %.4f (the base slides %.4f s of %.4f s; %zu "
                          "transitions)\n",
                     T > 0.0 ? sum->slip_time / T : 0.0, sum->slip_time, T, sum->transitions);
-    /* |ag| is largest at a point of the record (linear between them) */
-    double pga = 0.0, tpga = 0.0;
-    for (size_t i = 0; i < npts; i++)
-        if (fabs(rec->acc[i]) > pga) {
-            pga = fabs(rec->acc[i]);
-            tpga = (double)i * dt;
-        }
-    sbuf_printf(out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", pga, r->t0 + tpga);
+    /* |ag| is largest at a point of the record (linear between them): the
+       record's own PGA and its time */
+    sbuf_printf(out, "# peak |ag| = %.6e m/s^2 at t = %.4f s\n", rec->pga, rec->t_pga);
     for (size_t k = 0; k < 3 * blk; k++) {
         model_output_label(N, c->prob.model.base, k, name, sizeof name, &unit);
         sbuf_printf(out, "# peak |%s| = %.6e %s at t = %.4f s\n", name, sum->peak[k], unit,
