@@ -165,7 +165,8 @@ static int arrays_alloc(stickslip *w, size_t n)
     w->ns = ns;
     w->series_of = SIZE_MAX;
     int ok = (w->C = malloc(n * n * sizeof(double))) && (w->r = malloc(n * sizeof(double))) &&
-             (w->hx = malloc(ns * sizeof(double))) && (w->x = w->xbuf = calloc(ns, sizeof(double))) &&
+             (w->hx = malloc(ns * sizeof(double))) &&
+             (w->x = w->xbuf = calloc(ns, sizeof(double))) &&
              (w->in = calloc(ns + 3, sizeof(double))) &&
              (w->in2 = calloc(ns + 3, sizeof(double))) &&
              (w->segx = calloc(2 * SEG_MAX * ns, sizeof(double))) &&
@@ -215,6 +216,21 @@ static int phase_step(stickslip *w, int p)
     return st;
 }
 
+/* The phases of s into w (build_phases) and their omega_max, the larger
+   spectral radius.  Errors: those of both. */
+static int phases_build(const stickslip_system *s, stickslip *w)
+{
+    int st = build_phases(s, w);
+    double r0 = 0.0, r1 = 0.0;
+    if (st == RFBI_OK)
+        st = spectral_radius(w->ns, w->A[0], &r0);
+    if (st == RFBI_OK)
+        st = spectral_radius(w->ns, w->A[1], &r1);
+    if (st == RFBI_OK)
+        w->omega_max = fmax(r0, r1);
+    return st;
+}
+
 int stickslip_omega_max(const stickslip_system *s, double *out)
 {
     if (!system_ok(s) || !out)
@@ -222,14 +238,9 @@ int stickslip_omega_max(const stickslip_system *s, double *out)
     stickslip *w = calloc(1, sizeof *w);
     int st = w && arrays_alloc(w, s->n) ? RFBI_OK : RFBI_ENOMEM;
     if (st == RFBI_OK)
-        st = build_phases(s, w);
-    double r0 = 0.0, r1 = 0.0;
+        st = phases_build(s, w);
     if (st == RFBI_OK)
-        st = spectral_radius(w->ns, w->A[0], &r0);
-    if (st == RFBI_OK)
-        st = spectral_radius(w->ns, w->A[1], &r1);
-    if (st == RFBI_OK)
-        *out = fmax(r0, r1);
+        *out = w->omega_max;
     stickslip_free(w);
     return st;
 }
@@ -248,15 +259,9 @@ int stickslip_alloc(const stickslip_system *s, double h, stickslip **out)
         w->fmax = s->fmax;
         memcpy(w->C, s->C, s->n * s->n * sizeof *w->C);
         memcpy(w->r, s->r, s->n * sizeof *w->r);
-        st = build_phases(s, w);
+        st = phases_build(s, w);
     }
-    double r0 = 0.0, r1 = 0.0;
-    if (st == RFBI_OK)
-        st = spectral_radius(w->ns, w->A[0], &r0);
-    if (st == RFBI_OK)
-        st = spectral_radius(w->ns, w->A[1], &r1);
     if (st == RFBI_OK) {
-        w->omega_max = fmax(r0, r1);
         const double rho = w->omega_max * h;
         if (!(rho <= STICKSLIP_OMEGA_H * (1.0 + 64.0 * DBL_EPSILON)))
             st = RFBI_EINVAL;
@@ -325,7 +330,9 @@ int stickslip_start(stickslip *w, const double *q0, const double *v0, double ag0
         w->F = F;
     } else {
         w->phase = STICKSLIP_SLIP;
-        w->dir = w->fmax == 0.0 ? 0 : w->x[n] != 0.0 ? (w->x[n] > 0.0 ? 1 : -1) : (F > 0.0 ? 1 : -1);
+        w->dir = w->fmax == 0.0 ? 0
+                 : w->x[n] != 0.0 ? (w->x[n] > 0.0 ? 1 : -1)
+                                  : (F > 0.0 ? 1 : -1);
         w->F = w->fmax * (double)w->dir;
     }
     return RFBI_OK;
@@ -469,10 +476,8 @@ void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const dou
     }
 }
 
-/* The slope of a functional (rows R, Rb, Rf of stickslip_rows; la its own
-   weight on yg'') at state x under yg'' = a rising at s, in direction d. */
-static double fslope(const stickslip *w, const double *R, const double *Rb, const double *Rf,
-                     double la, int d, const double *x, double a, double s)
+double stickslip_fslope(const stickslip *w, const double *R, const double *Rb, const double *Rf,
+                        double la, int d, const double *x, double a, double s)
 {
     const size_t ns = w->ns;
     double v = Rb[0] * a + (double)d * Rf[0] + la * s;
@@ -483,10 +488,12 @@ static double fslope(const stickslip *w, const double *R, const double *Rb, cons
 
 /* 8-point Gauss-Legendre nodes (on [-1, 1], the positive half) and weights,
    Abramowitz & Stegun Table 25.4 */
-static const double GL_X[4] = {0.183434642495649804939476142360184, 0.525532409916328985817739049189246,
-                               0.796666477413626739591553936475830, 0.960289856497536231683560868569473};
-static const double GL_W[4] = {0.362683783378361982965150449277196, 0.313706645877887287337962201986601,
-                               0.222381034453374470544355994426241, 0.101228536290376259152531354309962};
+static const double GL_X[4] = {
+    0.183434642495649804939476142360184, 0.525532409916328985817739049189246,
+    0.796666477413626739591553936475830, 0.960289856497536231683560868569473};
+static const double GL_W[4] = {
+    0.362683783378361982965150449277196, 0.313706645877887287337962201986601,
+    0.222381034453374470544355994426241, 0.101228536290376259152531354309962};
 
 /* E_in and E_visc over segment i (energy tracking). */
 static void segment_energy(stickslip *w, size_t i)
@@ -594,9 +601,10 @@ int stickslip_step(stickslip *w, double a0, double a1)
             /* (the slope at the start is the last step's at its end when the
                step goes on in its phase, but for the ground's slope, which
                changes at the record's point: that part is added anew) */
-            const double e0 = i == 0 && w->eslope_ok ? w->eslope + la * (s - w->eslope_s)
-                                                     : fslope(w, R, Rb, Rf, la, w->dir, x0, as, s);
-            const double e1 = fslope(w, R, Rb, Rf, la, w->dir, x1, a1s, s);
+            const double e0 = i == 0 && w->eslope_ok
+                                  ? w->eslope + la * (s - w->eslope_s)
+                                  : stickslip_fslope(w, R, Rb, Rf, la, w->dir, x0, as, s);
+            const double e1 = stickslip_fslope(w, R, Rb, Rf, la, w->dir, x1, a1s, s);
             w->eslope = e1;
             w->eslope_s = s;
             /* (a slide that starts from rest, right after its transition,

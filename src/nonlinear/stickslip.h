@@ -167,6 +167,14 @@ void stickslip_rows(const stickslip *w, int phase, const double *l, size_t J, do
 void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const double *R,
                        const double *Rb, const double *Rf, double la, double lf, double *p);
 
+/*
+ * The slope d/dt of l . x + la yg'' at state x under yg'' = a rising at s,
+ * in direction d, from l's rows (stickslip_rows, J >= 1): R_1 . x + Rb_0 a
+ * + d Rf_0 + la s.  Never fails.
+ */
+double stickslip_fslope(const stickslip *w, const double *R, const double *Rb, const double *Rf,
+                        double la, int d, const double *x, double a, double s);
+
 /* The current state. */
 typedef struct {
     double t;

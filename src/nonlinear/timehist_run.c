@@ -22,7 +22,8 @@ struct timehist_runner {
     stickslip *ss;                 /* exact */
     timehist_workspace *tw;        /* RK4 */
     timehist_system sys;
-    double *L[2], *la[2], *lf[2];  /* outputs o = L x + la a + d lf, per phase */
+    double *la[2], *lf[2];         /* outputs o = L x + la a + d lf, per phase (L_k is
+                                      row 0 of output k's rows R) */
     double *Aq[2];                 /* [n x ns] row-major: q'' = Aq x + bq a + d fq */
     double *bq[2], *fq[2];         /* [n] */
     double *R[2], *Rb[2], *Rf[2];  /* each output's rows L and L A (stickslip_rows,
@@ -75,7 +76,6 @@ void timehist_runner_free(timehist_runner *r)
     stickslip_free(r->ss);
     timehist_workspace_free(r->tw);
     for (int p = 0; p < 2; p++) {
-        free(r->L[p]);
         free(r->la[p]);
         free(r->lf[p]);
         free(r->Aq[p]);
@@ -100,11 +100,14 @@ void timehist_runner_free(timehist_runner *r)
 }
 
 /* The output maps of the phases: model_state_outputs is linear in
-   (q, q', q'', yg''), and q'' is the phase's A x + b a + d f. */
-static void output_maps(timehist_runner *r)
+   (q, q', q'', yg''), and q'' is the phase's A x + b a + d f.  L (nq x ns)
+   lives here only, to give each output's rows.  Errors: RFBI_ENOMEM. */
+static int output_maps(timehist_runner *r)
 {
     const size_t n = r->n, ns = r->ns, nq = r->nq;
-    double *z = r->x, *qdd = r->qdd;
+    double *z = r->x, *qdd = r->qdd, *L = malloc(nq * ns * sizeof *L);
+    if (!L)
+        return RFBI_ENOMEM;
     for (int p = 0; p < 2; p++) {
         const stickslip_phase ph = stickslip_phase_of(r->ss, p);
         for (size_t j = 0; j < ns; j++) {
@@ -112,7 +115,7 @@ static void output_maps(timehist_runner *r)
             z[j] = 1.0;
             for (size_t i = 0; i < n; i++)
                 qdd[i] = ph.A[n + i + j * ns];
-            model_state_outputs(r->mdl, z, z + n, qdd, 0.0, r->L[p] + j * nq);
+            model_state_outputs(r->mdl, z, z + n, qdd, 0.0, L + j * nq);
         }
         memset(z, 0, ns * sizeof *z);
         for (size_t i = 0; i < n; i++)
@@ -130,11 +133,13 @@ static void output_maps(timehist_runner *r)
         /* each output's rows */
         for (size_t k = 0; k < nq; k++) {
             for (size_t j = 0; j < ns; j++)
-                r->lrow[j] = r->L[p][k + j * nq];
+                r->lrow[j] = L[k + j * nq];
             stickslip_rows(r->ss, p, r->lrow, 1, r->R[p] + k * 2 * ns, r->Rb[p] + k * 2,
                            r->Rf[p] + k * 2);
         }
     }
+    free(L);
+    return RFBI_OK;
 }
 
 int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehist_opts *o,
@@ -168,10 +173,6 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
                  (r->flag = malloc(nq)) && (r->dend = malloc(nq * sizeof(double))) &&
                  (r->dstep = calloc(nq, sizeof(size_t)));
-        for (int p = 0; p < 2 && ok; p++)
-            ok = (r->L[p] = malloc(nq * ns * sizeof(double))) &&
-                 (r->la[p] = malloc(nq * sizeof(double))) &&
-                 (r->lf[p] = malloc(nq * sizeof(double)));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
     if (st == RFBI_OK && o->method == TIMEHIST_EXACT) {
@@ -186,11 +187,12 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                      (r->fq[p] = malloc(n * sizeof(double))) &&
                      (r->R[p] = malloc(nq * 2 * ns * sizeof(double))) &&
                      (r->Rb[p] = malloc(nq * 2 * sizeof(double))) &&
-                     (r->Rf[p] = malloc(nq * 2 * sizeof(double)));
-            st = ok ? RFBI_OK : RFBI_ENOMEM;
+                     (r->Rf[p] = malloc(nq * 2 * sizeof(double))) &&
+                     (r->la[p] = malloc(nq * sizeof(double))) &&
+                     (r->lf[p] = malloc(nq * sizeof(double)));
+            st = ok ? output_maps(r) : RFBI_ENOMEM;
         }
         if (st == RFBI_OK) {
-            output_maps(r);
             const double wh = stickslip_omega(r->ss) * r->h;
             r->cflag = 1.0 - 0.25 * wh * wh;
             /* the cubic Hermite interpolant of a step's ends is within
@@ -241,12 +243,8 @@ static double slope(const timehist_runner *r, const stickslip_segment *g, size_t
                     const double *x, double a)
 {
     const int p = g->phase == STICKSLIP_STICK;
-    const size_t ns = r->ns;
-    const double *R1 = r->R[p] + (k * 2 + 1) * ns;
-    double v = r->Rb[p][k * 2] * a + (double)g->dir * r->Rf[p][k * 2] + r->la[p][k] * g->s;
-    for (size_t q = 0; q < ns; q++)
-        v += R1[q] * x[q];
-    return v;
+    return stickslip_fslope(r->ss, r->R[p] + k * 2 * r->ns, r->Rb[p] + k * 2, r->Rf[p] + k * 2,
+                            r->la[p][k], g->dir, x, a, g->s);
 }
 
 /* The extremum of output k inside segment i (g), where its slope goes from
@@ -256,14 +254,14 @@ static int refine(timehist_runner *r, size_t i, const stickslip_segment *g, size
                   double d1)
 {
     const int p = g->phase == STICKSLIP_STICK;
-    const size_t nq = r->nq, ns = r->ns;
+    const size_t ns = r->ns;
     size_t K = 0;
     const double *c = stickslip_series(r->ss, i, &K);
-    const double *L = r->L[p] + k;
+    const double *L = r->R[p] + k * 2 * ns; /* L_k */
     for (size_t j = 0; j <= K; j++) {
         double v = 0.0;
         for (size_t q = 0; q < ns; q++)
-            v += L[q * nq] * c[j * ns + q];
+            v += L[q] * c[j * ns + q];
         r->pk[j] = v;
     }
     r->pk[0] += r->la[p][k] * g->a0 + (double)g->dir * r->lf[p][k];
@@ -346,6 +344,20 @@ static void state_outputs(timehist_runner *r, double a, double *o)
     stickslip_state s;
     stickslip_get(r->ss, &s);
     outputs(r, s.phase == STICKSLIP_STICK, s.dir, s.x, a, o);
+}
+
+/* A run's summary (either route): its counts, and the peaks it kept. */
+static void summary_fill(const timehist_runner *r, size_t npts, size_t nrow, double slip,
+                         size_t transitions, timehist_summary *sum)
+{
+    sum->slip_time = slip;
+    sum->transitions = transitions;
+    sum->steps = (double)(npts - 1) * (double)r->sub;
+    sum->rows = nrow;
+    if (sum->peak)
+        memcpy(sum->peak, r->P, r->nq * sizeof *r->P);
+    if (sum->tpeak)
+        memcpy(sum->tpeak, r->tP, r->nq * sizeof *r->tP);
 }
 
 /* The row between points at time tr (inside the last step), on the
@@ -444,14 +456,7 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
     if (sum && st == RFBI_OK) {
         stickslip_state s;
         stickslip_get(r->ss, &s);
-        sum->slip_time = s.slip_time - slip0;
-        sum->transitions = s.transitions;
-        sum->steps = (double)(npts - 1) * (double)sub;
-        sum->rows = nrow;
-        if (sum->peak)
-            memcpy(sum->peak, r->P, nq * sizeof *r->P);
-        if (sum->tpeak)
-            memcpy(sum->tpeak, r->tP, nq * sizeof *r->tP);
+        summary_fill(r, npts, nrow, s.slip_time - slip0, s.transitions, sum);
     }
     return st;
 }
@@ -508,14 +513,7 @@ static int run_rk4(timehist_runner *r, const double *ag, size_t npts, timehist_r
     if (sum && st == RFBI_OK) {
         timehist_state s;
         timehist_get(r->tw, &s);
-        sum->slip_time = slip;
-        sum->transitions = s.transitions;
-        sum->steps = (double)(npts - 1) * (double)sub;
-        sum->rows = nrow;
-        if (sum->peak)
-            memcpy(sum->peak, r->P, nq * sizeof *r->P);
-        if (sum->tpeak)
-            memcpy(sum->tpeak, r->tP, nq * sizeof *r->tP);
+        summary_fill(r, npts, nrow, slip, s.transitions, sum);
     }
     return st;
 }
