@@ -169,6 +169,90 @@ static int mc_run(const config *c, montecarlo_result *out)
     return montecarlo_problem_run(E, &c->prob, &o, NULL, NULL, out);
 }
 
+/* Median seconds per engine_sigma over reps runs alternating c1 and c2
+   (after a warm-up of each): when they differ in a structural parameter,
+   nothing the modal route keeps between configurations is reused. */
+static double time_pair(const config *c1, const config *c2, size_t reps, full_result *r)
+{
+    double *t = malloc(reps * sizeof *t);
+    if (full_sigma(E, c1, r) != RFBI_OK || full_sigma(E, c2, r) != RFBI_OK) {
+        fprintf(stderr, "bench: engine_sigma failed\n");
+        exit(1);
+    }
+    for (size_t i = 0; i < reps; i++) {
+        double t0 = now();
+        full_sigma(E, i % 2 ? c2 : c1, r);
+        t[i] = now() - t0;
+    }
+    double m = median(t, reps);
+    free(t);
+    return m;
+}
+
+static void cfg_set(config *c, const char *k, const char *v)
+{
+    char err[CONFIG_ERR_MAX];
+    if (config_set(c, k, v, "bench", err, sizeof err) != RFBI_OK ||
+        config_finish(c, err, sizeof err) != RFBI_OK) {
+        fprintf(stderr, "bench: %s\n", err);
+        exit(1);
+    }
+}
+
+/* Issue #14's measures: every configuration new to the engine (two that
+   differ in Ts alternated), or new only in the isolator (xi_b alternated). */
+static void bench_linear(void)
+{
+    config *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    full_result *r = malloc(sizeof *r);
+    printf("\nThe linear engine (issue #14): median of alternated configurations, one core\n\n"
+           "| measure | target | measured |\n|---|---|---|\n");
+    cfg_for(a, 5, 0, 0.5, 0.1, 0.1, "lyapunov");
+    cfg_for(b, 5, 0, 0.5000001, 0.1, 0.1, "lyapunov");
+    printf("| N = 5, one configuration, every sigma, nothing kept (Ts alternated) | <= 10 us | "
+           "%.1f us |\n",
+           time_pair(a, b, 40001, r) * 1e6);
+    cfg_for(b, 5, 0, 0.5, 0.1000001, 0.1, "lyapunov");
+    printf("| N = 5, the isolator alone changed (xi_b alternated: the mode blocks kept) | - | "
+           "%.1f us |\n",
+           time_pair(a, b, 40001, r) * 1e6);
+    config_default(a);
+    cfg_set(a, "mu", "0.05");
+    config_default(b);
+    cfg_set(b, "Ts", "0.5000001");
+    cfg_set(b, "mu", "0.05");
+    const double tmu = time_pair(a, b, 2001, r);
+    printf("| N = 5, mu' = 0.05 given, xi_e solved (Ts alternated; %u sigma evaluations) | <= "
+           "60 us | %.1f us |\n",
+           r->iterations, tmu * 1e6);
+    cfg_for(a, 100, 0, 0.5, 0.1, 0.1, "lyapunov");
+    cfg_for(b, 100, 0, 0.5000001, 0.1, 0.1, "lyapunov");
+    printf("| N = 100, one configuration (Ts alternated) | <= 5 ms | %.2f ms |\n",
+           time_pair(a, b, 21, r) * 1e3);
+    cfg_for(a, 500, 0, 0.5, 0.1, 0.1, "lyapunov");
+    cfg_for(b, 500, 0, 0.5000001, 0.1, 0.1, "lyapunov");
+    const double t500 = time_pair(a, b, 3, r);
+    printf("| N = 500, modal damping, one configuration | <= 0.5 s | %.3g s |\n", t500);
+    cfg_set(a, "damping", "story");
+    printf("| N = 500, story damping, one configuration | <= 5 s | %.3g s |\n",
+           time_config(a, 1, r));
+    /* growth of the modal route from N = 50 to 500 */
+    const size_t Ng[] = {50, 100, 200, 500};
+    double tg[4];
+    printf("\n| N | modal route, one configuration (Ts alternated) |\n|---|---|\n");
+    for (size_t i = 0; i < 4; i++) {
+        cfg_for(a, Ng[i], 0, 0.5, 0.1, 0.1, "lyapunov");
+        cfg_for(b, Ng[i], 0, 0.5000001, 0.1, 0.1, "lyapunov");
+        tg[i] = i == 3 ? t500 : time_pair(a, b, Ng[i] >= 200 ? 5 : 21, r);
+        printf("| %zu | %.3g ms |\n", Ng[i], tg[i] * 1e3);
+    }
+    printf("\nFitted exponent p in time ~ N^p: %.2f (N = 50..200), %.2f (N = 200..500).\n",
+           log(tg[2] / tg[0]) / log(200.0 / 50.0), log(tg[3] / tg[2]) / log(500.0 / 200.0));
+    free(a);
+    free(b);
+    free(r);
+}
+
 static void bench_montecarlo(config *c)
 {
     /* the default configuration with mu' = 0.05 */
@@ -371,9 +455,11 @@ int main(void)
         tg[i] = time_config(c, Ng[i] >= 100 ? 11 : 201, r);
         printf("| %zu | %.3g ms | %zu |\n", Ng[i], tg[i] * 1e3, 2 * (Ng[i] + 1));
     }
-    bench_montecarlo(c);
     printf("\nFitted exponent p in time ~ N^p: %.2f (N = 5..20), %.2f (N = 50..200).\n",
            log(tg[2] / tg[0]) / log(20.0 / 5.0), log(tg[5] / tg[3]) / log(200.0 / 50.0));
+    bench_linear();
+    if (!getenv("RFBI_BENCH_NO_MC"))
+        bench_montecarlo(c);
     engine_free(E);
     free(c);
     free(r);

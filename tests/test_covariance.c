@@ -13,7 +13,12 @@
  *    both bases, white and filtered input, light to heavy isolator damping;
  *  - an undamped base, which the modal route cannot invert, falling back to
  *    the Schur route; an undamped structure reported as unstable, not as a
- *    number.
+ *    number;
+ *  - the modal route's kept mode blocks never served stale: a workspace that
+ *    has seen other periods, bases, inputs and damping gives, bit for bit,
+ *    what a fresh one gives; a model with its modal description only
+ *    (model_build_modes) gives the full model's variances, and the routes
+ *    that need its matrices refuse it or complete it.
  */
 #include "core/covariance.h"
 #include "core/model.h"
@@ -308,6 +313,117 @@ static void test_the_quadrature_reports_no_convergence_when_capacity_runs_out(vo
     model_free(m);
 }
 
+/* var of p under input name by the Lyapunov route in workspace w, from a
+   model built with its modal description only */
+static int lyap_modes(covariance_workspace *w, const model_params *p, const char *input,
+                      double *var)
+{
+    spectrum_params sp;
+    spectrum_filter f;
+    if (!strcmp(input, "white")) {
+        memset(&sp, 0, sizeof sp);
+        sp.kind = SPECTRUM_WHITE;
+        sp.G0 = 0.01;
+    } else {
+        spectrum_table1(input, &sp);
+    }
+    spectrum_filter_init(&sp, &f);
+    model *m;
+    int st = model_alloc(p->n_stories, p->base, &m);
+    if (st == RFBI_OK)
+        st = model_build_modes(m, p);
+    if (st == RFBI_OK)
+        st = covariance_lyapunov(w, m, &f, var);
+    model_free(m);
+    return st;
+}
+
+static void test_a_used_workspace_gives_what_a_fresh_one_gives(void **state)
+{
+    (void)state;
+    /* a sequence that changes, one at a time, what the kept mode blocks and
+       filter blocks were computed for: the period (every mode), one damping
+       ratio, the base (fixed shares the modes), the input (the filter), the
+       isolator alone (kept blocks valid), the story count */
+    struct {
+        double Ts, xi2, xi_e;
+        int fixed;
+        const char *input;
+        size_t N;
+    } seq[] = {
+        {0.5, 0.07, 0.10, 0, "M7.3", 5}, {0.6, 0.07, 0.10, 0, "M7.3", 5},
+        {0.6, 0.09, 0.10, 0, "M7.3", 5}, {0.6, 0.09, 0.10, 1, "M7.3", 5},
+        {0.6, 0.09, 0.10, 0, "M6.0", 5}, {0.6, 0.09, 0.30, 0, "M6.0", 5},
+        {0.6, 0.09, 0.30, 0, "white", 5}, {0.6, 0.09, 0.30, 0, "M6.0", 5},
+        {0.6, 0.09, 0.30, 0, "M6.0", 4}, {0.5, 0.07, 0.10, 0, "M7.3", 5},
+    };
+    covariance_workspace *fresh;
+    double *v = malloc(200 * sizeof(double));
+    for (size_t i = 0; i < sizeof seq / sizeof seq[0]; i++) {
+        model_params p = fig_defaults('A');
+        p.n_stories = seq[i].N;
+        model_damping_set('A', p.n_stories, p.xi);
+        p.Ts = seq[i].Ts;
+        p.xi[1] = seq[i].xi2;
+        p.xi_e = seq[i].xi_e;
+        p.base = seq[i].fixed ? MODEL_BASE_FIXED : MODEL_BASE_ISOLATED;
+        assert_int_equal(lyap_modes(C.w, &p, seq[i].input, C.v1), RFBI_OK);
+        assert_int_equal(covariance_workspace_alloc(p.n_stories + 1,
+                                                    MODEL_NQ(p.n_stories, MODEL_BASE_ISOLATED), 0,
+                                                    &fresh),
+                         RFBI_OK);
+        assert_int_equal(lyap_modes(fresh, &p, seq[i].input, v), RFBI_OK);
+        covariance_workspace_free(fresh);
+        const size_t nq = MODEL_NQ(p.n_stories, p.base);
+        for (size_t k = 0; k < nq; k++)
+            if (C.v1[k] != v[k])
+                fail_msg("step %zu, output %zu: %.17g from the used workspace, %.17g fresh", i, k,
+                         C.v1[k], v[k]);
+    }
+    free(v);
+}
+
+static void test_a_model_of_modes_only_gives_the_full_models_variances(void **state)
+{
+    (void)state;
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model_params p = fig_defaults('A');
+    model *m;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v2), RFBI_OK);
+    /* another configuration's matrices are left in the model ... */
+    p.Ts = 1.3;
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    p.Ts = 0.5;
+    assert_int_equal(model_build_modes(m, &p), RFBI_OK);
+    assert_int_equal(m->have_matrices, 0);
+    /* ... which nothing that reads them may use */
+    assert_int_equal(covariance_lyapunov_schur(C.w, m, &f, C.v1), RFBI_EINVAL);
+    assert_int_equal(covariance_quadrature(C.w, m, &sp, NULL, C.v1, NULL), RFBI_EINVAL);
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_OK);
+    for (size_t k = 0; k < m->nq; k++)
+        assert_true(C.v1[k] == C.v2[k]);
+    /* the Schur fallback (an undamped base) completes the matrices */
+    p.xi_b = p.xi_e = 0.0;
+    assert_int_equal(model_build_modes(m, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_OK);
+    assert_int_equal(m->have_matrices, 1);
+    model *full;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &full), RFBI_OK);
+    assert_int_equal(model_build(full, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(C.w, full, &f, C.v2), RFBI_OK);
+    for (size_t k = 0; k < m->nq; k++)
+        assert_true(C.v1[k] == C.v2[k]);
+    for (size_t k = 0; k < m->ns * m->ns; k++)
+        assert_true(m->A[k] == full->A[k]);
+    model_free(full);
+    model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -319,6 +435,8 @@ int main(void)
         cmocka_unit_test(test_an_undamped_base_falls_back_to_the_schur_route),
         cmocka_unit_test(test_an_undamped_structure_is_unstable_not_a_number),
         cmocka_unit_test(test_the_quadrature_reports_no_convergence_when_capacity_runs_out),
+        cmocka_unit_test(test_a_used_workspace_gives_what_a_fresh_one_gives),
+        cmocka_unit_test(test_a_model_of_modes_only_gives_the_full_models_variances),
     };
     return cmocka_run_group_tests_name("covariance", tests, setup, teardown);
 }

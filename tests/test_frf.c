@@ -161,6 +161,31 @@ static void test_a_negative_frequency_is_refused(void **state)
     model_free(m);
 }
 
+static void test_a_model_of_modes_only_is_refused_until_its_matrices_are_built(void **state)
+{
+    (void)state;
+    model_params p;
+    model_params_default(&p);
+    model *m;
+    frf_workspace *w;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
+    assert_int_equal(frf_workspace_alloc(6, m->nq, &w), RFBI_OK);
+    double complex H[MODEL_NQ(5, MODEL_BASE_ISOLATED)], H2[MODEL_NQ(5, MODEL_BASE_ISOLATED)];
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    assert_int_equal(frf_eval(w, m, 3.7, H2, NULL), RFBI_OK);
+    p.Ts = 1.1; /* the matrices left in m are this one's */
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    p.Ts = 0.5;
+    assert_int_equal(model_build_modes(m, &p), RFBI_OK);
+    assert_int_equal(frf_eval(w, m, 3.7, H, NULL), RFBI_EINVAL);
+    assert_int_equal(model_build_matrices(m), RFBI_OK);
+    assert_int_equal(frf_eval(w, m, 3.7, H, NULL), RFBI_OK);
+    for (size_t k = 0; k < m->nq; k++)
+        assert_true(H[k] == H2[k]);
+    frf_workspace_free(w);
+    model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -168,6 +193,7 @@ int main(void)
         cmocka_unit_test(test_absolute_accelerations_equal_one_minus_omega_squared_displacements),
         cmocka_unit_test(test_story_damping_with_base_mass_reproduces_eqs_16_to_20),
         cmocka_unit_test(test_a_negative_frequency_is_refused),
+        cmocka_unit_test(test_a_model_of_modes_only_is_refused_until_its_matrices_are_built),
     };
     return cmocka_run_group_tests_name("frf", tests, NULL, NULL);
 }

@@ -4,13 +4,83 @@
  * (T X + X B' computed from a chosen X, then solved back), including 2x2
  * blocks (complex eigenvalue pairs) on both sides; the matrix exponential
  * against a damped rotation and a nilpotent block (closed forms); the small
- * product against the naive sum, bit for bit.
+ * product against the naive sum, bit for bit; the small LU solve against
+ * LAPACK's dgesv (the same operations in the same order: equal bit for bit
+ * under the reference BLAS this build uses, to 1e-13 relative under any
+ * other), a singular matrix reported.
  */
 #include "core/linalg.h"
 #include "core/errors.h"
 #include "testutil.h"
 
 #include <float.h>
+#include <lapacke.h>
+#include <string.h>
+
+/* A reproducible uniform(-1, 1) (a 64-bit LCG, Knuth's MMIX constants) */
+static double lcg(unsigned long long *s)
+{
+    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*s >> 11) / 4503599627370496.0 - 1.0;
+}
+
+static void test_the_small_lu_solve_is_lapacks_dgesv(void **state)
+{
+    (void)state;
+    enum { nmax = 24 };
+    unsigned long long seed = 20261215ULL;
+    int identical = 1;
+    for (size_t n = 1; n <= nmax; n++)
+        for (int rep = 0; rep < 20; rep++) {
+            double A[nmax * nmax], LU[nmax * nmax], b[nmax], x[nmax];
+            for (size_t k = 0; k < n * n; k++)
+                A[k] = lcg(&seed);
+            for (size_t i = 0; i < n; i++)
+                b[i] = lcg(&seed);
+            /* a zero in the first column half the time: pivoting and the
+               skipped updates are exercised */
+            if (rep % 2 && n > 1)
+                A[0] = 0.0;
+            memcpy(LU, A, n * n * sizeof(double));
+            memcpy(x, b, n * sizeof(double));
+            size_t piv[nmax];
+            assert_int_equal(linalg_lu_factor(n, LU, n, piv), RFBI_OK);
+            linalg_lu_solve(n, LU, n, piv, x);
+            lapack_int ip[nmax];
+            double A2[nmax * nmax], x2[nmax];
+            memcpy(A2, A, n * n * sizeof(double));
+            memcpy(x2, b, n * sizeof(double));
+            assert_int_equal(LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, A2, (lapack_int)n,
+                                           ip, x2, (lapack_int)n),
+                             0);
+            double xn = 0.0;
+            for (size_t i = 0; i < n; i++)
+                xn = fmax(xn, fabs(x2[i]));
+            for (size_t i = 0; i < n; i++) {
+                identical &= x[i] == x2[i];
+                /* random matrices of order <= 24 have condition numbers of
+                   order 1e2..1e4: 1e-13 of the largest component is wide */
+                assert_true(fabs(x[i] - x2[i]) <= 1e-13 * xn);
+            }
+            for (size_t k = 0; k < n; k++)
+                assert_int_equal(piv[k] + 1, (size_t)ip[k]);
+        }
+    /* the build links reference LAPACK and BLAS (Makefile PKGS): the same
+       operations in the same order give the same bits.  Under an optimised
+       BLAS only the tolerance above would hold. */
+    assert_true(identical);
+}
+
+static void test_a_singular_matrix_is_reported_by_the_small_lu(void **state)
+{
+    (void)state;
+    /* rank 1: [1 2; 2 4] */
+    double A[4] = {1, 2, 2, 4};
+    size_t piv[2];
+    assert_int_equal(linalg_lu_factor(2, A, 2, piv), RFBI_ESING);
+    double Z[1] = {0.0};
+    assert_int_equal(linalg_lu_factor(1, Z, 1, piv), RFBI_ESING);
+}
 
 static void test_the_product_of_two_small_matrices_is_exact(void **state)
 {
@@ -108,6 +178,8 @@ int main(void)
         cmocka_unit_test(test_a_singular_sylvester_equation_is_reported),
         cmocka_unit_test(test_the_exponential_of_a_damped_rotation_is_its_closed_form),
         cmocka_unit_test(test_the_small_product_is_the_plain_sum_in_column_order),
+        cmocka_unit_test(test_the_small_lu_solve_is_lapacks_dgesv),
+        cmocka_unit_test(test_a_singular_matrix_is_reported_by_the_small_lu),
     };
     return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
 }

@@ -56,11 +56,13 @@ void covariance_workspace_free(covariance_workspace *w)
     free(w->Tm);
     free(w->rz);
     free(w->ipiv);
+    free(w->ipivz);
     free(w->KF);
     free(w->ipivF);
     free(w->Y0);
     free(w->Yl);
     free(w->Nm);
+    free(w->keyB);
     free(w);
 }
 
@@ -114,17 +116,19 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
     w->Tm = malloc(ns * ns * sizeof(double));
     w->rz = malloc(ns * sizeof(double));
     w->ipiv = malloc(ns * sizeof(lapack_int));
+    w->ipivz = malloc(ns * sizeof(size_t));
     w->KF = malloc(nb * 4 * nf * nf * sizeof(double));
-    w->ipivF = malloc(nb * 2 * nf * sizeof(lapack_int));
+    w->ipivF = malloc(nb * 2 * nf * sizeof(size_t));
     w->Y0 = malloc(ns * nf * sizeof(double));
     w->Yl = malloc(nf * ns * nf * sizeof(double));
     w->Nm = malloc(5 * n * n * sizeof(double));
+    w->keyB = malloc(4 * n * sizeof(double));
     int st = RFBI_ENOMEM;
     if (!w->T || !w->U || !w->P || !w->X || !w->W || !w->Y || !w->wr || !w->wi || !w->bt ||
         !w->ut || !w->bwork || !w->H || !w->fk || !w->gk || !w->vals || !w->errs || !w->iv ||
         !w->tot || !w->etot || !w->brk || !w->Kinv || !w->B || !w->bb || !w->uu || !w->vv ||
-        !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->KF || !w->ipivF || !w->Y0 || !w->Yl ||
-        !w->Nm)
+        !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->ipivz || !w->KF || !w->ipivF || !w->Y0 || !w->Yl ||
+        !w->Nm || !w->keyB)
         goto fail;
     st = frf_workspace_alloc(n, nq, &w->frf);
     if (st != RFBI_OK)
@@ -208,7 +212,7 @@ static int lyapunov_solve(covariance_workspace *w, const model *mdl, const spect
 int covariance_lyapunov_schur(covariance_workspace *w, const model *mdl,
                               const spectrum_filter *f, double *var)
 {
-    if (!w || !mdl || !f || !var || mdl->n > w->n || mdl->nq > w->nq)
+    if (!w || !mdl || !f || !var || mdl->n > w->n || mdl->nq > w->nq || !mdl->have_matrices)
         return RFBI_EINVAL;
     int st = lyapunov_solve(w, mdl, f);
     if (st != RFBI_OK)
@@ -231,7 +235,7 @@ int covariance_lyapunov_schur(covariance_workspace *w, const model *mdl,
     return RFBI_OK;
 }
 
-int covariance_lyapunov(covariance_workspace *w, const model *mdl, const spectrum_filter *f,
+int covariance_lyapunov(covariance_workspace *w, model *mdl, const spectrum_filter *f,
                         double *var)
 {
     if (mdl && mdl->damping == MODEL_DAMPING_MODAL) {
@@ -239,6 +243,11 @@ int covariance_lyapunov(covariance_workspace *w, const model *mdl, const spectru
         /* an undamped block or a (nearly) singular reduced system: the
            Schur route needs neither, and tells a truly unstable system */
         if (st != RFBI_EUNSTABLE && st != RFBI_ESING)
+            return st;
+    }
+    if (mdl) {
+        int st = model_build_matrices(mdl);
+        if (st != RFBI_OK)
             return st;
     }
     return covariance_lyapunov_schur(w, mdl, f, var);
@@ -273,7 +282,7 @@ static int lock_force_modal(covariance_workspace *w, const model *fixed, double 
     return RFBI_OK;
 }
 
-int covariance_lock_force(covariance_workspace *w, const model *fixed, double m_b,
+int covariance_lock_force(covariance_workspace *w, model *fixed, double m_b,
                           const spectrum_filter *f, double *var)
 {
     if (!w || !fixed || !f || !var || fixed->base != MODEL_BASE_FIXED || fixed->n > w->n ||
@@ -288,7 +297,9 @@ int covariance_lock_force(covariance_workspace *w, const model *fixed, double m_
         if (sm != RFBI_EUNSTABLE && sm != RFBI_ESING)
             return sm;
     }
-    int st = lyapunov_solve(w, fixed, f);
+    int st = model_build_matrices(fixed);
+    if (st == RFBI_OK)
+        st = lyapunov_solve(w, fixed, f);
     if (st != RFBI_OK)
         return st;
     const size_t ns = fixed->ns, nf = f->nf;

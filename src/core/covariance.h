@@ -63,14 +63,18 @@ void covariance_workspace_free(covariance_workspace *w);
  * var[k] = variance of output k, k < mdl->nq, by the exact (Lyapunov) route:
  * the modal route below for modal damping, else (story damping, or an
  * undamped block the modal route cannot invert) the Schur route.
- * f: from spectrum_filter_init.  Never allocates.
+ * f: from spectrum_filter_init.  Never allocates.  mdl may come from
+ * model_build_modes: the modal route reads nothing else, and when the Schur
+ * route is taken the model's matrices are completed first
+ * (model_build_matrices), which is why mdl is not const.
  * Errors: RFBI_EINVAL, RFBI_EUNSTABLE (an eigenvalue of A with real part
  * >= 0: an undamped mode), RFBI_ESING, RFBI_ELAPACK.
  */
-int covariance_lyapunov(covariance_workspace *w, const model *mdl, const spectrum_filter *f,
+int covariance_lyapunov(covariance_workspace *w, model *mdl, const spectrum_filter *f,
                         double *var);
 
-/* The same by Bartels-Stewart on the whole balanced state (any damping). */
+/* The same by Bartels-Stewart on the whole balanced state (any damping);
+   RFBI_EINVAL for a model without its matrices (model_build_modes). */
 int covariance_lyapunov_schur(covariance_workspace *w, const model *mdl,
                               const spectrum_filter *f, double *var);
 
@@ -88,10 +92,11 @@ int covariance_lyapunov_modal(covariance_workspace *w, const model *mdl,
 /*
  * Variance of the force that holds a locked base, F = m_b yg'' + 1'M a_abs
  * = m_b yg'' - (1'K y + 1'C y') of a FIXED-base model whose m_b is given
- * (MODEL.md, "Locking").  Infinite under white noise.  Errors as
+ * (MODEL.md, "Locking").  Infinite under white noise.  fixed may come from
+ * model_build_modes, as in covariance_lyapunov.  Errors as
  * covariance_lyapunov.
  */
-int covariance_lock_force(covariance_workspace *w, const model *fixed, double m_b,
+int covariance_lock_force(covariance_workspace *w, model *fixed, double m_b,
                           const spectrum_filter *f, double *var);
 
 /*

@@ -130,7 +130,27 @@ typedef struct {
     covariance_workspace *w;
 } modal_ctx;
 
-#define KINV(c, a, b) ((c)->w->Kinv + 16 * ((a) + (b) * (c)->nb))
+/* w->Kinv holds the N^2 mode pairs (j, k) at 16 (j + k N), then, isolated,
+   the 2N + 1 pairs with the base: (0, 0), (a, 0), (0, b). */
+static double *kinv(const modal_ctx *c, size_t a, size_t b)
+{
+    const size_t N = c->nb - c->o;
+    size_t i;
+    if (c->iso && a == 0)
+        i = N * N + (b == 0 ? 0 : N + b);
+    else if (c->iso && b == 0)
+        i = N * N + a;
+    else
+        i = (a - c->o) + (b - c->o) * N;
+    return c->w->Kinv + 16 * i;
+}
+#define KINV(c, a, b) kinv((c), (a), (b))
+
+/* Block a's slot in w->KF and w->ipivF: modes 0..N-1, then the base. */
+static size_t kf_slot(const modal_ctx *c, size_t a)
+{
+    return c->iso ? (a == 0 ? c->nb - 1 : a - 1) : a;
+}
 
 /* F_j X for mode block a = o + j: gamma_j e (h' X): row 2 only. */
 static void f_left(const modal_ctx *c, size_t a, const double *X, double *out)
@@ -305,11 +325,8 @@ static int s1_inverse(const modal_ctx *c, size_t nf, const double *R, double *Y)
             for (size_t l = 0; l < nf; l++)
                 rhs[1 + 2 * l] -= g * (c->h[0] * Y[0 + l * ns] + c->h[1] * Y[1 + l * ns]);
         }
-        lapack_int info = LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)m, 1,
-                                              w->KF + a * m * m, (lapack_int)m,
-                                              w->ipivF + a * m, rhs, (lapack_int)m);
-        if (info != 0)
-            return RFBI_ELAPACK;
+        const size_t k = kf_slot(c, a);
+        linalg_lu_solve(m, w->KF + k * m * m, m, w->ipivF + k * m, rhs);
         for (size_t l = 0; l < nf; l++)
             for (size_t i = 0; i < 2; i++)
                 Y[(2 * a + i) + l * ns] = rhs[i + 2 * l];
@@ -370,12 +387,35 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
         w->bb[1] = -1.0;
         w->uu[1] = 1.0;
     }
-    for (size_t b = 0; b < nb; b++)
+    /* The mode pairs' inverses and filter blocks depend on the modes (and
+       the filter) only: kept from the previous call when its mode blocks,
+       as computed above, and its filter are the same numbers.  The base's
+       are computed every time. */
+    const double *Bm = w->B + 4 * o;
+    const int same_modes = w->key_ok && w->keyN == N && memcmp(w->keyB, Bm, 4 * N * sizeof(double)) == 0;
+    const int same_filter = same_modes && w->key_filter && w->key_nf == nf &&
+                            memcmp(w->keyT, f->T, nf * nf * sizeof(double)) == 0;
+    if (!same_modes) {
+        w->key_ok = w->key_filter = 0;
+        for (size_t b = o; b < nb; b++)
+            for (size_t a = o; a < nb; a++) {
+                int st = k4_inverse(w->B + 4 * a, w->B + 4 * b, KINV(&c, a, b));
+                if (st != RFBI_OK)
+                    return st;
+            }
+        memcpy(w->keyB, Bm, 4 * N * sizeof(double));
+        w->keyN = N;
+        w->key_ok = 1;
+    }
+    if (iso) {
         for (size_t a = 0; a < nb; a++) {
-            int st = k4_inverse(w->B + 4 * a, w->B + 4 * b, KINV(&c, a, b));
+            int st = k4_inverse(w->B + 4 * a, w->B, KINV(&c, a, 0));
+            if (st == RFBI_OK && a > 0)
+                st = k4_inverse(w->B, w->B + 4 * a, KINV(&c, 0, a));
             if (st != RFBI_OK)
                 return st;
         }
+    }
 
     /* c = E[x yg''] (the cross-covariance with the ground acceleration). */
     double *cv = w->ut;
@@ -384,8 +424,16 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
             cv[i] = 0.5 * f->q * w->bb[i];
     } else {
         const size_t m = 2 * nf;
-        for (size_t a = 0; a < nb; a++) {
-            double *K = w->KF + a * m * m;
+        if (!same_filter) {
+            w->key_filter = 0;
+            memcpy(w->keyT, f->T, nf * nf * sizeof(double));
+            w->key_nf = nf;
+        }
+        /* every block, or (the same modes and filter) the base's alone */
+        const size_t a_end = !same_filter ? nb : iso ? 1 : 0;
+        for (size_t a = 0; a < a_end; a++) {
+            const size_t slot = kf_slot(&c, a);
+            double *K = w->KF + slot * m * m;
             memset(K, 0, m * m * sizeof(double));
             const double *B = w->B + 4 * a;
             for (size_t l = 0; l < nf; l++)
@@ -395,13 +443,10 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
                     for (size_t k = 0; k < nf; k++)
                         K[(i + 2 * l) + (i + 2 * k) * m] += f->T[l + k * nf];
                 }
-            lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, (lapack_int)m, (lapack_int)m,
-                                                  K, (lapack_int)m, w->ipivF + a * m);
-            if (info > 0)
+            if (linalg_lu_factor(m, K, m, w->ipivF + slot * m) != RFBI_OK)
                 return RFBI_ESING;
-            if (info < 0)
-                return RFBI_ELAPACK;
         }
+        w->key_filter = 1;
         /* Y0 = S1^-1(-b pt') */
         double *R = w->X;
         for (size_t l = 0; l < nf; l++)
@@ -413,7 +458,7 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
         if (iso) {
             /* X = Y0 - sum_l w_l Y^(l), Y^(l) = S1^-1(u e_l'), w = v' X */
             double G[SPECTRUM_NF * SPECTRUM_NF], rhs[SPECTRUM_NF];
-            lapack_int ip[SPECTRUM_NF];
+            size_t ip[SPECTRUM_NF];
             for (size_t l = 0; l < nf; l++) {
                 double *Yl = w->Yl + l * ns * nf;
                 memset(R, 0, ns * nf * sizeof(double));
@@ -436,12 +481,9 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
                     G[mm + l * nf] = g + (mm == l ? 1.0 : 0.0);
                 }
             }
-            lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)nf, 1, G,
-                                                 (lapack_int)nf, ip, rhs, (lapack_int)nf);
-            if (info > 0)
+            if (linalg_lu_factor(nf, G, nf, ip) != RFBI_OK)
                 return RFBI_ESING;
-            if (info < 0)
-                return RFBI_ELAPACK;
+            linalg_lu_solve(nf, G, nf, ip, rhs);
             for (size_t l = 0; l < nf; l++) {
                 const double *Yl = w->Yl + l * ns * nf;
                 for (size_t k = 0; k < ns * nf; k++)
@@ -477,12 +519,19 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
         t_matrix(&c);
         for (size_t i = 0; i < ns; i++)
             w->Tm[i + i * ns] += 1.0;
-        lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)ns, 1, w->Tm,
-                                             (lapack_int)ns, w->ipiv, z, (lapack_int)ns);
-        if (info > 0)
-            return RFBI_ESING;
-        if (info < 0)
-            return RFBI_ELAPACK;
+        if (ns <= COVARIANCE_LU_SMALL) {
+            if (linalg_lu_factor(ns, w->Tm, ns, w->ipivz) != RFBI_OK)
+                return RFBI_ESING;
+            linalg_lu_solve(ns, w->Tm, ns, w->ipivz, z);
+        } else {
+            /* blocked: the same products, in cache */
+            lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)ns, 1, w->Tm,
+                                                 (lapack_int)ns, w->ipiv, z, (lapack_int)ns);
+            if (info > 0)
+                return RFBI_ESING;
+            if (info < 0)
+                return RFBI_ELAPACK;
+        }
         /* P = P0 - L1^-1(u z' + z u') */
         for (size_t j = 0; j < ns; j++)
             for (size_t i = 0; i < ns; i++)

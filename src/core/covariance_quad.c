@@ -96,7 +96,7 @@ int covariance_quadrature(covariance_workspace *w, const model *mdl,
                           const spectrum_params *sp, const covariance_quad_opts *opts,
                           double *var, covariance_quad_info *info)
 {
-    if (!w || !mdl || !sp || !var || mdl->n > w->n || mdl->nq > w->nq ||
+    if (!w || !mdl || !sp || !var || mdl->n > w->n || mdl->nq > w->nq || !mdl->have_matrices ||
         spectrum_check(sp) != RFBI_OK)
         return RFBI_EINVAL;
     covariance_quad_opts o;

@@ -45,11 +45,22 @@ struct covariance_workspace {
     double *P0, *Tm;        /* [ns x ns] */
     double *rz;             /* [ns] */
     lapack_int *ipiv;       /* [ns] */
+    size_t *ipivz;          /* [ns] */
     double *KF;             /* [nb x (2 nf)^2] LU of the filter-Sylvester blocks */
-    lapack_int *ipivF;      /* [nb x 2 nf] */
+    size_t *ipivF;          /* [nb x 2 nf] */
     double *Y0, *Yl;        /* [ns x nf], [nf x ns x nf] */
     double *Nm;             /* [5 x N x N] output scratch */
+    /* what Kinv's mode pairs and KF's mode blocks were computed for */
+    int key_ok, key_filter; /* mode pairs valid; and the mode blocks of KF */
+    size_t keyN, key_nf;
+    double *keyB;           /* [N x 4] the mode blocks B_j */
+    double keyT[SPECTRUM_NF * SPECTRUM_NF];  /* the filter's T */
 };
+
+/* Dense solves up to this order by linalg_lu_factor (LAPACK's call
+   overhead dominates there); larger ones by LAPACK's blocked dgetrf.  The
+   unblocked reference dgetrf2 does the same products in the same order. */
+#define COVARIANCE_LU_SMALL 64
 
 /*
  * The stationary covariance of mdl (modally damped) under filter f by the

@@ -127,16 +127,25 @@ static int engine_filter(engine *e, const spectrum_params *sp)
     return RFBI_OK;
 }
 
-static int variances(engine *e, const problem *c, const model *m, double *var)
+static int variances(engine *e, const problem *c, model *m, double *var)
 {
     if (c->method == PROBLEM_QUADRATURE)
         return covariance_quadrature(e->cw, m, &e->sp, NULL, var, NULL);
     return covariance_lyapunov(e->cw, m, &e->filt, var);
 }
 
+/* Build m for p: the modal description only when the variances come by the
+   Lyapunov route (which completes the matrices itself if it needs them),
+   every matrix when the quadrature or the frequency responses read them. */
+static int build(model *m, const model_params *p, int full)
+{
+    return full ? model_build(m, p) : model_build_modes(m, p);
+}
+
 /* Build the model the configuration calls for (solving xi_e from mu, and
    falling back to the fixed base when the isolator locks); leaves the model
-   to use in e->psd_model.  When var is not NULL it receives the variances. */
+   to use in e->psd_model.  When var is not NULL it receives the variances;
+   when it is NULL (the PSD rows) the model is built whole. */
 static int engine_setup(engine *e, const problem *c, engine_result *r, double *var)
 {
     if (!e || !c || !r)
@@ -146,6 +155,7 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     r->have_mu = r->locked = 0;
     r->iterations = 0;
     const model_params *p = &c->model;
+    const int full = !var || c->method == PROBLEM_QUADRATURE;
     int st = engine_size(e, p->n_stories);
     if (st == RFBI_OK)
         st = engine_filter(e, &c->spectrum);
@@ -156,7 +166,7 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     r->xi_e = p->xi_e;
     e->psd_locked = 0;
     if (p->base == MODEL_BASE_FIXED) {
-        if ((st = model_build(e->fixed, p)) != RFBI_OK)
+        if ((st = build(e->fixed, p, full)) != RFBI_OK)
             return st;
         e->psd_model = e->fixed;
         r->nq = e->fixed->nq;
@@ -164,7 +174,7 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     }
     r->nq = e->iso->nq;
     if (!c->have_mu) {
-        if ((st = model_build(e->iso, p)) != RFBI_OK)
+        if ((st = build(e->iso, p, full)) != RFBI_OK)
             return st;
         e->psd_model = e->iso;
         return var ? variances(e, c, e->iso, var) : RFBI_OK;
@@ -182,6 +192,9 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     r->locked = lr.locked;
     r->mu_lock = lr.mu_lock;
     if (!lr.locked) {
+        /* the root solve may leave iso with its modal description only */
+        if (full && (st = model_build_matrices(e->iso)) != RFBI_OK)
+            return st;
         e->psd_model = e->iso;
         if (var)
             memcpy(var, e->var, e->iso->nq * sizeof(double));
@@ -191,7 +204,7 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
        ground (yb = vb = 0, ab = yg''). */
     model_params pf = *p;
     pf.base = MODEL_BASE_FIXED;
-    if ((st = model_build(e->fixed, &pf)) != RFBI_OK)
+    if ((st = build(e->fixed, &pf, full)) != RFBI_OK)
         return st;
     e->psd_model = e->fixed;
     e->psd_locked = 1;

@@ -48,7 +48,8 @@ void frf_workspace_free(frf_workspace *w)
 int frf_eval(frf_workspace *w, const model *mdl, double omega, double complex *H,
              double complex *Q)
 {
-    if (!w || !mdl || !H || mdl->n > w->n || mdl->nq > w->nq || !(omega >= 0.0))
+    if (!w || !mdl || !H || mdl->n > w->n || mdl->nq > w->nq || !mdl->have_matrices ||
+        !(omega >= 0.0))
         return RFBI_EINVAL;
     const size_t n = mdl->n, nq = mdl->nq;
     const double w2 = omega * omega;

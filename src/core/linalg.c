@@ -146,3 +146,64 @@ int linalg_expm(size_t n, const double *A, double *E, double *work)
     }
     return RFBI_OK;
 }
+
+int linalg_lu_factor(size_t n, double *A, size_t lda, size_t *piv)
+{
+    int st = RFBI_OK;
+    for (size_t k = 0; k < n; k++) {
+        double *ck = A + k * lda;
+        size_t p = k;
+        for (size_t i = k + 1; i < n; i++)
+            if (fabs(ck[i]) > fabs(ck[p]))
+                p = i;
+        piv[k] = p;
+        if (ck[p] == 0.0) {
+            /* dgetrf goes on past a zero pivot; the factor is singular */
+            if (st == RFBI_OK)
+                st = RFBI_ESING;
+            continue;
+        }
+        if (p != k)
+            for (size_t j = 0; j < n; j++) {
+                const double t = A[k + j * lda];
+                A[k + j * lda] = A[p + j * lda];
+                A[p + j * lda] = t;
+            }
+        if (fabs(ck[k]) >= DBL_MIN) {
+            const double r = 1.0 / ck[k];
+            for (size_t i = k + 1; i < n; i++)
+                ck[i] *= r;
+        } else {
+            for (size_t i = k + 1; i < n; i++)
+                ck[i] /= ck[k];
+        }
+        for (size_t j = k + 1; j < n; j++) {
+            double *cj = A + j * lda;
+            const double t = -cj[k];
+            if (t != 0.0)
+                for (size_t i = k + 1; i < n; i++)
+                    cj[i] += t * ck[i];
+        }
+    }
+    return st;
+}
+
+void linalg_lu_solve(size_t n, const double *LU, size_t lda, const size_t *piv, double *b)
+{
+    for (size_t k = 0; k < n; k++)
+        if (piv[k] != k) {
+            const double t = b[k];
+            b[k] = b[piv[k]];
+            b[piv[k]] = t;
+        }
+    for (size_t k = 0; k < n; k++)
+        if (b[k] != 0.0)
+            for (size_t i = k + 1; i < n; i++)
+                b[i] -= b[k] * LU[i + k * lda];
+    for (size_t k = n; k-- > 0;)
+        if (b[k] != 0.0) {
+            b[k] /= LU[k + k * lda];
+            for (size_t i = 0; i < k; i++)
+                b[i] -= b[k] * LU[i + k * lda];
+        }
+}

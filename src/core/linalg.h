@@ -36,6 +36,22 @@ void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y
 int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B, double *C);
 
 /*
+ * LU factorisation with partial pivoting, P A = L U, of an n x n A in place
+ * (leading dimension lda): the operations of reference LAPACK's dgetrf at
+ * these sizes (its recursive dgetrf2 does the same products in the same
+ * order: the first largest |pivot|, the column scaled by the pivot's
+ * reciprocal, rank-one updates in pivot order), without its per-call
+ * overhead, which dominates below n = 16.  piv[k] is the row swapped with
+ * row k.  For the small solves called once per block and configuration.
+ * Errors: RFBI_ESING (an exactly zero pivot, as dgetrf's info > 0).
+ */
+int linalg_lu_factor(size_t n, double *A, size_t lda, size_t *piv);
+
+/* b <- A^-1 b from linalg_lu_factor's A and piv (as dgetrs: the swaps, then
+   forward and back substitution column by column).  Never fails. */
+void linalg_lu_solve(size_t n, const double *LU, size_t lda, const size_t *piv, double *b);
+
+/*
  * A <- A^-1 for a symmetric positive definite n x n A (Cholesky, LAPACK
  * dpotrf and dpotri; both triangles filled).  Errors: RFBI_ESING (not
  * positive definite), RFBI_ELAPACK.

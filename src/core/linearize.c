@@ -34,7 +34,9 @@ typedef struct {
 static int h_eval(h_ctx *c, double x, double *g)
 {
     c->p.xi_e = x;
-    int st = model_build(c->iso, &c->p);
+    /* the Lyapunov route needs the modal description only (covariance.h) */
+    int st = c->o->method == LINEARIZE_QUADRATURE ? model_build(c->iso, &c->p)
+                                                  : model_build_modes(c->iso, &c->p);
     if (st != RFBI_OK)
         return st;
     if (c->o->method == LINEARIZE_QUADRATURE)
@@ -72,11 +74,11 @@ int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const mod
     model_params pf = *p;
     pf.base = MODEL_BASE_FIXED;
     double var_F = INFINITY;
-    st = model_build(fixed, &pf);
+    st = model_build_modes(fixed, &pf);
     if (st == RFBI_OK) {
         /* the isolated model supplies m_b and M_t for this alpha */
         c.p.xi_e = 0.0;
-        st = model_build(iso, &c.p);
+        st = model_build_modes(iso, &c.p);
     }
     if (st == RFBI_OK)
         st = covariance_lock_force(w, fixed, iso->m_b, f, &var_F);

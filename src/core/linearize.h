@@ -49,8 +49,11 @@ void linearize_opts_default(linearize_opts *o);
  * Solve (7) for xi_e given mu (>= 0).
  *   iso:   an isolated model allocated for p->n_stories; rebuilt here with
  *          each trial xi_e and left built with the root (or the last trial
- *          when locked).
- *   fixed: a fixed-base model of the same N (for the locking limit).
+ *          when locked).  By the Lyapunov route it is built with its modal
+ *          description only (model_build_modes; complete it with
+ *          model_build_matrices before reading its matrices).
+ *   fixed: a fixed-base model of the same N (for the locking limit); built
+ *          the same way.
  *   w:     a covariance workspace for iso (n = N + 1); it also serves fixed.
  *   p:     the configuration; p->xi_e is ignored.
  *   sp, f: the input and its filter.

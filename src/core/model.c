@@ -329,16 +329,16 @@ static int model_balance(model *mdl)
     return RFBI_OK;
 }
 
-int model_build(model *mdl, const model_params *p)
+int model_build_modes(model *mdl, const model_params *p)
 {
     if (!mdl || !p)
         return RFBI_EINVAL;
+    mdl->have_matrices = 0;
     int st = params_check(mdl, p);
     if (st != RFBI_OK)
         return st;
-    const size_t N = mdl->N, n = mdl->n, ns = mdl->ns, nq = mdl->nq;
+    const size_t N = mdl->N;
     const int iso = mdl->base == MODEL_BASE_ISOLATED;
-    const size_t o = iso ? 1 : 0; /* offset of floor 1 in q */
 
     mdl->m = 1.0;
     mdl->m_b = iso ? mdl->m / p->alpha : 0.0;
@@ -356,6 +356,27 @@ int model_build(model *mdl, const model_params *p)
         }
         mdl->gamma[j] = g;
     }
+    if (iso) {
+        mdl->omega_b = 2.0 * M_PI / p->Tb;
+        mdl->m_ref = p->mref == MODEL_MREF_TOTAL ? mdl->M_t : mdl->m_b;
+        mdl->k_b = mdl->m_ref * mdl->omega_b * mdl->omega_b;
+        mdl->c_b = 2.0 * p->xi_b * mdl->omega_b * mdl->m_ref;
+        mdl->c_e = 2.0 * p->xi_e * mdl->omega_b * mdl->m_ref;
+    } else {
+        mdl->omega_b = mdl->m_ref = mdl->k_b = mdl->c_b = mdl->c_e = 0.0;
+    }
+    return RFBI_OK;
+}
+
+int model_build_matrices(model *mdl)
+{
+    if (!mdl)
+        return RFBI_EINVAL;
+    if (mdl->have_matrices)
+        return RFBI_OK;
+    const size_t N = mdl->N, n = mdl->n, ns = mdl->ns, nq = mdl->nq;
+    const int iso = mdl->base == MODEL_BASE_ISOLATED;
+    const size_t o = iso ? 1 : 0; /* offset of floor 1 in q */
 
     memset(mdl->Ms, 0, n * n * sizeof(double));
     memset(mdl->Cs, 0, n * n * sizeof(double));
@@ -363,13 +384,13 @@ int model_build(model *mdl, const model_params *p)
     /* Superstructure K (Eq. 1) and C into the floor block of Ks, Cs. */
     for (size_t s = 0; s < N; s++)
         chain_add(mdl->Ks, n, o, s, mdl->k);
-    if (p->damping == MODEL_DAMPING_STORY) {
+    if (mdl->damping == MODEL_DAMPING_STORY) {
         for (size_t s = 0; s < N; s++)
-            chain_add(mdl->Cs, n, o, s, 2.0 * p->xi[s] * sqrt(mdl->k * mdl->m));
+            chain_add(mdl->Cs, n, o, s, 2.0 * mdl->xi[s] * sqrt(mdl->k * mdl->m));
     } else {
         /* C = M Phi diag(2 xi_j w_j) Phi' M with M = m I, Phi = V / sqrt(m). */
         for (size_t j = 0; j < N; j++) {
-            const double cj = 2.0 * p->xi[j] * mdl->omega[j] * mdl->m;
+            const double cj = 2.0 * mdl->xi[j] * mdl->omega[j] * mdl->m;
             const double *v = mdl->v0_ + j * N;
             for (size_t c = 0; c < N; c++)
                 for (size_t r = 0; r < N; r++)
@@ -379,11 +400,6 @@ int model_build(model *mdl, const model_params *p)
     for (size_t i = 0; i < N; i++)
         mdl->Ms[(o + i) + (o + i) * n] = mdl->m;
     if (iso) {
-        mdl->omega_b = 2.0 * M_PI / p->Tb;
-        mdl->m_ref = p->mref == MODEL_MREF_TOTAL ? mdl->M_t : mdl->m_b;
-        mdl->k_b = mdl->m_ref * mdl->omega_b * mdl->omega_b;
-        mdl->c_b = 2.0 * p->xi_b * mdl->omega_b * mdl->m_ref;
-        mdl->c_e = 2.0 * p->xi_e * mdl->omega_b * mdl->m_ref;
         mdl->Ms[0] = mdl->M_t;
         for (size_t i = 0; i < N; i++) {
             mdl->Ms[(1 + i) * n] = mdl->m;
@@ -395,7 +411,6 @@ int model_build(model *mdl, const model_params *p)
         for (size_t i = 0; i < N; i++)
             mdl->r[1 + i] = mdl->m;
     } else {
-        mdl->omega_b = mdl->m_ref = mdl->k_b = mdl->c_b = mdl->c_e = 0.0;
         for (size_t i = 0; i < N; i++)
             mdl->r[i] = mdl->m;
     }
@@ -439,8 +454,17 @@ int model_build(model *mdl, const model_params *p)
     }
     model_combination_rows(mdl, mdl->L);
 
-    return model_balance(mdl);
+    int st = model_balance(mdl);
+    mdl->have_matrices = st == RFBI_OK;
+    return st;
 }
+
+int model_build(model *mdl, const model_params *p)
+{
+    int st = model_build_modes(mdl, p);
+    return st == RFBI_OK ? model_build_matrices(mdl) : st;
+}
+
 
 size_t model_output_first(const model *mdl, char kind)
 {

@@ -92,6 +92,9 @@ typedef struct {
     double *phi;       /* [N x N] mass-normalised fixed-base modes, columns */
     double *xi;        /* [N] the damping ratios as given (modal or story) */
     double *gamma;     /* [N] modal participation factors phi_j' M 1 */
+    int have_matrices; /* 1: every array below is built for the scalars and
+                          modes above (model_build, model_build_matrices);
+                          0: only what model_build_modes fills is valid */
     double *Ms, *Cs, *Ks;  /* [n x n] */
     double *r;         /* [n] influence vector */
     double *Minv;      /* [n x n] Ms^-1 */
@@ -128,9 +131,28 @@ void model_free(model *mdl);
  * Fill every matrix of mdl from p; allocates nothing.  p->n_stories and
  * p->base must match the allocation.  Units: SI.  Errors: RFBI_EINVAL
  * (a parameter out of its domain: see model_params), RFBI_ESING (Ms not
- * positive definite).
+ * positive definite).  The same as model_build_modes then
+ * model_build_matrices.
  */
 int model_build(model *mdl, const model_params *p);
+
+/*
+ * The modal description only: the scalars (m ... c_e, damping) and the
+ * fixed-base modes omega, phi, xi, gamma, which are all the modal route of
+ * the Lyapunov equation reads (covariance.h).  O(N^2), no LAPACK call.
+ * Leaves mdl->have_matrices = 0: every routine that reads the matrices
+ * (the Schur route, the quadrature, frf_eval, the time domain) refuses such
+ * a model with RFBI_EINVAL rather than read the previous configuration's.
+ * Errors: RFBI_EINVAL, as model_build.
+ */
+int model_build_modes(model *mdl, const model_params *p);
+
+/*
+ * Complete a model from model_build_modes: Ms, Cs, Ks, r, Minv, L and the
+ * balanced form (dsygv; O(n^3)).  Does nothing when have_matrices is
+ * already 1.  Errors: RFBI_EINVAL (NULL), RFBI_ESING, RFBI_ELAPACK.
+ */
+int model_build_matrices(model *mdl);
 
 /*
  * Name and unit of output k (0 <= k < nq): "y3", "m"; "ab", "m/s^2".

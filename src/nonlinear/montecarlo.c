@@ -90,7 +90,8 @@ static void plan_timehist_opts(const montecarlo_opts *o, size_t from, timehist_o
 int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_opts *o,
                          montecarlo_plan *out)
 {
-    if (!mdl || !out || opts_check(o) != RFBI_OK)
+    if (!mdl || !out || opts_check(o) != RFBI_OK || !mdl->have_matrices ||
+        (stuck && !stuck->have_matrices))
         return RFBI_EINVAL;
     const double wmax = timehist_model_omega_max(mdl);
     double rho;

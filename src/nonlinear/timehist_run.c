@@ -51,7 +51,7 @@ static int opts_ok(const timehist_opts *o)
 int timehist_model_substeps(const model *mdl, double fmax, double dt, const timehist_opts *o,
                             size_t *out)
 {
-    if (!mdl || !out || !(dt > 0.0) || !opts_ok(o) || !(fmax >= 0.0))
+    if (!mdl || !out || !(dt > 0.0) || !opts_ok(o) || !(fmax >= 0.0) || !mdl->have_matrices)
         return RFBI_EINVAL;
     double wmax = timehist_model_omega_max(mdl), bound = o->omega_h;
     if (o->method == TIMEHIST_EXACT) {
@@ -148,8 +148,8 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
     if (!out)
         return RFBI_EINVAL;
     *out = NULL;
-    if (!mdl || !(fmax >= 0.0) || (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED) ||
-        !(dt > 0.0) || !opts_ok(o))
+    if (!mdl || !mdl->have_matrices || !(fmax >= 0.0) ||
+        (fmax > 0.0 && mdl->base != MODEL_BASE_ISOLATED) || !(dt > 0.0) || !opts_ok(o))
         return RFBI_EINVAL;
     timehist_runner *r = calloc(1, sizeof *r);
     if (!r)
