@@ -40,13 +40,15 @@ struct covariance_workspace {
     double *brk;            /* [ns + 8] breakpoints */
     /* modal route (covariance_lyapunov_modal) */
     size_t nb;              /* 2 x 2 blocks: n */
-    double *Kinv;           /* [nb x nb x 16] inverses of I (x) B_a + B_b (x) I */
+    double *Kinv;           /* [nb x nb x 16] inverses of I (x) B_a + B_b (x) I: the
+                               N^2 mode pairs, then the base's 2N + 1 (kinv()) */
     double *B, *bb, *uu, *vv;   /* [nb x 4], [nb x 2] x 3: blocks, b, u, v */
     double *P0, *Tm;        /* [ns x ns] */
     double *rz;             /* [ns] */
     lapack_int *ipiv;       /* [ns] */
     size_t *ipivz;          /* [ns] */
-    double *KF;             /* [nb x (2 nf)^2] LU of the filter-Sylvester blocks */
+    double *KF;             /* [nb x (2 nf)^2] LU of the filter-Sylvester blocks:
+                               modes 0..N-1, then the base (kf_slot()) */
     size_t *ipivF;          /* [nb x 2 nf] */
     double *Y0, *Yl;        /* [ns x nf], [nf x ns x nf] */
     double *Nm;             /* [5 x N x N] output scratch */
