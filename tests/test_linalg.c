@@ -151,23 +151,49 @@ static void test_the_exponential_of_a_damped_rotation_is_its_closed_form(void **
     assert_int_equal(linalg_expm(1, bad, eb, wb), RFBI_EINVAL);
 }
 
-static void test_the_small_product_is_the_plain_sum_in_column_order(void **state)
+static void test_the_small_products_are_the_plain_sums_in_column_order(void **state)
 {
     (void)state;
-    /* 7 x 5: a block of four rows and three left over; the same sums as
-       the naive loop, bit for bit */
-    double A[35], x[5], y[7];
-    for (int i = 0; i < 35; i++)
+    /* every row count from 1 to 21 (the blocks of eight and four, and the
+       rows left over) and column counts 1 to 15: linalg_gemv,
+       linalg_gemv_from (also in place, y = e) and linalg_gemv_div (with and
+       without e) against the naive loops, bit for bit; the entries span
+       seven orders of magnitude and both signs, so a changed order of
+       summation would show */
+    enum { MX = 21, KX = 15 };
+    double A[MX * KX], x[KX], e[MX], y[MX], z[MX];
+    for (int i = 0; i < MX * KX; i++)
         A[i] = sin(1.0 + i) * (i % 3 ? 1.0 : 1e-7);
-    for (int j = 0; j < 5; j++)
-        x[j] = cos(0.5 + j);
-    linalg_gemv(7, 5, A, x, y);
-    for (int r = 0; r < 7; r++) {
-        double s = 0.0;
-        for (int j = 0; j < 5; j++)
-            s += A[r + 7 * j] * x[j];
-        assert_true(y[r] == s);
-    }
+    for (int j = 0; j < KX; j++)
+        x[j] = cos(0.5 + j) * (j % 2 ? 1e3 : 1.0);
+    for (int i = 0; i < MX; i++)
+        e[i] = sin(0.25 + 3.0 * i) * 1e2;
+    for (size_t m = 1; m <= MX; m++)
+        for (size_t k = 1; k <= KX; k++) {
+            const double d = (double)(m + k);
+            for (int variant = 0; variant < 5; variant++) {
+                if (variant == 0)
+                    linalg_gemv(m, k, A, x, y);
+                else if (variant == 1)
+                    linalg_gemv_from(m, k, A, x, e, y);
+                else if (variant == 2) {
+                    memcpy(y, e, m * sizeof *y);
+                    linalg_gemv_from(m, k, A, x, y, y);
+                } else
+                    linalg_gemv_div(m, k, A, x, variant == 3 ? e : NULL, d, y);
+                for (size_t r = 0; r < m; r++) {
+                    double s = variant == 1 || variant == 2 ? e[r] : 0.0;
+                    for (size_t j = 0; j < k; j++)
+                        s += A[r + m * j] * x[j];
+                    if (variant == 3)
+                        s = (s + e[r]) / d;
+                    else if (variant == 4)
+                        s = s / d;
+                    z[r] = s;
+                }
+                assert_memory_equal(y, z, m * sizeof *y);
+            }
+        }
 }
 
 int main(void)
@@ -177,7 +203,7 @@ int main(void)
         cmocka_unit_test(test_the_sylvester_solve_recovers_a_manufactured_solution),
         cmocka_unit_test(test_a_singular_sylvester_equation_is_reported),
         cmocka_unit_test(test_the_exponential_of_a_damped_rotation_is_its_closed_form),
-        cmocka_unit_test(test_the_small_product_is_the_plain_sum_in_column_order),
+        cmocka_unit_test(test_the_small_products_are_the_plain_sums_in_column_order),
         cmocka_unit_test(test_the_small_lu_solve_is_lapacks_dgesv),
         cmocka_unit_test(test_a_singular_matrix_is_reported_by_the_small_lu),
     };

@@ -26,30 +26,86 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
     }
 }
 
+/* The rows of y = A x for the linalg_gemv family: row r + i's sum starts
+   from INIT(i) and adds A's columns left to right; OUT(i, sum) writes it.
+   Eight rows at a time: eight independent sums keep the adder busy where
+   four wait on each other's latency (the compiler pairs them into vector
+   operations); then four, then one.  (A macro, so that each caller's INIT
+   and OUT are compiled into the loops.) */
+#define GEMV_ROWS(INIT, OUT)                                                   \
+    do {                                                                       \
+        size_t r = 0;                                                          \
+        for (; r + 8 <= m; r += 8) {                                           \
+            double s0 = INIT(0), s1 = INIT(1), s2 = INIT(2), s3 = INIT(3);     \
+            double s4 = INIT(4), s5 = INIT(5), s6 = INIT(6), s7 = INIT(7);     \
+            const double *a = A + r;                                           \
+            for (size_t j = 0; j < k; j++, a += m) {                           \
+                const double v = x[j];                                         \
+                s0 += a[0] * v;                                                \
+                s1 += a[1] * v;                                                \
+                s2 += a[2] * v;                                                \
+                s3 += a[3] * v;                                                \
+                s4 += a[4] * v;                                                \
+                s5 += a[5] * v;                                                \
+                s6 += a[6] * v;                                                \
+                s7 += a[7] * v;                                                \
+            }                                                                  \
+            OUT(0, s0);                                                        \
+            OUT(1, s1);                                                        \
+            OUT(2, s2);                                                        \
+            OUT(3, s3);                                                        \
+            OUT(4, s4);                                                        \
+            OUT(5, s5);                                                        \
+            OUT(6, s6);                                                        \
+            OUT(7, s7);                                                        \
+        }                                                                      \
+        for (; r + 4 <= m; r += 4) {                                           \
+            double s0 = INIT(0), s1 = INIT(1), s2 = INIT(2), s3 = INIT(3);     \
+            const double *a = A + r;                                           \
+            for (size_t j = 0; j < k; j++, a += m) {                           \
+                const double v = x[j];                                         \
+                s0 += a[0] * v;                                                \
+                s1 += a[1] * v;                                                \
+                s2 += a[2] * v;                                                \
+                s3 += a[3] * v;                                                \
+            }                                                                  \
+            OUT(0, s0);                                                        \
+            OUT(1, s1);                                                        \
+            OUT(2, s2);                                                        \
+            OUT(3, s3);                                                        \
+        }                                                                      \
+        for (; r < m; r++) {                                                   \
+            double s0 = INIT(0);                                               \
+            for (size_t j = 0; j < k; j++)                                     \
+                s0 += A[r + j * m] * x[j];                                     \
+            OUT(0, s0);                                                        \
+        }                                                                      \
+    } while (0)
+
+#define GEMV_ZERO(i) 0.0
+#define GEMV_FROM_E(i) e[r + (i)]
+#define GEMV_PLAIN(i, v) (y[r + (i)] = (v))
+#define GEMV_ADD_DIV(i, v) (y[r + (i)] = ((v) + e[r + (i)]) / d)
+#define GEMV_DIV(i, v) (y[r + (i)] = (v) / d)
+
 void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y)
 {
-    size_t r = 0;
-    for (; r + 4 <= m; r += 4) {
-        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-        const double *a = A + r;
-        for (size_t j = 0; j < k; j++, a += m) {
-            const double v = x[j];
-            s0 += a[0] * v;
-            s1 += a[1] * v;
-            s2 += a[2] * v;
-            s3 += a[3] * v;
-        }
-        y[r] = s0;
-        y[r + 1] = s1;
-        y[r + 2] = s2;
-        y[r + 3] = s3;
-    }
-    for (; r < m; r++) {
-        double s0 = 0.0;
-        for (size_t j = 0; j < k; j++)
-            s0 += A[r + j * m] * x[j];
-        y[r] = s0;
-    }
+    GEMV_ROWS(GEMV_ZERO, GEMV_PLAIN);
+}
+
+void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, const double *e,
+                      double *y)
+{
+    GEMV_ROWS(GEMV_FROM_E, GEMV_PLAIN);
+}
+
+void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const double *e,
+                     double d, double *y)
+{
+    if (e)
+        GEMV_ROWS(GEMV_ZERO, GEMV_ADD_DIV);
+    else
+        GEMV_ROWS(GEMV_ZERO, GEMV_DIV);
 }
 
 int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B, double *C)

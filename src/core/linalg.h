@@ -17,13 +17,33 @@
 void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *B, double *C);
 
 /*
- * y (m) = A (m x k, column-major) x (k), y not aliasing A or x: four rows at
- * a time, each row's sum in registers over the columns in order (so the sum
- * is the plain left-to-right one, whatever m).  For the small products
+ * y (m) = A (m x k, column-major) x (k), y not aliasing A or x: eight rows
+ * (then four, then one) at a time, each row's sum in registers over the
+ * columns in order (so the sum is the plain left-to-right one, whatever
+ * m).  For the small products
  * inside the time steppers, where the column-by-column update of y is bound
  * by its store-to-load latency.  Never fails.
  */
 void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y);
+
+/*
+ * y (m) = e + A x, each row's sum starting from e_i and adding the columns
+ * in order: y_i = ((e_i + A_i0 x_0) + A_i1 x_1) + ...  (the order of a loop
+ * that starts from a known part and adds a row's products).  y may alias e,
+ * not A or x.  Never fails.
+ */
+void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, const double *e,
+                      double *y);
+
+/*
+ * y (m) = (A x + e) / d: each row's sum as linalg_gemv's, then e_i added
+ * (e NULL: nothing), then divided by d, in one pass — the same bits as
+ * linalg_gemv followed by the add and the division, without the second
+ * pass's stores and loads.  For a Taylor series' next term,
+ * c_k = (A c_{k-1} + forcing) / k.  y must not alias A, x or e.  Never fails.
+ */
+void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const double *e,
+                     double d, double *y);
 
 /*
  * Solve T X + X B' = C in place (C is m x n, leading dimension m) for

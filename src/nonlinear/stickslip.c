@@ -19,6 +19,8 @@ struct stickslip {
     double h, fmax, omega_max;
     double *C, *r;                 /* copies, for the energies */
     double *A[2], *b[2], *f[2];    /* the phases (stickslip.h) */
+    double *Ab[2];                 /* [n x ns] A's lower half, the accelerations (the
+                                      upper half is q' itself, or zero where held) */
     double *S[2];                  /* [ns x (ns + 3)]: Phi, G_0, G_1, G_f side by side */
     double *hx, ha;                /* holding force F = hx . x + ha a */
     double *xbuf;                  /* the state at the start */
@@ -27,6 +29,7 @@ struct stickslip {
     stickslip_segment seg[SEG_MAX];
     size_t nseg;
     double *series;                /* [(K_MAX + 1) x ns] */
+    double *force;                 /* [ns] a series term's forcing */
     size_t series_of, series_K;    /* the segment it belongs to (SIZE_MAX: none), its order */
     double *Rv, Rvb[K_MAX + 1], Rvf[K_MAX + 1]; /* rows of q_0' while slipping */
     double *Rh, Rhb[K_MAX + 1], Rhf[K_MAX + 1]; /* rows of the holding force while stuck */
@@ -48,6 +51,7 @@ void stickslip_free(stickslip *w)
     free(w->r);
     for (int p = 0; p < 2; p++) {
         free(w->A[p]);
+        free(w->Ab[p]);
         free(w->b[p]);
         free(w->f[p]);
         free(w->S[p]);
@@ -60,6 +64,7 @@ void stickslip_free(stickslip *w)
     free(w->in2);
     free(w->segx);
     free(w->series);
+    free(w->force);
     free(w);
 }
 
@@ -95,6 +100,8 @@ static int build_phases(const stickslip_system *s, stickslip *w)
                     }
                     A[n + i + j * ns] = -gk;
                     A[n + i + (n + j) * ns] = -gc;
+                    w->Ab[p][i + j * n] = -gk;
+                    w->Ab[p][i + (n + j) * n] = -gc;
                 }
             for (size_t i = 0; i < n; i++) {
                 double gr = 0.0;
@@ -171,10 +178,12 @@ static int arrays_alloc(stickslip *w, size_t n)
              (w->in2 = calloc(ns + 3, sizeof(double))) &&
              (w->segx = calloc(2 * SEG_MAX * ns, sizeof(double))) &&
              (w->series = calloc((K_MAX + 1) * ns, sizeof(double))) &&
+             (w->force = calloc(ns, sizeof(double))) &&
              (w->Rv = calloc((K_MAX + 1) * ns, sizeof(double))) &&
              (w->Rh = calloc((K_MAX + 1) * ns, sizeof(double)));
     for (int p = 0; p < 2 && ok; p++)
         ok = (w->A[p] = malloc(ns * ns * sizeof(double))) &&
+             (w->Ab[p] = malloc(n * ns * sizeof(double))) &&
              (w->b[p] = malloc(ns * sizeof(double))) && (w->f[p] = malloc(ns * sizeof(double))) &&
              (w->S[p] = malloc(ns * (ns + 3) * sizeof(double)));
     return ok;
@@ -365,23 +374,33 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
         return;
     const stickslip_segment *g = &w->seg[i];
     const size_t ns = w->ns;
+    const size_t n = w->n;
     const int p = g->phase == STICKSLIP_STICK;
-    const double *A = w->A[p];
     const double ab = end ? g->a0 + g->s * g->len : g->a0;
     double *c = w->series;
     memcpy(c, end ? g->x1 : g->x0, ns * sizeof *c);
+    /* c_k = (A c_{k-1} + forcing) / k, the forcing b a + d f in the first
+       term and b s in the second.  The upper half of A c is c's velocity
+       half (zero in a held row), so only the lower half is a product: the
+       upper rows' sum 0 + 0 c_0 + ... + 1 c_{n+i} + ... is 0 + c_{n+i},
+       bit for bit, and that is what they get. */
+    const int held = p == STICKSLIP_STICK;
+    double *e = w->force;
     for (size_t k = 1; k <= K; k++) {
         const double *prev = c + (k - 1) * ns;
         double *cur = c + k * ns;
-        linalg_gemv(ns, ns, A, prev, cur);
+        const double dk = (double)k;
         if (k == 1)
             for (size_t r = 0; r < ns; r++)
-                cur[r] += w->b[p][r] * ab + (double)g->dir * w->f[p][r];
+                e[r] = w->b[p][r] * ab + (double)g->dir * w->f[p][r];
         if (k == 2)
             for (size_t r = 0; r < ns; r++)
-                cur[r] += w->b[p][r] * g->s;
-        for (size_t r = 0; r < ns; r++)
-            cur[r] /= (double)k;
+                e[r] = w->b[p][r] * g->s;
+        for (size_t r = 0; r < n; r++) {
+            const double v = held && r == 0 ? 0.0 : 0.0 + prev[n + r];
+            cur[r] = (k <= 2 ? v + e[r] : v) / dk;
+        }
+        linalg_gemv_div(n, ns, w->Ab[p], prev, k <= 2 ? e + n : NULL, dk, cur + n);
     }
     w->series_of = key;
     w->series_K = K;

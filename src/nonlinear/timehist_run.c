@@ -5,6 +5,7 @@
  */
 #include "nonlinear/timehist.h"
 #include "core/errors.h"
+#include "core/linalg.h"
 #include "core/poly.h"
 
 #include <float.h>
@@ -24,13 +25,12 @@ struct timehist_runner {
     timehist_system sys;
     double *la[2], *lf[2];         /* outputs o = L x + la a + d lf, per phase (L_k is
                                       row 0 of output k's rows R) */
-    double *Aq[2];                 /* [n x ns] row-major: q'' = Aq x + bq a + d fq */
+    double *Aq[2];                 /* [n x ns]: q'' = Aq x + bq a + d fq */
     double *bq[2], *fq[2];         /* [n] */
     double *R[2], *Rb[2], *Rf[2];  /* each output's rows L and L A (stickslip_rows,
                                       for its slope): [nq x 2 x ns], [nq x 2] */
     size_t K;
     double *o0, *o1, *orow, *x, *qdd, *P, *tP, *lrow;
-    unsigned char *flag;           /* [nq] outputs near their peak in a segment */
     double *dend;                  /* [nq] an output's slope at the last step's end ... */
     size_t *dstep, nstep;          /* [nq] ... when dstep[k] is that step's number */
     double pk[SERIES_MAX], dp[SERIES_MAX];
@@ -86,7 +86,6 @@ void timehist_runner_free(timehist_runner *r)
         free(r->Rf[p]);
     }
     free(r->lrow);
-    free(r->flag);
     free(r->dend);
     free(r->dstep);
     free(r->o0);
@@ -126,7 +125,7 @@ static int output_maps(timehist_runner *r)
         model_state_outputs(r->mdl, z, z + n, qdd, 0.0, r->lf[p]);
         for (size_t i = 0; i < n; i++) {
             for (size_t j = 0; j < ns; j++)
-                r->Aq[p][i * ns + j] = ph.A[n + i + j * ns];
+                r->Aq[p][i + j * n] = ph.A[n + i + j * ns];
             r->bq[p][i] = ph.b[n + i];
             r->fq[p][i] = ph.f[n + i];
         }
@@ -171,7 +170,7 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->x = malloc(ns * sizeof(double))) &&
                  (r->qdd = malloc(r->n * sizeof(double))) &&
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
-                 (r->flag = malloc(nq)) && (r->dend = malloc(nq * sizeof(double))) &&
+                 (r->dend = malloc(nq * sizeof(double))) &&
                  (r->dstep = calloc(nq, sizeof(size_t)));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
@@ -218,15 +217,11 @@ size_t timehist_runner_substeps(const timehist_runner *r) { return r->sub; }
 static void outputs(const timehist_runner *r, int p, int d, const double *x, double a, double *o)
 {
     const size_t n = r->n, ns = r->ns;
-    const double *Aq = r->Aq[p], *bq = r->bq[p], *fq = r->fq[p];
+    const double *bq = r->bq[p], *fq = r->fq[p];
     double *qdd = r->qdd;
-    for (size_t i = 0; i < n; i++) {
-        const double *row = Aq + i * ns;
-        double v = bq[i] * a + (double)d * fq[i];
-        for (size_t j = 0; j < ns; j++)
-            v += row[j] * x[j];
-        qdd[i] = v;
-    }
+    for (size_t i = 0; i < n; i++)
+        qdd[i] = bq[i] * a + (double)d * fq[i];
+    linalg_gemv_from(n, ns, r->Aq[p], x, qdd, qdd);
     model_state_outputs(r->mdl, x, x + n, qdd, a, o);
 }
 
@@ -291,29 +286,18 @@ static int step_peaks(timehist_runner *r, int cont)
         if (i > 0)
             outputs(r, p, g->dir, g->x0, g->a0, r->o0);
         outputs(r, p, g->dir, g->x1, a1, r->o1);
-        /* the ends; then, only where an end is near its peak, the inside */
-        int any = 0;
+        /* the ends; then, only where an end is near its peak, the inside
+           (the running peak and its time without branches: which end, if
+           either, raises it is data) */
         const double t0 = g->t0, t1 = g->t0 + g->len, cf = r->cflag;
+        const int inside = g->len > 0.0;
         for (size_t k = 0; k < nq; k++) {
-            const double a = fabs(r->o0[k]), b = fabs(r->o1[k]);
-            double P = r->P[k];
-            if (a > P) {
-                P = a;
-                r->tP[k] = t0;
-            }
-            if (b > P) {
-                P = b;
-                r->tP[k] = t1;
-            }
+            const double a = fabs(r->o0[k]), b = fabs(r->o1[k]), P0 = r->P[k];
+            const double Pa = a > P0 ? a : P0, ta = a > P0 ? t0 : r->tP[k];
+            const double P = b > Pa ? b : Pa;
+            r->tP[k] = b > Pa ? t1 : ta;
             r->P[k] = P;
-            const int f = (a >= cf * P) | (b >= cf * P);
-            r->flag[k] = (unsigned char)f;
-            any |= f;
-        }
-        if (!any || !(g->len > 0.0))
-            continue;
-        for (size_t k = 0; k < nq; k++) {
-            if (!r->flag[k])
+            if (!((a >= cf * P) | (b >= cf * P)) || !inside)
                 continue;
             /* the slope at the start is the last step's at its end when the
                phase goes on (kept from there), else computed */
@@ -443,7 +427,9 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
                 have = 1;
             }
             /* the rows between points, on the step's series */
-            const double t1 = ((double)i + (double)(k + 1) / (double)sub) * dt;
+            const double t1 = row && odt > 0.0
+                                  ? ((double)i + (double)(k + 1) / (double)sub) * dt
+                                  : 0.0;
             while (st == RFBI_OK && row && odt > 0.0) {
                 const double tr = (double)nrow * odt;
                 if (!(tr < t1 - 64.0 * DBL_EPSILON * t1) || tr > tend)
