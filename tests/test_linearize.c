@@ -6,7 +6,10 @@
  *    second order in Ts: measured (mu = 0.1, xi_b = 0.05, G0 = 2e-3) at
  *    1.8e-6, 1.8e-8, 1.8e-10 for Ts = 1e-4, 1e-5, 1e-6 s, so Ts = 1e-6 s
  *    leaves the tolerance to the solver;
- *  - the root satisfies Eq. (7) itself;
+ *  - the root satisfies Eq. (7) itself, and it is plain bisection's to
+ *    within a few ulps (an independent second method), in few evaluations;
+ *  - Eq. (8)'s white-noise root is the start: a rigid building under white
+ *    noise is solved in at most three evaluations;
  *  - MODEL.md's locking case (M 7.3, N = 3, Ts = 1.9 s, Tb = 2.5 s,
  *    xi_b = 0.04): a root for mu = 0.05, none for mu = 0.08, with the
  *    threshold in between; mu = 0 gives xi_e = 0.
@@ -17,6 +20,8 @@
 #include "core/errors.h"
 #include "core/spectrum.h"
 #include "testutil.h"
+
+#include <float.h>
 
 typedef struct {
     model *iso, *fixed;
@@ -114,6 +119,104 @@ static void test_the_root_satisfies_eq_7(void **state)
                        (sqrt(2.0 * M_PI) * x->iso->omega_b * svb);
     /* |d xi_e| <= 1e-10 at convergence; (7)'s right side moves less than xi_e */
     assert_true(fabs(r.xi_e - rhs) <= 2e-10);
+    fx_free(x);
+}
+
+/* g(x) = x sigma_vb(x) - K of (7) at x, by a model and workspace of its own */
+static double g_of(fixture *y, model_params p, const spectrum_filter *f, double mu, double x)
+{
+    p.xi_e = x;
+    assert_int_equal(model_build(y->iso, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(y->w, y->iso, f, y->var), RFBI_OK);
+    const double svb = sqrt(y->var[model_output_first(y->iso, 'v') + p.n_stories]);
+    const double K = (y->iso->M_t / y->iso->m_ref) * mu * RFBI_G /
+                     (sqrt(2.0 * M_PI) * y->iso->omega_b);
+    return x * svb - K;
+}
+
+static void test_the_root_is_bisections_to_the_last_bits_in_few_evaluations(void **state)
+{
+    (void)state;
+    /* an independent second method: plain bisection on g of (7), from a
+       bracket of a factor 2 about the solver's root down to adjacent
+       doubles (about 60 halvings); the solver's root must agree with it to
+       the root's own condition (the secant stops where its correction falls
+       below x's rounding, or on a proven crossing within 2 eps x + 5e-11), for
+       inputs and periods whose roots span 0.9 to 140 */
+    const size_t N = 5;
+    fixture *x = fx_new(N), *y = fx_new(N);
+    const char *inputs[4] = {"M7.3", "M6.0", "M6.7", "M7.3"};
+    const double Ts[4] = {0.5, 0.1, 1.5, 0.3}, mus[4] = {0.05, 0.01, 0.03, 0.15};
+    for (int i = 0; i < 4; i++) {
+        spectrum_params sp;
+        spectrum_filter f;
+        spectrum_table1(inputs[i], &sp);
+        spectrum_filter_init(&sp, &f);
+        model_params p;
+        model_params_default(&p);
+        p.Ts = Ts[i];
+        linearize_result r;
+        assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mus[i], NULL,
+                                         x->var, &r),
+                         RFBI_OK);
+        assert_false(r.locked);
+        double lo = 0.5 * r.xi_e, hi = 2.0 * r.xi_e;
+        const double glo = g_of(y, p, &f, mus[i], lo), ghi = g_of(y, p, &f, mus[i], hi);
+        assert_true(glo < 0.0 && ghi > 0.0);
+        /* the root's condition: h = x sigma_vb carries rounding of a few
+           eps h, and moves as x^s, s = d ln h / d ln x (1 for light damping,
+           towards 0 near locking), so any method's root is fixed only to
+           about eps / s relative: s from the bracket's ends, and 64 eps / s
+           allowed */
+        const double K = hi * sqrt(y->var[model_output_first(y->iso, 'v') + N]) - ghi;
+        const double slope = log((ghi + K) / (glo + K)) / log(4.0);
+        for (;;) {
+            const double mid = 0.5 * (lo + hi);
+            if (!(mid > lo && mid < hi))
+                break;
+            if (g_of(y, p, &f, mus[i], mid) < 0.0)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        assert_rel(r.xi_e, lo, 64.0 * DBL_EPSILON / slope, "the root to the last bits");
+        /* Brent's method from a factor-4 bracket took 11 evaluations for
+           the first of these; the secant from Eq. (8)'s start takes 6 */
+        if (i == 0)
+            assert_true(r.iterations <= 7);
+        assert_true(r.iterations <= 12);
+    }
+    fx_free(x);
+    fx_free(y);
+}
+
+static void test_a_rigid_building_under_white_noise_starts_at_its_root(void **state)
+{
+    (void)state;
+    /* the start is Eq. (8)'s root itself, so the solver only confirms it:
+       at most three evaluations (the start, one correction of the
+       superstructure's 1e-10 flexibility, and the crossing or the
+       negligible correction that ends it) */
+    const size_t N = 3;
+    fixture *x = fx_new(N);
+    spectrum_params sp = {0};
+    sp.kind = SPECTRUM_WHITE;
+    sp.G0 = 2e-3;
+    spectrum_filter f;
+    assert_int_equal(spectrum_filter_init(&sp, &f), RFBI_OK);
+    for (int mref = 0; mref < 2; mref++) {
+        model_params p;
+        model_params_default(&p);
+        p.n_stories = N;
+        p.Ts = 1e-6;
+        p.alpha = 0.5;
+        p.mref = mref ? MODEL_MREF_BASE : MODEL_MREF_TOTAL;
+        linearize_result r;
+        assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var,
+                                         &r),
+                         RFBI_OK);
+        assert_true(r.iterations <= 3);
+    }
     fx_free(x);
 }
 
@@ -223,6 +326,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_rigid_superstructure_reproduces_eq_8_for_both_reference_masses),
         cmocka_unit_test(test_the_root_satisfies_eq_7),
+        cmocka_unit_test(test_the_root_is_bisections_to_the_last_bits_in_few_evaluations),
+        cmocka_unit_test(test_a_rigid_building_under_white_noise_starts_at_its_root),
         cmocka_unit_test(test_zero_friction_gives_zero_equivalent_damping),
         cmocka_unit_test(test_the_model_md_case_has_a_root_at_0_05_and_locks_at_0_08),
         cmocka_unit_test(test_the_locking_limit_is_the_large_xi_e_limit_of_xi_e_sigma_vb),

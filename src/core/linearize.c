@@ -51,6 +51,124 @@ static int h_eval(h_ctx *c, double x, double *g)
     return RFBI_OK;
 }
 
+/*
+ * The start of the root solve: Eq. (8)'s white-noise root for a rigid
+ * superstructure.  The building is then one oscillator of mass M_t,
+ * stiffness k_b = m_ref w_b^2 and damping (xi_b + xi_e) 2 w_b m_ref; under
+ * white noise of two-sided PSD G (per rad/s) its velocity variance is
+ * pi G / (2 rho w_b (xi_b + xi_e)), rho = m_ref / M_t, so (7) reads
+ * xi_e^2 - a xi_e - a xi_b = 0 with a = 2 rho w_b K^2 / (pi G).  G is the
+ * input's at the oscillator's frequency w_b sqrt(rho) (Phi_g / (4 pi),
+ * spectrum.h).  Returns 0 when the estimate is not a positive number.
+ */
+static double xi_white(const h_ctx *c, const spectrum_params *sp)
+{
+    const model *m = c->iso;
+    const double rho = m->m_ref / m->M_t, wr = m->omega_b * sqrt(rho);
+    const double G = spectrum_phi(sp, wr / (2.0 * M_PI)) / (4.0 * M_PI);
+    const double a = 2.0 * rho * m->omega_b * c->K * c->K / (M_PI * G);
+    const double xb = c->p.xi_b;
+    const double x = 0.5 * (a + sqrt(a * a + 4.0 * a * xb));
+    return isfinite(x) && x > 0.0 ? x : 0.0;
+}
+
+/*
+ * g(x) = x sigma_vb(x) - K = 0 for x > 0, g(0) = -K < 0 and g increasing
+ * (linearize.h), by the secant method in t = ln x on phi(t) = ln(h / K),
+ * h = x sigma_vb: phi's slope lies between 1/2 and 1 for a rigid
+ * superstructure (sigma_vb ~ (xi_b + x)^(-1/2)), so the secant converges
+ * superlinearly from the white-noise start (xi_white), whose own slope
+ * 1 - x / (2 (xi_b + x)) gives the first step.  Safeguards: the best
+ * points below (g < 0) and above (g > 0) the root bracket it; a step that
+ * leaves the bracket is replaced by its geometric midpoint, and until the
+ * root is bracketed a step is at most a factor 8 in x.  Stops when a step
+ * |dx| <= tol = 2 eps x + xtol / 2 (Brent's tolerance) has crossed the
+ * root — the root then lies within tol of the answer, proven by the sign
+ * change — or has shrunk to a few ulps of x; the answer is the point of
+ * smaller |g| of the last two (re-evaluated if it is not the last, so that
+ * iso and var are its own).  Errors: RFBI_ENOCONV (no bracket below
+ * xi_max, or max_iter evaluations), and those of h_eval.
+ */
+static int root_solve(h_ctx *c, const spectrum_params *sp, double *root)
+{
+    const linearize_opts *o = c->o;
+    const double step_max = log(8.0);
+    double lo = 0.0, hi = INFINITY; /* g(lo) < 0 < g(hi) */
+    double x = xi_white(c, sp);
+    if (!(x > 0.0))
+        x = 0.1;
+    double g, xp = 0.0, gp = 0.0, tp = 0.0, php = 0.0, t2 = 0.0, ph2 = 0.0;
+    int have_prev = 0;
+    int st = h_eval(c, x, &g);
+    for (;;) {
+        if (st != RFBI_OK)
+            return st;
+        if (g == 0.0)
+            break;
+        if (g < 0.0)
+            lo = fmax(lo, x);
+        else
+            hi = fmin(hi, x);
+        const double t = log(x), ph = log1p(g / c->K);
+        if (have_prev) {
+            const double tol = 2.0 * DBL_EPSILON * fabs(x) + 0.5 * o->xtol;
+            const double dx = fabs(x - xp);
+            if (dx <= tol && (g > 0.0) != (gp > 0.0)) {
+                if (fabs(gp) < fabs(g)) { /* the earlier point is the better */
+                    x = xp;
+                    st = h_eval(c, x, &g);
+                    if (st != RFBI_OK)
+                        return st;
+                }
+                break;
+            }
+        }
+        /* the step in t: phi / slope, the slope the secant's of the last
+           two points, or the white-noise one where that is not positive */
+        double slope = 1.0 - x / (2.0 * (c->p.xi_b + x));
+        if (have_prev && t != tp && (ph - php) / (t - tp) > 0.0)
+            slope = (ph - php) / (t - tp);
+        double dt = -ph / slope;
+        /* with a third point, inverse quadratic interpolation: t as a
+           quadratic in phi through the three, at phi = 0 (order 1.84
+           against the secant's 1.62), where it stays on the secant's side
+           of the secant's step and within twice it */
+        if (have_prev > 1 && ph != php && ph != ph2 && php != ph2) {
+            const double ti = t * php * ph2 / ((ph - php) * (ph - ph2)) +
+                              tp * ph * ph2 / ((php - ph) * (php - ph2)) +
+                              t2 * ph * php / ((ph2 - ph) * (ph2 - php));
+            const double di = ti - t;
+            if (di * dt > 0.0 && fabs(di) < 2.0 * fabs(dt))
+                dt = di;
+        }
+        if (fabs(x * expm1(dt)) <= 2.0 * DBL_EPSILON * x)
+            break; /* the correction is below x's rounding: x is the root */
+        if (!isfinite(hi))
+            dt = fmin(dt, step_max);
+        else if (lo == 0.0)
+            dt = fmax(dt, -step_max);
+        /* (x e^dt, rounded once: no round trip through ln x) */
+        double xn = x + x * expm1(dt);
+        if (c->evals >= o->max_iter)
+            return RFBI_ENOCONV;
+        if (!(xn > lo && xn < hi))
+            xn = lo > 0.0 && isfinite(hi) ? sqrt(lo * hi) : !isfinite(hi) ? x * 8.0 : x / 8.0;
+        if (!isfinite(hi) && xn > o->xi_max)
+            return RFBI_ENOCONV;
+        t2 = tp;
+        ph2 = php;
+        xp = x;
+        gp = g;
+        tp = t;
+        php = ph;
+        have_prev++;
+        x = xn;
+        st = h_eval(c, x, &g);
+    }
+    *root = x;
+    return RFBI_OK;
+}
+
 int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const model_params *p,
                     const spectrum_params *sp, const spectrum_filter *f, double mu,
                     const linearize_opts *opts, double *var, linearize_result *out)
@@ -105,76 +223,10 @@ int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const mod
         goto done;
     }
 
-    /* Bracket: g(0) = -K < 0; grow hi until g(hi) > 0. */
-    double a = 0.0, fa = -c.K, b = 0.1, fb;
-    for (;;) {
-        if ((st = h_eval(&c, b, &fb)) != RFBI_OK)
-            goto done;
-        if (fb >= 0.0)
-            break;
-        a = b;
-        fa = fb;
-        b *= 4.0;
-        if (b > o.xi_max) {
-            st = RFBI_ENOCONV;
-            goto done;
-        }
-    }
-    /* Brent's method on [a, b] with g(a) < 0 <= g(b). */
-    double cc = a, fc = fa, d = b - a, e = d;
-    for (;;) {
-        if ((fb > 0.0) == (fc > 0.0)) {
-            cc = a;
-            fc = fa;
-            d = e = b - a;
-        }
-        if (fabs(fc) < fabs(fb)) {
-            a = b; b = cc; cc = a;
-            fa = fb; fb = fc; fc = fa;
-        }
-        const double tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * o.xtol;
-        const double m = 0.5 * (cc - b);
-        if (fabs(m) <= tol || fb == 0.0)
-            break;
-        if (c.evals >= o.max_iter) {
-            st = RFBI_ENOCONV;
-            goto done;
-        }
-        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
-            double s = fb / fa, pp, q;
-            if (a == cc) { /* secant */
-                pp = 2.0 * m * s;
-                q = 1.0 - s;
-            } else { /* inverse quadratic interpolation */
-                const double qq = fa / fc, r = fb / fc;
-                pp = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if (pp > 0.0)
-                q = -q;
-            else
-                pp = -pp;
-            if (2.0 * pp < fmin(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
-                e = d;
-                d = pp / q;
-            } else {
-                d = m;
-                e = m;
-            }
-        } else {
-            d = m;
-            e = m;
-        }
-        a = b;
-        fa = fb;
-        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
-        if ((st = h_eval(&c, b, &fb)) != RFBI_OK)
-            goto done;
-    }
-    /* leave iso built at the root */
-    if (c.p.xi_e != b && (st = h_eval(&c, b, &fb)) != RFBI_OK)
+    double x = 0.0;
+    if ((st = root_solve(&c, sp, &x)) != RFBI_OK)
         goto done;
-    out->xi_e = b;
+    out->xi_e = x;
     out->sigma_vb = c.sigma_vb;
 done:
     out->iterations = c.evals;
