@@ -62,50 +62,51 @@ static void blk_set_t(double *M, size_t ld, size_t a, size_t b, const double *X)
     blk_set(M, ld, a, b, T);
 }
 
-/* Kinv = (I (x) Ba + Bb (x) I)^-1 by Gauss-Jordan with partial pivoting:
-   B_a X + X B_b' = Y  <=>  vec X = Kinv vec Y.  A hand-written 4 x 4 inverse:
-   LAPACK's per-call overhead would dominate the (N + 1)^2 of them. */
+/* Kinv = (I (x) Ba + Bb (x) I)^-1:  B_a X + X B_b' = Y  <=>  vec X = Kinv vec Y.
+   In closed form, by Cayley-Hamilton for B = B_b' (B^2 = t B - d I, t and d
+   B_b's trace and determinant): multiplying the equation by B_a on the left
+   and by B on the right and subtracting gives
+       (B_a^2 + t B_a + d I) X = B_a Y - Y B_b' + t Y,
+   so with M = B_a^2 + t B_a + d I (singular exactly when the Kronecker sum
+   is: M = (B_a + l_1 I)(B_a + l_2 I), l_i the eigenvalues of B_b),
+       Kinv = (I (x) M^-1) [I (x) (B_a + t I) - B_b (x) I],
+   whose 2 x 2 blocks are M^-1 (B_a + (t - b_jj) I) on the diagonal and
+   -b_ij M^-1 off it.  About 60 flops where a 4 x 4 Gauss-Jordan took 250
+   (and the (N + 1)^2 of them are most of the modal route's set-up).
+   Errors: RFBI_ESING when det M is below 64 eps of its scale. */
 static int k4_inverse(const double *Ba, const double *Bb, double *Kinv)
 {
-    double K[4][8] = {{0}};
-    for (size_t j = 0; j < 2; j++)
-        for (size_t i = 0; i < 2; i++)
-            for (size_t l = 0; l < 2; l++) {
-                K[i + 2 * j][l + 2 * j] += Ba[i + 2 * l];
-                K[i + 2 * j][i + 2 * l] += Bb[j + 2 * l];
+    const double t = Bb[0] + Bb[3], d = Bb[0] * Bb[3] - Bb[2] * Bb[1];
+    /* M = B_a^2 + t B_a + d I (column-major 2 x 2) */
+    const double M0 = Ba[0] * Ba[0] + Ba[2] * Ba[1] + t * Ba[0] + d;
+    const double M1 = Ba[1] * Ba[0] + Ba[3] * Ba[1] + t * Ba[1];
+    const double M2 = Ba[0] * Ba[2] + Ba[2] * Ba[3] + t * Ba[2];
+    const double M3 = Ba[1] * Ba[2] + Ba[3] * Ba[3] + t * Ba[3] + d;
+    const double det = M0 * M3 - M2 * M1;
+    const double sc = fmax(fmax(fabs(M0), fabs(M1)), fmax(fabs(M2), fabs(M3)));
+    if (!(fabs(det) > 64.0 * DBL_EPSILON * sc * sc))
+        return RFBI_ESING;
+    const double Mi[4] = {M3 / det, -M1 / det, -M2 / det, M0 / det};
+    /* block (r, c) of Kinv, 2 x 2, at rows 2r.., columns 2c.. */
+    for (size_t c = 0; c < 2; c++)
+        for (size_t r = 0; r < 2; r++) {
+            double X[4];
+            if (r == c) {
+                const double sh = t - Bb[r + 2 * r];
+                const double C[4] = {Ba[0] + sh, Ba[1], Ba[2], Ba[3] + sh};
+                X[0] = Mi[0] * C[0] + Mi[2] * C[1];
+                X[1] = Mi[1] * C[0] + Mi[3] * C[1];
+                X[2] = Mi[0] * C[2] + Mi[2] * C[3];
+                X[3] = Mi[1] * C[2] + Mi[3] * C[3];
+            } else {
+                const double bij = -Bb[r + 2 * c];
+                for (size_t k = 0; k < 4; k++)
+                    X[k] = bij * Mi[k];
             }
-    double scale = 0.0;
-    for (size_t r = 0; r < 4; r++) {
-        K[r][4 + r] = 1.0;
-        for (size_t c = 0; c < 4; c++)
-            scale = fmax(scale, fabs(K[r][c]));
-    }
-    for (size_t c = 0; c < 4; c++) {
-        size_t p = c;
-        for (size_t r = c + 1; r < 4; r++)
-            if (fabs(K[r][c]) > fabs(K[p][c]))
-                p = r;
-        if (!(fabs(K[p][c]) > 64 * DBL_EPSILON * scale))
-            return RFBI_ESING;
-        if (p != c)
-            for (size_t k = 0; k < 8; k++) {
-                const double t = K[c][k];
-                K[c][k] = K[p][k];
-                K[p][k] = t;
-            }
-        const double d = 1.0 / K[c][c];
-        for (size_t k = 0; k < 8; k++)
-            K[c][k] *= d;
-        for (size_t r = 0; r < 4; r++)
-            if (r != c && K[r][c] != 0.0) {
-                const double f = K[r][c];
-                for (size_t k = 0; k < 8; k++)
-                    K[r][k] -= f * K[c][k];
-            }
-    }
-    for (size_t r = 0; r < 4; r++)
-        for (size_t c = 0; c < 4; c++)
-            Kinv[r + 4 * c] = K[r][4 + c];
+            for (size_t j = 0; j < 2; j++)
+                for (size_t i = 0; i < 2; i++)
+                    Kinv[(2 * r + i) + 4 * (2 * c + j)] = X[i + 2 * j];
+        }
     return RFBI_OK;
 }
 
