@@ -58,7 +58,6 @@ void covariance_workspace_free(covariance_workspace *w)
     free(w->ipiv);
     free(w->ipivz);
     free(w->KF);
-    free(w->ipivF);
     free(w->Y0);
     free(w->Yl);
     free(w->Nm);
@@ -117,8 +116,7 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
     w->rz = malloc(ns * sizeof(double));
     w->ipiv = malloc(ns * sizeof(lapack_int));
     w->ipivz = malloc(ns * sizeof(size_t));
-    w->KF = malloc(nb * 4 * nf * nf * sizeof(double));
-    w->ipivF = malloc(nb * 2 * nf * sizeof(size_t));
+    w->KF = malloc(nb * 16 * nf * sizeof(double));
     w->Y0 = malloc(ns * nf * sizeof(double));
     w->Yl = malloc(nf * ns * nf * sizeof(double));
     w->Nm = malloc(5 * n * n * sizeof(double));
@@ -127,7 +125,7 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
     if (!w->T || !w->U || !w->P || !w->X || !w->W || !w->Y || !w->wr || !w->wi || !w->bt ||
         !w->ut || !w->bwork || !w->H || !w->fk || !w->gk || !w->vals || !w->errs || !w->iv ||
         !w->tot || !w->etot || !w->brk || !w->Kinv || !w->B || !w->bb || !w->uu || !w->vv ||
-        !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->ipivz || !w->KF || !w->ipivF || !w->Y0 || !w->Yl ||
+        !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->ipivz || !w->KF || !w->Y0 || !w->Yl ||
         !w->Nm || !w->keyB)
         goto fail;
     st = frf_workspace_alloc(n, nq, &w->frf);

@@ -129,6 +129,10 @@ typedef struct {
     double h[2];             /* base feedback row of a_b */
     const double *gam;       /* [N] */
     covariance_workspace *w;
+    size_t nf;               /* filter states */
+    const double *T;         /* [nf x nf] the filter's real Schur form */
+    unsigned char tb[SPECTRUM_NF]; /* T's diagonal blocks: the size (1 or 2) of
+                                      the one that starts at column l, 0 inside */
 } modal_ctx;
 
 /* w->Kinv holds the N^2 mode pairs (j, k) at 16 (j + k N), then, isolated,
@@ -311,11 +315,91 @@ static void t_matrix(const modal_ctx *c)
         }
 }
 
-/* Y = S1^-1(R): A1 Y + Y T_f' = R (ns x nf), with the block LUs in w->KF. */
-static int s1_inverse(const modal_ctx *c, size_t nf, const double *R, double *Y)
+/* The size of each diagonal block of the quasi-triangular T (nf x nf) into
+   tb: 2 where T's subdiagonal entry below column l is nonzero (a complex
+   pair), else 1; 0 for a pair's second column. */
+static void t_blocks(size_t nf, const double *T, unsigned char *tb)
+{
+    for (size_t l = 0; l < nf;) {
+        if (l + 1 < nf && T[(l + 1) + l * nf] != 0.0) {
+            tb[l] = 2;
+            tb[l + 1] = 0;
+            l += 2;
+        } else {
+            tb[l] = 1;
+            l++;
+        }
+    }
+}
+
+/* Block a's filter Sylvester B_a X + X T' = R (X, R: 2 x nf) splits along
+   T's diagonal blocks, T being upper quasi-triangular: the columns J of one
+   block satisfy B_a X_J + X_J T_JJ' = R_J - sum_{k after J} X_k T_Jk', solved
+   last block first (the order of LAPACK's dtrsyl).  Into the slot K, at
+   16 l for the block that starts at column l: the 4 x 4 Kronecker inverse
+   of a pair (k4_inverse with T_JJ), or the 2 x 2 inverse of B_a + t_ll I.
+   Errors: RFBI_ESING. */
+static int kf_factor(const modal_ctx *c, const double *Ba, double *K)
+{
+    const size_t nf = c->nf;
+    const double *T = c->T;
+    for (size_t l = 0; l < nf; l += c->tb[l]) {
+        if (c->tb[l] == 2) {
+            const double Tj[4] = {T[l + l * nf], T[(l + 1) + l * nf], T[l + (l + 1) * nf],
+                                  T[(l + 1) + (l + 1) * nf]};
+            int st = k4_inverse(Ba, Tj, K + 16 * l);
+            if (st != RFBI_OK)
+                return st;
+        } else {
+            const double t = T[l + l * nf];
+            const double a0 = Ba[0] + t, a1 = Ba[1], a2 = Ba[2], a3 = Ba[3] + t;
+            const double det = a0 * a3 - a2 * a1;
+            const double sc = fmax(fmax(fabs(a0), fabs(a1)), fmax(fabs(a2), fabs(a3)));
+            if (!(fabs(det) > 64.0 * DBL_EPSILON * sc * sc))
+                return RFBI_ESING;
+            double *Ki = K + 16 * l;
+            Ki[0] = a3 / det;
+            Ki[1] = -a1 / det;
+            Ki[2] = -a2 / det;
+            Ki[3] = a0 / det;
+        }
+    }
+    return RFBI_OK;
+}
+
+/* X (2 x nf, in place of R) from block a's inverses K (kf_factor). */
+static void kf_solve(const modal_ctx *c, const double *K, double *X)
+{
+    const size_t nf = c->nf;
+    const double *T = c->T;
+    for (size_t e = nf; e > 0;) {
+        const size_t l = c->tb[e - 1] == 0 ? e - 2 : e - 1, nj = e - l;
+        /* the columns after the block, already solved */
+        for (size_t q = l; q < e; q++)
+            for (size_t k = e; k < nf; k++) {
+                const double t = T[q + k * nf];
+                X[2 * q] -= t * X[2 * k];
+                X[2 * q + 1] -= t * X[2 * k + 1];
+            }
+        const double *Ki = K + 16 * l;
+        if (nj == 2) {
+            double y[4] = {X[2 * l], X[2 * l + 1], X[2 * l + 2], X[2 * l + 3]};
+            k4_apply(Ki, y, X + 2 * l);
+        } else {
+            const double y0 = X[2 * l], y1 = X[2 * l + 1];
+            X[2 * l] = Ki[0] * y0 + Ki[2] * y1;
+            X[2 * l + 1] = Ki[1] * y0 + Ki[3] * y1;
+        }
+        e = l;
+    }
+}
+
+/* Y = S1^-1(R): A1 Y + Y T_f' = R (ns x nf), with the blocks' inverses in
+   w->KF. */
+static int s1_inverse(const modal_ctx *c, const double *R, double *Y)
 {
     covariance_workspace *w = c->w;
-    const size_t ns = c->ns, m = 2 * nf;
+    const size_t ns = c->ns, nf = c->nf;
     double rhs[2 * SPECTRUM_NF];
     for (size_t a = 0; a < c->nb; a++) {
         for (size_t l = 0; l < nf; l++)
@@ -326,8 +410,7 @@ static int s1_inverse(const modal_ctx *c, size_t nf, const double *R, double *Y)
             for (size_t l = 0; l < nf; l++)
                 rhs[1 + 2 * l] -= g * (c->h[0] * Y[0 + l * ns] + c->h[1] * Y[1 + l * ns]);
         }
-        const size_t k = kf_slot(c, a);
-        linalg_lu_solve(m, w->KF + k * m * m, m, w->ipivF + k * m, rhs);
+        kf_solve(c, w->KF + kf_slot(c, a) * 16 * nf, rhs);
         for (size_t l = 0; l < nf; l++)
             for (size_t i = 0; i < 2; i++)
                 Y[(2 * a + i) + l * ns] = rhs[i + 2 * l];
@@ -353,7 +436,8 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
 {
     const int iso = mdl->base == MODEL_BASE_ISOLATED;
     const size_t N = mdl->N, nb = mdl->n, ns = mdl->ns, nf = f->nf, o = iso ? 1 : 0;
-    modal_ctx c = {nb, ns, o, iso, {0.0, 0.0}, mdl->gamma, w};
+    modal_ctx c = {nb, ns, o, iso, {0.0, 0.0}, mdl->gamma, w, nf, f->T, {0}};
+    t_blocks(nf, f->T, c.tb);
     /* blocks, input, coupling */
     memset(w->bb, 0, 2 * nb * sizeof(double));
     memset(w->uu, 0, 2 * nb * sizeof(double));
@@ -424,7 +508,6 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
         for (size_t i = 0; i < ns; i++)
             cv[i] = 0.5 * f->q * w->bb[i];
     } else {
-        const size_t m = 2 * nf;
         if (!same_filter) {
             w->key_filter = 0;
             memcpy(w->keyT, f->T, nf * nf * sizeof(double));
@@ -433,19 +516,9 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
         /* every block, or (the same modes and filter) the base's alone */
         const size_t a_end = !same_filter ? nb : iso ? 1 : 0;
         for (size_t a = 0; a < a_end; a++) {
-            const size_t slot = kf_slot(&c, a);
-            double *K = w->KF + slot * m * m;
-            memset(K, 0, m * m * sizeof(double));
-            const double *B = w->B + 4 * a;
-            for (size_t l = 0; l < nf; l++)
-                for (size_t i = 0; i < 2; i++) {
-                    for (size_t k = 0; k < 2; k++)
-                        K[(i + 2 * l) + (k + 2 * l) * m] += B[i + 2 * k];
-                    for (size_t k = 0; k < nf; k++)
-                        K[(i + 2 * l) + (i + 2 * k) * m] += f->T[l + k * nf];
-                }
-            if (linalg_lu_factor(m, K, m, w->ipivF + slot * m) != RFBI_OK)
-                return RFBI_ESING;
+            int st = kf_factor(&c, w->B + 4 * a, w->KF + kf_slot(&c, a) * 16 * nf);
+            if (st != RFBI_OK)
+                return st;
         }
         w->key_filter = 1;
         /* Y0 = S1^-1(-b pt') */
@@ -453,7 +526,7 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
         for (size_t l = 0; l < nf; l++)
             for (size_t i = 0; i < ns; i++)
                 R[i + l * ns] = -w->bb[i] * f->pt[l];
-        int st = s1_inverse(&c, nf, R, w->Y0);
+        int st = s1_inverse(&c, R, w->Y0);
         if (st != RFBI_OK)
             return st;
         if (iso) {
@@ -465,7 +538,7 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
                 memset(R, 0, ns * nf * sizeof(double));
                 for (size_t i = 0; i < ns; i++)
                     R[i + l * ns] = w->uu[i];
-                if ((st = s1_inverse(&c, nf, R, Yl)) != RFBI_OK)
+                if ((st = s1_inverse(&c, R, Yl)) != RFBI_OK)
                     return st;
             }
             /* (I + G') w' = (v' Y0)', G[l][m] = (v' Y^(l))_m, stored as M = I + G' */

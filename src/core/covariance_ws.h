@@ -47,9 +47,10 @@ struct covariance_workspace {
     double *rz;             /* [ns] */
     lapack_int *ipiv;       /* [ns] */
     size_t *ipivz;          /* [ns] */
-    double *KF;             /* [nb x (2 nf)^2] LU of the filter-Sylvester blocks:
-                               modes 0..N-1, then the base (kf_slot()) */
-    size_t *ipivF;          /* [nb x 2 nf] */
+    double *KF;             /* [nb x 16 nf] the filter-Sylvester blocks' inverses, a
+                               slot of 16 nf per block (modes 0..N-1, then the
+                               base: kf_slot()), 16 per column of T's diagonal
+                               blocks (covariance_modal.c, kf_factor()) */
     double *Y0, *Yl;        /* [ns x nf], [nf x ns x nf] */
     double *Nm;             /* [5 x N x N] output scratch */
     /* what Kinv's mode pairs and KF's mode blocks were computed for */
