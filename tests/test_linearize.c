@@ -163,11 +163,11 @@ static void test_the_root_is_bisections_to_the_last_bits_in_few_evaluations(void
         double lo = 0.5 * r.xi_e, hi = 2.0 * r.xi_e;
         const double glo = g_of(y, p, &f, mus[i], lo), ghi = g_of(y, p, &f, mus[i], hi);
         assert_true(glo < 0.0 && ghi > 0.0);
-        /* the root's condition: h = x sigma_vb carries rounding of a few
-           eps h, and moves as x^s, s = d ln h / d ln x (1 for light damping,
-           towards 0 near locking), so any method's root is fixed only to
-           about eps / s relative: s from the bracket's ends, and 64 eps / s
-           allowed */
+        /* the root's condition: h = x sigma_vb carries the covariance
+           solve's rounding, measured at about 60 eps h here, and moves as
+           x^s, s = d ln h / d ln x (1 for light damping, towards 0 near
+           locking), so any method's root is fixed only to about 60 eps / s
+           relative: s from the bracket's ends, and 256 eps / s allowed */
         const double K = hi * sqrt(y->var[model_output_first(y->iso, 'v') + N]) - ghi;
         const double slope = log((ghi + K) / (glo + K)) / log(4.0);
         for (;;) {
@@ -179,11 +179,11 @@ static void test_the_root_is_bisections_to_the_last_bits_in_few_evaluations(void
             else
                 hi = mid;
         }
-        assert_rel(r.xi_e, lo, 64.0 * DBL_EPSILON / slope, "the root to the last bits");
+        assert_rel(r.xi_e, lo, 256.0 * DBL_EPSILON / slope, "the root to its condition");
         /* Brent's method from a factor-4 bracket took 11 evaluations for
-           the first of these; the secant from Eq. (8)'s start takes 6 */
+           the first of these; the secant from Eq. (8)'s start takes 5 */
         if (i == 0)
-            assert_true(r.iterations <= 7);
+            assert_true(r.iterations <= 6);
         assert_true(r.iterations <= 12);
     }
     fx_free(x);

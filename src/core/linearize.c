@@ -72,22 +72,29 @@ static double xi_white(const h_ctx *c, const spectrum_params *sp)
     return isfinite(x) && x > 0.0 ? x : 0.0;
 }
 
+/* The rounding of phi = ln(h / K) below: the covariance solve's relative
+   rounding, measured at about 60 eps on the default building (and larger
+   where the base is nearly undamped). */
+#define LINEARIZE_NOISE (64.0 * DBL_EPSILON)
+
 /*
  * g(x) = x sigma_vb(x) - K = 0 for x > 0, g(0) = -K < 0 and g increasing
  * (linearize.h), by the secant method in t = ln x on phi(t) = ln(h / K),
- * h = x sigma_vb: phi's slope lies between 1/2 and 1 for a rigid
- * superstructure (sigma_vb ~ (xi_b + x)^(-1/2)), so the secant converges
- * superlinearly from the white-noise start (xi_white), whose own slope
- * 1 - x / (2 (xi_b + x)) gives the first step.  Safeguards: the best
- * points below (g < 0) and above (g > 0) the root bracket it; a step that
- * leaves the bracket is replaced by its geometric midpoint, and until the
- * root is bracketed a step is at most a factor 8 in x.  Stops when a step
- * |dx| <= tol = 2 eps x + xtol / 2 (Brent's tolerance) has crossed the
- * root — the root then lies within tol of the answer, proven by the sign
- * change — or has shrunk to a few ulps of x; the answer is the point of
- * smaller |g| of the last two (re-evaluated if it is not the last, so that
- * iso and var are its own).  Errors: RFBI_ENOCONV (no bracket below
- * xi_max, or max_iter evaluations), and those of h_eval.
+ * h = x sigma_vb, and inverse quadratic interpolation once three points are
+ * known: phi's slope lies between 1/2 and 1 for a rigid superstructure
+ * (sigma_vb ~ (xi_b + x)^(-1/2)), so the iteration converges superlinearly
+ * from the white-noise start (xi_white), whose own slope
+ * 1 - x / (2 (xi_b + x)) gives the first step.  Safeguards: the best points
+ * below (g < 0) and above (g > 0) the root bracket it; a step that leaves
+ * the bracket is replaced by its geometric midpoint, and until the root is
+ * bracketed a step is at most a factor 8 in x.  Stops when phi and the step
+ * it asks for are within phi's rounding (LINEARIZE_NOISE: x is then the
+ * root to its condition), or when a step |dx| <= tol = 2 eps x + xtol / 2
+ * (Brent's tolerance) has crossed the root: the root then lies within tol
+ * of the answer, proven by the sign change, and the answer is the last
+ * point, or the one before it where that one's |g| is clearly the smaller
+ * (re-evaluated, so that iso and var are its own).  Errors: RFBI_ENOCONV
+ * (no bracket below xi_max, or max_iter evaluations), and those of h_eval.
  */
 static int root_solve(h_ctx *c, const spectrum_params *sp, double *root)
 {
@@ -114,7 +121,7 @@ static int root_solve(h_ctx *c, const spectrum_params *sp, double *root)
             const double tol = 2.0 * DBL_EPSILON * fabs(x) + 0.5 * o->xtol;
             const double dx = fabs(x - xp);
             if (dx <= tol && (g > 0.0) != (gp > 0.0)) {
-                if (fabs(gp) < fabs(g)) { /* the earlier point is the better */
+                if (4.0 * fabs(gp) < fabs(g)) { /* the earlier point is clearly the better */
                     x = xp;
                     st = h_eval(c, x, &g);
                     if (st != RFBI_OK)
@@ -141,8 +148,8 @@ static int root_solve(h_ctx *c, const spectrum_params *sp, double *root)
             if (di * dt > 0.0 && fabs(di) < 2.0 * fabs(dt))
                 dt = di;
         }
-        if (fabs(x * expm1(dt)) <= 2.0 * DBL_EPSILON * x)
-            break; /* the correction is below x's rounding: x is the root */
+        if (fabs(ph) <= LINEARIZE_NOISE && fabs(dt) <= 4.0 * LINEARIZE_NOISE)
+            break; /* residual and correction within g's rounding: x is the root */
         if (!isfinite(hi))
             dt = fmin(dt, step_max);
         else if (lo == 0.0)

@@ -12,11 +12,13 @@
  * Eq. (8)'s white-noise root for a rigid superstructure, by the secant
  * method (inverse quadratic interpolation once three points are known) in
  * ln xi_e, where h's slope lies between 1/2 and 1, safeguarded by the
- * bracket of the points on either side of the root; to the last bits of
- * xi_e, or to a proven crossing within |d xi_e| <= xtol / 2 + 2 eps xi_e
- * (Brent's tolerance; Brent, Algorithms for Minimization without
- * Derivatives, 1973, ch. 4, for the interpolation).  About six sigma
- * evaluations where Brent's method from a fixed bracket took eleven.  As xi_e -> inf, h -> sigma_F / (2 w_b m_ref),
+ * bracket of the points on either side of the root; until the residual and
+ * the correction are within the rounding of sigma_vb (xi_e is then the root
+ * to its condition, a few 1e-14 relative on the default building), or to a
+ * proven crossing within |d xi_e| <= xtol / 2 + 2 eps xi_e (Brent's
+ * tolerance; Brent, Algorithms for Minimization without Derivatives, 1973,
+ * ch. 4, for the interpolation).  Five or six sigma evaluations where
+ * Brent's method from a fixed bracket took eleven.  As xi_e -> inf, h -> sigma_F / (2 w_b m_ref),
  * sigma_F the RMS force that a locked base transmits; when K reaches that
  * limit, i.e. sqrt(2/pi) mu' M_t g >= sigma_F, there is no root: the
  * linearized isolator LOCKS and the building responds as fixed-base.  That
