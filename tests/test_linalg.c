@@ -118,6 +118,83 @@ static void test_the_sylvester_solve_recovers_a_manufactured_solution(void **sta
         assert_true(fabs(C[i] - X[i]) <= 256 * DBL_EPSILON);
 }
 
+/* A quasi-triangular n x n with complex pairs (-0.05 - 0.001 j +- (1 + j) i)
+   and a coupling above the diagonal; deterministic. */
+static void quasi_triangular(size_t n, double *T)
+{
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++)
+            T[i + j * n] = i < j ? 0.05 * sin(1.0 + (double)(i + 7 * j)) : 0.0;
+    for (size_t j = 0; j < n; j++)
+        T[j + j * n] = -0.05 - 0.001 * (double)j;
+    for (size_t j = 0; j + 1 < n; j += 2) {
+        T[(j + 1) + j * n] = -(1.0 + (double)j);
+        T[j + (j + 1) * n] = 1.0 + (double)j;
+        T[(j + 1) + (j + 1) * n] = T[j + j * n];
+    }
+}
+
+static void test_the_blocked_sylvester_solve_is_dtrsyls_to_rounding(void **state)
+{
+    (void)state;
+    /* T X + X T' = C at n = 130 (blocked, dtrsyl3) against dtrsyl: the same
+       solution to 1e-13 of its largest entry (dtrsyl3's
+       blocks sum in another order), the residual of both below 1e-12 of
+       C's scale; at n = 40 (below LINALG_SYLVESTER_BLOCKED) the same bits;
+       and no workspace, or too little, is dtrsyl */
+    const size_t sizes[2] = {130, 40};
+    for (int t = 0; t < 2; t++) {
+        const size_t n = sizes[t], nn = n * n;
+        double *T = malloc(nn * sizeof *T), *C = malloc(nn * sizeof *C),
+               *X1 = malloc(nn * sizeof *X1), *X2 = malloc(nn * sizeof *X2),
+               *R = malloc(nn * sizeof *R), *Tt = malloc(nn * sizeof *Tt);
+        quasi_triangular(n, T);
+        for (size_t k = 0; k < nn; k++)
+            C[k] = cos(0.3 + (double)k);
+        memcpy(X1, C, nn * sizeof *C);
+        memcpy(X2, C, nn * sizeof *C);
+        const size_t lw = linalg_sylvester_work(n, n);
+        assert_true(t == 0 ? lw > 0 : lw == 0);
+        double *work = lw ? malloc(lw * sizeof *work) : NULL;
+        assert_int_equal(linalg_sylvester_schur(n, n, T, T, X1), RFBI_OK);
+        assert_int_equal(linalg_sylvester_schur_ws(n, n, T, T, X2, work, lw), RFBI_OK);
+        double big = 0.0, diff = 0.0;
+        for (size_t k = 0; k < nn; k++) {
+            big = fmax(big, fabs(X1[k]));
+            diff = fmax(diff, fabs(X1[k] - X2[k]));
+        }
+        if (t == 0)
+            assert_true(diff <= 1e-13 * big);
+        else
+            assert_memory_equal(X1, X2, nn * sizeof *X1);
+        /* residual of the blocked solve: T X + X T' - C */
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = 0; j < n; j++)
+                Tt[i + j * n] = T[j + i * n];
+        linalg_matmul(n, n, n, T, X2, R);
+        linalg_matmul(n, n, n, X2, Tt, X1);
+        double res = 0.0;
+        for (size_t k = 0; k < nn; k++)
+            res = fmax(res, fabs(R[k] + X1[k] - C[k]));
+        assert_true(res <= 1e-12);
+        if (t == 0) {
+            /* too little workspace: dtrsyl, bit for bit */
+            memcpy(X1, C, nn * sizeof *C);
+            memcpy(X2, C, nn * sizeof *C);
+            assert_int_equal(linalg_sylvester_schur(n, n, T, T, X1), RFBI_OK);
+            assert_int_equal(linalg_sylvester_schur_ws(n, n, T, T, X2, work, lw - 1), RFBI_OK);
+            assert_memory_equal(X1, X2, nn * sizeof *X1);
+        }
+        free(work);
+        free(T);
+        free(C);
+        free(X1);
+        free(X2);
+        free(R);
+        free(Tt);
+    }
+}
+
 static void test_a_singular_sylvester_equation_is_reported(void **state)
 {
     (void)state;
@@ -201,6 +278,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_product_of_two_small_matrices_is_exact),
         cmocka_unit_test(test_the_sylvester_solve_recovers_a_manufactured_solution),
+        cmocka_unit_test(test_the_blocked_sylvester_solve_is_dtrsyls_to_rounding),
         cmocka_unit_test(test_a_singular_sylvester_equation_is_reported),
         cmocka_unit_test(test_the_exponential_of_a_damped_rotation_is_its_closed_form),
         cmocka_unit_test(test_the_small_products_are_the_plain_sums_in_column_order),

@@ -37,6 +37,7 @@ void covariance_workspace_free(covariance_workspace *w)
     free(w->ut);
     free(w->work);
     free(w->bwork);
+    free(w->swork);
     frf_workspace_free(w->frf);
     free(w->H);
     free(w->fk);
@@ -95,6 +96,8 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
     w->bt = malloc(ns * sizeof(double));
     w->ut = malloc(ns * sizeof(double));
     w->bwork = malloc(ns * sizeof(lapack_logical));
+    w->lswork = linalg_sylvester_work(ns, ns);
+    w->swork = w->lswork ? malloc(w->lswork * sizeof(double)) : NULL;
     w->H = malloc(nq * sizeof(double complex));
     w->fk = malloc(nq * sizeof(double));
     w->gk = malloc(nq * sizeof(double));
@@ -123,7 +126,7 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
     w->keyB = malloc(4 * n * sizeof(double));
     int st = RFBI_ENOMEM;
     if (!w->T || !w->U || !w->P || !w->X || !w->W || !w->Y || !w->wr || !w->wi || !w->bt ||
-        !w->ut || !w->bwork || !w->H || !w->fk || !w->gk || !w->vals || !w->errs || !w->iv ||
+        !w->ut || !w->bwork || (w->lswork && !w->swork) || !w->H || !w->fk || !w->gk || !w->vals || !w->errs || !w->iv ||
         !w->tot || !w->etot || !w->brk || !w->Kinv || !w->B || !w->bb || !w->uu || !w->vv ||
         !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->ipivz || !w->KF || !w->Y0 || !w->Yl ||
         !w->Nm || !w->keyB)
@@ -204,7 +207,7 @@ static int lyapunov_solve(covariance_workspace *w, const model *mdl, const spect
             for (size_t i = 0; i < ns; i++)
                 w->P[i + j * ns] = -(w->bt[i] * w->ut[j] + w->ut[i] * w->bt[j]);
     }
-    return linalg_sylvester_schur(ns, ns, w->T, w->T, w->P);
+    return linalg_sylvester_schur_ws(ns, ns, w->T, w->T, w->P, w->swork, w->lswork);
 }
 
 int covariance_lyapunov_schur(covariance_workspace *w, const model *mdl,

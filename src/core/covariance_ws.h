@@ -30,6 +30,8 @@ struct covariance_workspace {
     double *work;           /* dgees work */
     lapack_int lwork;
     lapack_logical *bwork;  /* [ns] */
+    double *swork;          /* [lswork] the blocked Lyapunov solve's (linalg.h) */
+    size_t lswork;
     /* quadrature */
     frf_workspace *frf;
     double complex *H;      /* [nq] */

@@ -124,6 +124,64 @@ int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B,
     return RFBI_OK;
 }
 
+/* dtrsyl3's workspace for m x n: *liwork integers, a *rows x *cols scale
+   matrix; 0 when the query fails. */
+static int sylvester3_query(size_t m, size_t n, lapack_int *liwork, lapack_int *rows,
+                            lapack_int *cols)
+{
+    lapack_int iw[2] = {0, 0};
+    double sw[2] = {0.0, 0.0}, scale = 1.0;
+    const lapack_int info = LAPACKE_dtrsyl3_work(LAPACK_COL_MAJOR, 'N', 'T', 1, (lapack_int)m,
+                                                 (lapack_int)n, NULL, (lapack_int)m, NULL,
+                                                 (lapack_int)n, NULL, (lapack_int)m, &scale, iw,
+                                                 -1, sw, -1);
+    *liwork = iw[0];
+    *rows = (lapack_int)sw[0];
+    *cols = (lapack_int)sw[1];
+    return info == 0 && *liwork > 0 && *rows > 0 && *cols > 0;
+}
+
+/* The doubles that hold liwork lapack_ints, then a rows x cols matrix. */
+static size_t sylvester3_doubles(lapack_int liwork, lapack_int rows, lapack_int cols)
+{
+    const size_t ints = ((size_t)liwork * sizeof(lapack_int) + sizeof(double) - 1) / sizeof(double);
+    return ints + (size_t)rows * (size_t)cols;
+}
+
+size_t linalg_sylvester_work(size_t m, size_t n)
+{
+    lapack_int liwork, rows, cols;
+    if (m <= LINALG_SYLVESTER_BLOCKED || n <= LINALG_SYLVESTER_BLOCKED ||
+        !sylvester3_query(m, n, &liwork, &rows, &cols))
+        return 0;
+    return sylvester3_doubles(liwork, rows, cols);
+}
+
+int linalg_sylvester_schur_ws(size_t m, size_t n, const double *T, const double *B, double *C,
+                              double *work, size_t lwork)
+{
+    lapack_int liwork, rows, cols;
+    if (!work || m <= LINALG_SYLVESTER_BLOCKED || n <= LINALG_SYLVESTER_BLOCKED ||
+        !sylvester3_query(m, n, &liwork, &rows, &cols) ||
+        sylvester3_doubles(liwork, rows, cols) > lwork)
+        return linalg_sylvester_schur(m, n, T, B, C);
+    /* the integers first, the scale matrix after them */
+    lapack_int *iwork = (lapack_int *)(void *)work;
+    double *swork = work + (sylvester3_doubles(liwork, rows, cols) - (size_t)rows * (size_t)cols);
+    double scale = 1.0;
+    lapack_int info = LAPACKE_dtrsyl3_work(LAPACK_COL_MAJOR, 'N', 'T', 1, (lapack_int)m,
+                                           (lapack_int)n, T, (lapack_int)m, B, (lapack_int)n, C,
+                                           (lapack_int)m, &scale, iwork, liwork, swork, rows);
+    if (info < 0)
+        return RFBI_ELAPACK;
+    if (info > 0)
+        return RFBI_ESING;
+    if (scale != 1.0)
+        for (size_t i = 0; i < m * n; i++)
+            C[i] /= scale;
+    return RFBI_OK;
+}
+
 int linalg_spd_inverse(size_t n, double *A)
 {
     lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n);

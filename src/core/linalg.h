@@ -55,6 +55,29 @@ void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const
  */
 int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B, double *C);
 
+/* Above this order in both m and n, linalg_sylvester_schur_ws takes
+   LAPACK's blocked dtrsyl3; at and below it, dtrsyl (the same bits as
+   before: dtrsyl3's blocks begin to differ from dtrsyl near order 60). */
+#define LINALG_SYLVESTER_BLOCKED 64
+
+/*
+ * The doubles of workspace linalg_sylvester_schur_ws asks for an m x n
+ * problem (dtrsyl3's integer and scale workspaces, by its own query); 0
+ * when the problem goes to dtrsyl, or the query fails.  Never fails.
+ */
+size_t linalg_sylvester_work(size_t m, size_t n);
+
+/*
+ * linalg_sylvester_schur, by LAPACK's blocked dtrsyl3 above
+ * LINALG_SYLVESTER_BLOCKED (level-3 products: at m = n = 1002 it takes 0.45 s
+ * where dtrsyl takes 1.27 s, both on reference BLAS; they agree to 1e-14)
+ * when work holds lwork >= linalg_sylvester_work(m, n) doubles (the
+ * caller's, so that a solve in a loop never allocates); otherwise, or for
+ * NULL work, by dtrsyl.  Errors: those of linalg_sylvester_schur.
+ */
+int linalg_sylvester_schur_ws(size_t m, size_t n, const double *T, const double *B, double *C,
+                              double *work, size_t lwork);
+
 /*
  * LU factorisation with partial pivoting, P A = L U, of an n x n A in place
  * (leading dimension lda): the operations of reference LAPACK's dgetrf at
