@@ -117,10 +117,20 @@ static void blk_mulvec_add(const double *X, const double *g, double *acc)
     acc[1] += X[1] * g[0] + X[3] * g[1];
 }
 
-static void k4_apply(const double *Kinv, const double *Y, double *X)
+/* X = Kinv Y (4 x 4 by 4), each row's sum left to right; Y read before X
+   is written (X may be Y), the rows in pairs that the compiler makes vector
+   operations. */
+static inline void k4_apply(const double *Kinv, const double *Y, double *X)
 {
-    for (size_t r = 0; r < 4; r++)
-        X[r] = Kinv[r] * Y[0] + Kinv[r + 4] * Y[1] + Kinv[r + 8] * Y[2] + Kinv[r + 12] * Y[3];
+    const double y0 = Y[0], y1 = Y[1], y2 = Y[2], y3 = Y[3];
+    const double x0 = Kinv[0] * y0 + Kinv[4] * y1 + Kinv[8] * y2 + Kinv[12] * y3;
+    const double x1 = Kinv[1] * y0 + Kinv[5] * y1 + Kinv[9] * y2 + Kinv[13] * y3;
+    const double x2 = Kinv[2] * y0 + Kinv[6] * y1 + Kinv[10] * y2 + Kinv[14] * y3;
+    const double x3 = Kinv[3] * y0 + Kinv[7] * y1 + Kinv[11] * y2 + Kinv[15] * y3;
+    X[0] = x0;
+    X[1] = x1;
+    X[2] = x2;
+    X[3] = x3;
 }
 
 typedef struct {
