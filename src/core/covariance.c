@@ -126,10 +126,10 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
     w->keyB = malloc(4 * n * sizeof(double));
     int st = RFBI_ENOMEM;
     if (!w->T || !w->U || !w->P || !w->X || !w->W || !w->Y || !w->wr || !w->wi || !w->bt ||
-        !w->ut || !w->bwork || (w->lswork && !w->swork) || !w->H || !w->fk || !w->gk || !w->vals || !w->errs || !w->iv ||
-        !w->tot || !w->etot || !w->brk || !w->Kinv || !w->B || !w->bb || !w->uu || !w->vv ||
-        !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->ipivz || !w->KF || !w->Y0 || !w->Yl ||
-        !w->Nm || !w->keyB)
+        !w->ut || !w->bwork || (w->lswork && !w->swork) || !w->H || !w->fk || !w->gk || !w->vals ||
+        !w->errs || !w->iv || !w->tot || !w->etot || !w->brk || !w->Kinv || !w->B || !w->bb ||
+        !w->uu || !w->vv || !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->ipivz || !w->KF ||
+        !w->Y0 || !w->Yl || !w->Nm || !w->keyB)
         goto fail;
     st = frf_workspace_alloc(n, nq, &w->frf);
     if (st != RFBI_OK)

@@ -487,7 +487,8 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
        as computed above, and its filter are the same numbers.  The base's
        are computed every time. */
     const double *Bm = w->B + 4 * o;
-    const int same_modes = w->key_ok && w->keyN == N && memcmp(w->keyB, Bm, 4 * N * sizeof(double)) == 0;
+    const int same_modes =
+        w->key_ok && w->keyN == N && memcmp(w->keyB, Bm, 4 * N * sizeof(double)) == 0;
     const int same_filter = same_modes && w->key_filter && w->key_nf == nf &&
                             memcmp(w->keyT, f->T, nf * nf * sizeof(double)) == 0;
     if (!same_modes) {

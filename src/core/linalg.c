@@ -229,22 +229,11 @@ int linalg_expm(size_t n, const double *A, double *E, double *work)
         E[i + i * n] += 1.0;
     int done = 0;
     for (int k = 2; k <= 40 && !done; k++) {
-        /* next = X term / k */
-        for (size_t j = 0; j < n; j++) {
-            double *c = next + j * n;
-            for (size_t i = 0; i < n; i++)
-                c[i] = 0.0;
-            for (size_t l = 0; l < n; l++) {
-                const double b = term[l + j * n];
-                if (b == 0.0)
-                    continue;
-                const double *a = A + l * n;
-                for (size_t i = 0; i < n; i++)
-                    c[i] += a[i] * b;
-            }
-            for (size_t i = 0; i < n; i++)
-                c[i] *= scale / (double)k;
-        }
+        /* next = X term / k = (A term) (2^-s / k) */
+        linalg_matmul(n, n, n, A, term, next);
+        const double f = scale / (double)k;
+        for (size_t i = 0; i < n * n; i++)
+            next[i] *= f;
         for (size_t i = 0; i < n * n; i++)
             E[i] += next[i];
         done = norm1(n, next) <= 0.25 * DBL_EPSILON * norm1(n, E);
