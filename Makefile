@@ -9,6 +9,8 @@
 #                   with the committed report/figures; summary in build/figdiff/
 #   make update-figures accept the regenerated figures as the new baseline
 #   make bench      the speed benchmarks (figures go in BENCHMARKS.md)
+#   make openblas   optional: build/openblas/{rfbi,bench} on OpenBLAS (installs
+#                   libopenblas-dev); make bench-openblas, make test-openblas
 #   make deps       install missing Debian packages (apt-get as root; else
 #                   print the command and stop)
 #   make clean
@@ -30,7 +32,19 @@ WARN     := -std=c11 -Wall -Wextra -Wpedantic -Werror
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS))
 CFLAGS_ALL = $(WARN) $(OPT) -D_DEFAULT_SOURCE -Isrc $(PKG_CFLAGS) $(CFLAGS)
-LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(LDLIBS)
+# The reference BLAS and LAPACK by their own folders: Debian installs them in
+# blas/ and lapack/ under the multiarch libdir and points libblas.so.3 and
+# liblapack.so.3 at whichever implementation has the highest priority
+# (OpenBLAS, once installed).  A DT_RPATH (not RUNPATH) to those folders also
+# serves liblapacke's own dependencies, so every default build keeps the
+# reference libraries, and its numbers, whatever else is installed.  (Found
+# when a recipe runs, after `deps` has installed them.)
+MULTIARCH   := $(shell $(CC) -print-multiarch 2>/dev/null)
+REF_LIBDIRS  = $(shell for d in /usr/lib/$(MULTIARCH)/blas /usr/lib/$(MULTIARCH)/lapack; do \
+                 [ -d $$d ] && printf '%s:' $$d; done)
+rpath_of     = $(if $(1),-Wl$(comma)--disable-new-dtags -Wl$(comma)-rpath$(comma)$(patsubst %:,%,$(1)))
+comma       := ,
+LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(call rpath_of,$(REF_LIBDIRS)) $(LDLIBS)
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 
@@ -45,6 +59,7 @@ HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
 .PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
+        openblas openblas-deps bench-openblas test-openblas \
         fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi install uninstall test-install junit \
         check-figures update-figures
 all: deps
@@ -272,6 +287,33 @@ build/rfbi-mpi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC) $(filter-out src/cor
 test-mpi: mpi
 	@$(MAKE) --no-print-directory build/rfbi
 	@MPIRUN="$(MPIRUN)" sh tests/test-mpi.sh build/rfbi build/rfbi-mpi
+
+# ---- an optimised BLAS, optional: build/openblas/rfbi and build/openblas/bench,
+# the same objects linked against OpenBLAS (Debian libopenblas-dev, its own
+# install step: it also makes OpenBLAS the system's default libblas.so.3,
+# which the default build's DT_RPATH above ignores) ----
+OPENBLAS_PACKAGES := libopenblas-dev
+OPENBLAS_DIR       = /usr/lib/$(MULTIARCH)/openblas-pthread
+OPENBLAS_LIBS      = $(PKG_LIBS) -lm -pthread $(call rpath_of,$(OPENBLAS_DIR):) $(LDLIBS)
+openblas-deps:
+	@sh .ci/deps.sh $(OPENBLAS_PACKAGES)
+openblas: deps openblas-deps
+	@$(MAKE) --no-print-directory build/openblas/rfbi build/openblas/bench
+build/openblas/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(OPENBLAS_LIBS)
+build/openblas/bench: bench/bench.c build/librfbi.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -o $@ $< build/librfbi.a $(OPENBLAS_LIBS)
+# the benchmark's linear-engine lines on OpenBLAS, on one core as the default
+# build's are (OpenBLAS's own threads cost more than they give on two cores),
+# without the Monte Carlo, which makes no BLAS calls
+bench-openblas: openblas
+	OPENBLAS_NUM_THREADS=1 RFBI_BENCH_NO_MC=1 ./build/openblas/bench
+# each build on the BLAS it names, and the two agreeing on tall buildings
+test-openblas: openblas
+	@$(MAKE) --no-print-directory build/rfbi
+	@sh tests/test-openblas.sh build/rfbi build/openblas/rfbi
 
 # ---- install: the programs, the static and the shared library (soname
 # librfbi.so.$(SOVERSION)), the headers under include/rfbi/ (each layer its
