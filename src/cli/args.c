@@ -385,7 +385,7 @@ void cli_num(sbuf *sb, double x)
     if (isinf(x))
         sbuf_puts(sb, x > 0 ? "inf" : "-inf");
     else
-        sbuf_printf(sb, "%.10e", x);
+        sbuf_sci(sb, x, 10); /* the bytes of "%.10e", faster (sbuf.h) */
 }
 
 void cli_json_num(sbuf *sb, double x)

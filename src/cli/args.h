@@ -100,7 +100,7 @@ figdef_file *cli_load_definitions(const char *cmd, const cli_args *a);
 /* Write the builder to stdout whole, or say why not: 0 or CLI_EXIT_NUMERIC. */
 int cli_emit(sbuf *sb);
 
-/* A number of a table or csv: %.10e, "inf" and "-inf" as such. */
+/* A number of a table or csv: %.10e (by sbuf_sci), "inf" and "-inf" as such. */
 void cli_num(sbuf *sb, double x);
 
 /* A number of JSON: %.17g, null for what JSON cannot hold. */

@@ -45,6 +45,7 @@ typedef struct {
     double t0;
     int tdigits;              /* decimals of t: 6, or more for a finer sampling */
     double *row;              /* [ncol] */
+    sbuf line;                /* one row's text, reused */
 } rows_ctx;
 
 /* One row of the csv. */
@@ -59,10 +60,17 @@ static int write_row(void *ctx, size_t i, double t, double ag, const double *x, 
         c->row[c->ncol - 2] = stuck;
         c->row[c->ncol - 1] = F;
     }
-    fprintf(c->body, "%.*f", c->tdigits, c->t0 + t);
-    for (size_t k = 0; k < c->ncol; k++)
-        fprintf(c->body, ",%.10e", c->row[k]);
-    fputc('\n', c->body);
+    sbuf *l = &c->line;
+    sbuf_reset(l);
+    sbuf_printf(l, "%.*f", c->tdigits, c->t0 + t);
+    for (size_t k = 0; k < c->ncol; k++) {
+        sbuf_puts(l, ",");
+        sbuf_sci(l, c->row[k], 10); /* the bytes of ",%.10e", faster */
+    }
+    sbuf_puts(l, "\n");
+    if (sbuf_status(l) != RFBI_OK)
+        return sbuf_status(l);
+    fwrite(sbuf_text(l), 1, l->len, c->body);
     return ferror(c->body) ? RFBI_EIO : RFBI_OK;
 }
 
@@ -173,7 +181,8 @@ int cmd_timehist(int argc, char **argv)
     /* the rows go to a temporary file as they are computed (the memory is
        the record's, whatever its length) and to stdout only when all are */
     rows_ctx r = {NULL, 0, 0, c->prob.model.base == MODEL_BASE_ISOLATED, rec ? rec->t0 : 0.0,
-                  6, NULL};
+                  6, NULL, {NULL, 0, 0, RFBI_OK}};
+    sbuf_init(&r.line);
     /* t to 6 decimals, or to two digits below the rows' spacing */
     const double spacing = to.output_dt > 0.0 ? to.output_dt : dt;
     if (rc == 0 && spacing > 0.0 && spacing < 1e-4)
@@ -208,6 +217,7 @@ int cmd_timehist(int argc, char **argv)
     if (r.body)
         fclose(r.body);
     free(r.row);
+    sbuf_free(&r.line);
     free(sum.peak);
     free(sum.tpeak);
     model_free(mdl);

@@ -4,7 +4,9 @@
 #include "core/sbuf.h"
 #include "core/errors.h"
 
+#include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,6 +27,13 @@ void sbuf_free(sbuf *sb)
         return;
     free(sb->text);
     sbuf_init(sb);
+}
+
+void sbuf_reset(sbuf *sb)
+{
+    sb->len = 0;
+    if (sb->text)
+        sb->text[0] = '\0';
 }
 
 /* Make room for extra more bytes plus the NUL. */
@@ -94,6 +103,115 @@ int sbuf_printf(sbuf *sb, const char *fmt, ...)
 int sbuf_double(sbuf *sb, double x)
 {
     return sbuf_printf(sb, "%.17g", x);
+}
+
+#if defined(__SIZEOF_INT128__)
+__extension__ typedef unsigned __int128 sci_u128;
+
+static const uint64_t POW10[20] = {1ULL,
+                                   10ULL,
+                                   100ULL,
+                                   1000ULL,
+                                   10000ULL,
+                                   100000ULL,
+                                   1000000ULL,
+                                   10000000ULL,
+                                   100000000ULL,
+                                   1000000000ULL,
+                                   10000000000ULL,
+                                   100000000000ULL,
+                                   1000000000000ULL,
+                                   10000000000000ULL,
+                                   100000000000000ULL,
+                                   1000000000000000ULL,
+                                   10000000000000000ULL,
+                                   100000000000000000ULL,
+                                   1000000000000000000ULL,
+                                   10000000000000000000ULL};
+#endif
+
+/* The p + 1 significant digits of |x| (finite, nonzero) as printf's %.pe
+   rounds them, into *r (10^p <= r < 10^(p+1)), and the decimal exponent
+   *e, by exact integer arithmetic: |x| = m 2^-s with m < 2^53, so
+   |x| 10^k = (m 10^k) / 2^s, and m 10^k < 2^117 for k <= 19: the quotient
+   and remainder of a shift, rounded half to even as glibc rounds the exact
+   value.  0 where that does not hold (|x| 10^k needs k outside 0..19, i.e.
+   |x| outside about 10^(p-19) .. 2^53), or without 128-bit integers: then
+   printf. */
+static int sci_digits(double x, int p, uint64_t *r, int *e)
+{
+#if defined(__SIZEOF_INT128__)
+    int e2;
+    const double f = frexp(fabs(x), &e2);
+    const uint64_t m = (uint64_t)ldexp(f, 53);
+    const int s = 53 - e2; /* |x| = m 2^-s */
+    if (s < 1 || s > 127)
+        return 0;
+    const uint64_t lo = POW10[p], hi = POW10[p + 1];
+    int E = (int)floor((double)(e2 - 1) * 0.30102999566398120); /* E or E - 1 */
+    for (int tries = 0; tries < 3; tries++) {
+        const int k = p - E;
+        if (k < 0 || k > 19)
+            return 0;
+        const sci_u128 num = (sci_u128)m * POW10[k];
+        const sci_u128 one = (sci_u128)1 << s;
+        const sci_u128 q128 = num >> s, rem = num & (one - 1), half = one >> 1;
+        if (q128 >= hi) {
+            E++;
+            continue;
+        }
+        uint64_t q = (uint64_t)q128;
+        if (q < lo) {
+            E--;
+            continue;
+        }
+        if (rem > half || (rem == half && (q & 1ULL)))
+            q++;
+        if (q == hi) {
+            q = lo;
+            E++;
+        }
+        *r = q;
+        *e = E;
+        return 1;
+    }
+    return 0;
+#else
+    (void)x;
+    (void)p;
+    (void)r;
+    (void)e;
+    return 0;
+#endif
+}
+
+int sbuf_sci(sbuf *sb, double x, int p)
+{
+    uint64_t r;
+    int e;
+    if (p < 1 || p > SBUF_SCI_MAX || !isfinite(x) || x == 0.0 || !sci_digits(x, p, &r, &e))
+        return sbuf_printf(sb, "%.*e", p, x);
+    char buf[40];
+    size_t k = 0;
+    if (signbit(x))
+        buf[k++] = '-';
+    char dig[20];
+    for (int i = p; i >= 0; i--) {
+        dig[i] = (char)('0' + (int)(r % 10ULL));
+        r /= 10ULL;
+    }
+    buf[k++] = dig[0];
+    buf[k++] = '.';
+    for (int i = 1; i <= p; i++)
+        buf[k++] = dig[i];
+    buf[k++] = 'e';
+    buf[k++] = e < 0 ? '-' : '+';
+    const int ae = e < 0 ? -e : e;
+    if (ae >= 100)
+        buf[k++] = (char)('0' + ae / 100);
+    buf[k++] = (char)('0' + ae / 10 % 10);
+    buf[k++] = (char)('0' + ae % 10);
+    return sbuf_append(sb, buf, k);
 }
 
 const char *sbuf_text(const sbuf *sb)

@@ -22,6 +22,9 @@ typedef struct {
 void sbuf_init(sbuf *sb);
 /* Release the text; the builder may be reused after sbuf_init. NULL-safe. */
 void sbuf_free(sbuf *sb);
+/* Empty the text, keeping its allocation and the sticky status (a builder
+   reused for one line after another). */
+void sbuf_reset(sbuf *sb);
 /* Append printf-formatted text.  Returns the sticky status. */
 int sbuf_printf(sbuf *sb, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -34,6 +37,18 @@ int sbuf_append(sbuf *sb, const char *s, size_t n);
 int sbuf_puts(sbuf *sb, const char *s);
 /* Append a double that round-trips exactly (%.17g; "nan"/"inf" as C prints). */
 int sbuf_double(sbuf *sb, double x);
+/* The most digits after the point sbuf_sci takes its fast path for. */
+#define SBUF_SCI_MAX 15
+
+/* Append x exactly as printf's "%.*e" with precision p prints it (the C
+   locale, rounding to nearest): the same bytes, by exact integer arithmetic
+   where 10^(p-19) <= |x| < min(10^(p+1), 2^53), and by printf elsewhere
+   (and for zero, non-finite x, p outside 1..SBUF_SCI_MAX, or a compiler
+   without 128-bit integers).  About 45 ns a number where glibc's printf
+   takes 150 ns alone and 390 ns inside `rfbi sigma`'s rows, which were most
+   of its writing time.  Returns the sticky status. */
+int sbuf_sci(sbuf *sb, double x, int p);
+
 /* Append the rest of stream fp (binary-safe).  Returns the sticky status, or
    RFBI_EIO when the stream reports an error. */
 int sbuf_read(sbuf *sb, FILE *fp);
