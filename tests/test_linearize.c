@@ -22,6 +22,7 @@
 #include "testutil.h"
 
 #include <float.h>
+#include <string.h>
 
 typedef struct {
     model *iso, *fixed;
@@ -46,6 +47,15 @@ static void fx_free(fixture *x)
     free(x);
 }
 
+/* White noise of two-sided PSD G0 (per rad/s) and its (empty) filter. */
+static void white_noise(double G0, spectrum_params *sp, spectrum_filter *f)
+{
+    memset(sp, 0, sizeof *sp);
+    sp->kind = SPECTRUM_WHITE;
+    sp->G0 = G0;
+    assert_int_equal(spectrum_filter_init(sp, f), RFBI_OK);
+}
+
 /* Eq. (8) with beta = (1 + N alpha) where MODEL.md keeps it:
    sigma = (sqrt((2/pi) b^2 mu^2 g^2 + 8 xi_b w_b pi b' G0) - sqrt(2/pi) b mu g) / (4 xi_b w_b)
    with b = b' = 1 for m_ref = M_t, and b = b' = 1 + N alpha for m_ref = m_b. */
@@ -62,11 +72,9 @@ static void test_a_rigid_superstructure_reproduces_eq_8_for_both_reference_masse
     (void)state;
     const size_t N = 5;
     fixture *x = fx_new(N);
-    spectrum_params sp = {0};
-    sp.kind = SPECTRUM_WHITE;
-    sp.G0 = 2e-3;
+    spectrum_params sp;
     spectrum_filter f;
-    assert_int_equal(spectrum_filter_init(&sp, &f), RFBI_OK);
+    white_noise(2e-3, &sp, &f);
     const double mus[3] = {0.02, 0.05, 0.10};
     const double alphas[2] = {1.0, 0.5};
     for (int mref = 0; mref < 2; mref++)
@@ -199,11 +207,9 @@ static void test_a_rigid_building_under_white_noise_starts_at_its_root(void **st
        negligible correction that ends it) */
     const size_t N = 3;
     fixture *x = fx_new(N);
-    spectrum_params sp = {0};
-    sp.kind = SPECTRUM_WHITE;
-    sp.G0 = 2e-3;
+    spectrum_params sp;
     spectrum_filter f;
-    assert_int_equal(spectrum_filter_init(&sp, &f), RFBI_OK);
+    white_noise(2e-3, &sp, &f);
     for (int mref = 0; mref < 2; mref++) {
         model_params p;
         model_params_default(&p);

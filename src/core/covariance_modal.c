@@ -62,6 +62,21 @@ static void blk_set_t(double *M, size_t ld, size_t a, size_t b, const double *X)
     blk_set(M, ld, a, b, T);
 }
 
+/* Ai = A^-1 for a 2 x 2 A (column-major), by the adjugate.  Errors:
+   RFBI_ESING when det A is below 64 eps of A's scale squared. */
+static int m2_inverse(const double *A, double *Ai)
+{
+    const double det = A[0] * A[3] - A[2] * A[1];
+    const double sc = fmax(fmax(fabs(A[0]), fabs(A[1])), fmax(fabs(A[2]), fabs(A[3])));
+    if (!(fabs(det) > 64.0 * DBL_EPSILON * sc * sc))
+        return RFBI_ESING;
+    Ai[0] = A[3] / det;
+    Ai[1] = -A[1] / det;
+    Ai[2] = -A[2] / det;
+    Ai[3] = A[0] / det;
+    return RFBI_OK;
+}
+
 /* Kinv = (I (x) Ba + Bb (x) I)^-1:  B_a X + X B_b' = Y  <=>  vec X = Kinv vec Y.
    In closed form, by Cayley-Hamilton for B = B_b' (B^2 = t B - d I, t and d
    B_b's trace and determinant): multiplying the equation by B_a on the left
@@ -78,15 +93,13 @@ static int k4_inverse(const double *Ba, const double *Bb, double *Kinv)
 {
     const double t = Bb[0] + Bb[3], d = Bb[0] * Bb[3] - Bb[2] * Bb[1];
     /* M = B_a^2 + t B_a + d I (column-major 2 x 2) */
-    const double M0 = Ba[0] * Ba[0] + Ba[2] * Ba[1] + t * Ba[0] + d;
-    const double M1 = Ba[1] * Ba[0] + Ba[3] * Ba[1] + t * Ba[1];
-    const double M2 = Ba[0] * Ba[2] + Ba[2] * Ba[3] + t * Ba[2];
-    const double M3 = Ba[1] * Ba[2] + Ba[3] * Ba[3] + t * Ba[3] + d;
-    const double det = M0 * M3 - M2 * M1;
-    const double sc = fmax(fmax(fabs(M0), fabs(M1)), fmax(fabs(M2), fabs(M3)));
-    if (!(fabs(det) > 64.0 * DBL_EPSILON * sc * sc))
+    const double M[4] = {Ba[0] * Ba[0] + Ba[2] * Ba[1] + t * Ba[0] + d,
+                         Ba[1] * Ba[0] + Ba[3] * Ba[1] + t * Ba[1],
+                         Ba[0] * Ba[2] + Ba[2] * Ba[3] + t * Ba[2],
+                         Ba[1] * Ba[2] + Ba[3] * Ba[3] + t * Ba[3] + d};
+    double Mi[4];
+    if (m2_inverse(M, Mi) != RFBI_OK)
         return RFBI_ESING;
-    const double Mi[4] = {M3 / det, -M1 / det, -M2 / det, M0 / det};
     /* block (r, c) of Kinv, 2 x 2, at rows 2r.., columns 2c.. */
     for (size_t c = 0; c < 2; c++)
         for (size_t r = 0; r < 2; r++) {
@@ -362,16 +375,9 @@ static int kf_factor(const modal_ctx *c, const double *Ba, double *K)
                 return st;
         } else {
             const double t = T[l + l * nf];
-            const double a0 = Ba[0] + t, a1 = Ba[1], a2 = Ba[2], a3 = Ba[3] + t;
-            const double det = a0 * a3 - a2 * a1;
-            const double sc = fmax(fmax(fabs(a0), fabs(a1)), fmax(fabs(a2), fabs(a3)));
-            if (!(fabs(det) > 64.0 * DBL_EPSILON * sc * sc))
+            const double A[4] = {Ba[0] + t, Ba[1], Ba[2], Ba[3] + t};
+            if (m2_inverse(A, K + 16 * l) != RFBI_OK)
                 return RFBI_ESING;
-            double *Ki = K + 16 * l;
-            Ki[0] = a3 / det;
-            Ki[1] = -a1 / det;
-            Ki[2] = -a2 / det;
-            Ki[3] = a0 / det;
         }
     }
     return RFBI_OK;
