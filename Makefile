@@ -45,6 +45,11 @@ REF_LIBDIRS  = $(shell for d in /usr/lib/$(MULTIARCH)/blas /usr/lib/$(MULTIARCH)
 rpath_of     = $(if $(1),-Wl$(comma)--disable-new-dtags -Wl$(comma)-rpath$(comma)$(patsubst %:,%,$(1)))
 comma       := ,
 LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(call rpath_of,$(REF_LIBDIRS)) $(LDLIBS)
+# rfbi itself without cairo: only build/rfbi-fig1 draws with it (Fig. 1),
+# and cairo's fifteen libraries cost a short run more than its sums
+# (BENCHMARKS.md, "The whole process")
+RFBI_PKGS  := $(filter-out cairo,$(PKGS))
+RFBI_LIBS   = $(shell pkg-config --libs $(RFBI_PKGS)) -lm -pthread $(call rpath_of,$(REF_LIBDIRS)) $(LDLIBS)
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 
@@ -54,7 +59,7 @@ LIBVERSION := 0.1.0
 # the layers, bottom up; an include points only down (README.md, "Layout")
 LAYERS   := core nonlinear input api figures report
 LIB_SRC  := $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
-CLI_SRC  := $(filter-out src/cli/figdiff_main.c src/cli/swapdirs_main.c,$(wildcard src/cli/*.c))
+CLI_SRC  := $(filter-out src/cli/figdiff_main.c src/cli/swapdirs_main.c src/cli/fig1_main.c,$(wildcard src/cli/*.c))
 HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
@@ -63,7 +68,7 @@ TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard test
         fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi install uninstall test-install junit \
         check-figures update-figures
 all: deps
-	@$(MAKE) --no-print-directory build/rfbi
+	@$(MAKE) --no-print-directory build/rfbi build/rfbi-fig1
 
 deps:
 	@DEPS_PKGCONFIG="$(PKGS) cmocka" DEPS_TOOLS="$(TOOLS)" DEPS_FILES="$(FONTS)" sh .ci/deps.sh $(PACKAGES)
@@ -97,12 +102,14 @@ build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o: build/version.h
 build/obj/cli/main.o build/asan/obj/cli/main.o build/obj/api/rfbi.o build/asan/obj/api/rfbi.o \
 build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o: CFLAGS += -include build/version.h
 build/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(RFBI_LIBS)
+build/rfbi-fig1: build/obj/cli/fig1_main.o build/librfbi.a
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
 build/bin/figdiff: build/obj/cli/figdiff_main.o build/librfbi.a | build/bin
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
 build/bin/swapdirs: build/obj/cli/swapdirs_main.o | build/bin
 	$(CC) $(CFLAGS_ALL) -o $@ $^
-build/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/librfbi.a build/rfbi build/bin/figdiff | build/tests
+build/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/librfbi.a build/rfbi build/rfbi-fig1 build/bin/figdiff | build/tests
 	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< build/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
 # ---- sanitized build (same sources, separate objects) ----
@@ -112,10 +119,12 @@ build/asan/obj/%.o: src/%.c $(HDRS)
 build/asan/librfbi.a: $(patsubst src/%.c,build/asan/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 build/asan/rfbi: $(patsubst src/%.c,build/asan/obj/%.o,$(CLI_SRC)) build/asan/librfbi.a
+	$(CC) $(WARN) $(SAN) -o $@ $^ $(RFBI_LIBS)
+build/asan/rfbi-fig1: build/asan/obj/cli/fig1_main.o build/asan/librfbi.a
 	$(CC) $(WARN) $(SAN) -o $@ $^ $(LDLIBS_ALL)
 build/asan/bin/figdiff: build/asan/obj/cli/figdiff_main.o build/asan/librfbi.a | build/asan/bin
 	$(CC) $(WARN) $(SAN) -o $@ $^ $(LDLIBS_ALL)
-build/asan/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/asan/librfbi.a build/asan/rfbi build/asan/bin/figdiff | build/asan/tests
+build/asan/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/asan/librfbi.a build/asan/rfbi build/asan/rfbi-fig1 build/asan/bin/figdiff | build/asan/tests
 	$(CC) $(WARN) $(SAN) -D_DEFAULT_SOURCE -Isrc -Itests $(PKG_CFLAGS) -o $@ $< build/asan/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
 build/obj build/tests build/asan/obj build/asan/tests build/bench build/bin build/asan/bin:
@@ -153,7 +162,7 @@ figures-build: $(FIGSTAMPS) report/figures/fig1.png
 build/figstamps/%.stamp: figures/%.ini build/rfbi | build/figstamps
 	@./build/rfbi figures --out report/figures --cache build/cache $<
 	@touch $@
-report/figures/fig1.png: build/rfbi
+report/figures/fig1.png: build/rfbi build/rfbi-fig1
 	@mkdir -p report/figures
 	@./build/rfbi fig1 --out report/figures
 build/figstamps:
@@ -174,7 +183,7 @@ STAGE      := build/stage/report
 report: deps
 	@$(MAKE) --no-print-directory report-build
 report-build: build/report/swapped
-build/report/swapped: build/rfbi build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(LUA) $(LATEX_TPL)
+build/report/swapped: build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(LUA) $(LATEX_TPL)
 	@rm -rf build/stage build/latex && mkdir -p build/stage build/report build/figstamps build/latex
 	@if [ -d report ]; then cp -al report $(STAGE); else mkdir -p $(STAGE); fi
 	@mkdir -p $(STAGE)/figures
@@ -182,6 +191,7 @@ build/report/swapped: build/rfbi build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(L
 	  if [ ! -e $$s ] || [ $$f -nt $$s ] || [ build/rfbi -nt $$s ]; then \
 	    ./build/rfbi figures --out $(STAGE)/figures --cache build/cache $$f || exit 1; fi; done
 	@if [ ! -e build/figstamps/fig1.stamp ] || [ build/rfbi -nt build/figstamps/fig1.stamp ] || \
+	  [ build/rfbi-fig1 -nt build/figstamps/fig1.stamp ] || \
 	  [ ! -e $(STAGE)/figures/fig1.png ]; then ./build/rfbi fig1 --out $(STAGE)/figures; fi
 	@./build/rfbi report --template $(REPORT_SRC) --cache build/cache --out build/report/report.md $(FIGDEFS)
 	@pandoc build/report/report.md -f markdown -t gfm+tex_math_dollars --lua-filter $(LUA) \
@@ -204,13 +214,13 @@ build/report/swapped: build/rfbi build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(L
 FIGDIR   ?= figures
 FIG_TOL  ?=
 check-figures: deps
-	@$(MAKE) --no-print-directory build/rfbi build/bin/figdiff
+	@$(MAKE) --no-print-directory build/rfbi build/rfbi-fig1 build/bin/figdiff
 	@FIG_TOL=$(FIG_TOL) PANELS=$(PANELS) sh tests/check-figures.sh $(FIGDIR) build/figdiff build/rfbi build/bin/figdiff
 # accept the regenerated figures as the new baseline (then commit report/):
 # every panel, or PANELS=fig5a,fig5b alone (only the definitions holding
 # them are recomputed); the tools that drew them go to report/figures/VERSIONS
 update-figures: deps
-	@$(MAKE) --no-print-directory build/rfbi
+	@$(MAKE) --no-print-directory build/rfbi build/rfbi-fig1
 	@if [ -n "$(PANELS)" ]; then \
 	  rm -rf build/update && mkdir -p build/update && \
 	  for p in $$(echo "$(PANELS)" | tr ',' ' '); do found=0; \
@@ -282,7 +292,7 @@ build/mpi/obj/core/dist.o: src/core/dist.c src/core/dist.h src/core/errors.h
 	$(CC) $(CFLAGS_ALL) -DRFBI_MPI $(shell pkg-config --cflags ompi-c) -c $< -o $@
 build/rfbi-mpi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC) $(filter-out src/core/dist.c,$(LIB_SRC))) \
                 build/mpi/obj/core/dist.o
-	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL) $(shell pkg-config --libs ompi-c)
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(RFBI_LIBS) $(shell pkg-config --libs ompi-c)
 # rfbi-mpi on 1, 2 and 3 processes against build/rfbi, byte for byte
 test-mpi: mpi
 	@$(MAKE) --no-print-directory build/rfbi
@@ -294,7 +304,7 @@ test-mpi: mpi
 # which the default build's DT_RPATH above ignores) ----
 OPENBLAS_PACKAGES := libopenblas-dev
 OPENBLAS_DIR       = /usr/lib/$(MULTIARCH)/openblas-pthread
-OPENBLAS_LIBS      = $(PKG_LIBS) -lm -pthread $(call rpath_of,$(OPENBLAS_DIR):) $(LDLIBS)
+OPENBLAS_LIBS      = $(shell pkg-config --libs $(RFBI_PKGS)) -lm -pthread $(call rpath_of,$(OPENBLAS_DIR):) $(LDLIBS)
 openblas-deps:
 	@sh .ci/deps.sh $(OPENBLAS_PACKAGES)
 openblas: deps openblas-deps
@@ -334,7 +344,7 @@ build/rfbi.pc: Makefile
 	  'Libs: -L$${libdir} -lrfbi' 'Libs.private: -lm -pthread' > $@
 install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION) build/rfbi.pc
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 755 build/rfbi build/bin/figdiff $(DESTDIR)$(PREFIX)/bin/
+	install -m 755 build/rfbi build/rfbi-fig1 build/bin/figdiff $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 build/librfbi.a $(DESTDIR)$(PREFIX)/lib/
 	install -m 755 build/librfbi.so.$(LIBVERSION) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf librfbi.so.$(LIBVERSION) $(DESTDIR)$(PREFIX)/lib/librfbi.so.$(SOVERSION)
@@ -344,7 +354,7 @@ install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION) bu
 	  install -d $$d && install -m 644 $$h $$d/; done
 	install -m 644 src/api/rfbi.h $(DESTDIR)$(PREFIX)/include/rfbi/rfbi.h
 uninstall:
-	rm -f $(DESTDIR)$(PREFIX)/bin/rfbi $(DESTDIR)$(PREFIX)/bin/figdiff
+	rm -f $(DESTDIR)$(PREFIX)/bin/rfbi $(DESTDIR)$(PREFIX)/bin/rfbi-fig1 $(DESTDIR)$(PREFIX)/bin/figdiff
 	rm -f $(DESTDIR)$(PREFIX)/lib/librfbi.a $(DESTDIR)$(PREFIX)/lib/librfbi.so*
 	rm -f $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
 	rm -rf $(DESTDIR)$(PREFIX)/include/rfbi

@@ -138,6 +138,50 @@ static void test_a_sweep_prints_one_row_per_point_equal_to_the_single_run(void *
     run_free(&g);
 }
 
+/* Long enough for three parts of CLI_EMIT_CHUNK bytes (cli_emit_part): every
+   row once, in order (a part lost or written twice breaks the sequence of
+   Ts), the row after the first part equal to the single run, and the JSON
+   form whole as well. */
+static void test_a_sweep_longer_than_one_output_part_is_written_whole_and_in_order(void **state)
+{
+    (void)state;
+    run_result s = run_rfbi((const char *[]){"sigma", "Ts=0.01:2.0:0.005", "--format", "csv", NULL});
+    assert_int_equal(s.status, 0);
+    assert_true(strlen(s.out) > 2 * 65536);
+    assert_int_equal(count_lines(s.out), 1 + 399);
+    const char *p = strchr(s.out, '\n') + 1;
+    for (int k = 0; k < 399; k++) {
+        char want[32];
+        snprintf(want, sizeof want, "%.15g,", (1.0 + 0.5 * k) / 100.0);
+        if (strncmp(p, want, strlen(want)) != 0)
+            fail_msg("row %d starts '%.20s', want '%s'", k + 1, p, want);
+        p = strchr(p, '\n') + 1;
+    }
+    /* Ts = 1.5 is row 299, past the first 64 KiB */
+    const char *row = strstr(s.out, "\n1.5,");
+    assert_non_null(row);
+    assert_true(row - s.out > 65536);
+    run_result one = run_rfbi((const char *[]){"sigma", "Ts=1.5", "--format", "csv", NULL});
+    const char *y5 = strstr(one.out, "\ny5,");
+    assert_non_null(y5);
+    p = row + 1;
+    for (int i = 0; i < 5; i++)
+        p = strchr(p, ',') + 1;
+    assert_true(strncmp(p, y5 + 4, 16) == 0);
+    run_result j = run_rfbi((const char *[]){"sigma", "Ts=0.01:2.0:0.005", "--format", "json", NULL});
+    assert_int_equal(j.status, 0);
+    size_t n = 0;
+    for (const char *q = j.out; (q = strstr(q, "{\"Ts\": ")) != NULL; q++)
+        n++;
+    assert_int_equal(n, 399);
+    const size_t len = strlen(j.out);
+    const char *end = "}}\n  ]\n}\n";
+    assert_true(len > 65536 && strcmp(j.out + len - strlen(end), end) == 0);
+    run_free(&s);
+    run_free(&one);
+    run_free(&j);
+}
+
 static void test_the_same_inputs_give_byte_identical_output(void **state)
 {
     (void)state;
@@ -316,6 +360,61 @@ static void test_every_command_prints_its_own_usage_on_help_and_exits_0(void **s
                          r.status, r.out, r.err);
             run_free(&r);
         }
+}
+
+/* rfbi fig1 draws through the rfbi-fig1 program beside rfbi (the only one
+   that loads cairo): both files, a PNG and a PDF by their signatures; rfbi
+   itself needs no libcairo; and a copy of rfbi without its helper says so
+   in one line. */
+static void test_fig1_is_drawn_by_rfbi_fig1_and_rfbi_itself_loads_no_cairo(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rfbi-test-fig1XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    run_result r = run_rfbi((const char *[]){"fig1", "--out", dir, "N=3", NULL});
+    if (r.status != 0)
+        fail_msg("rfbi fig1: status %d: %s", r.status, r.err);
+    char path[256], head[8] = {0};
+    const char *sig[2] = {"\x89PNG\r\n\x1a\n", "%PDF-"};
+    const char *ext[2] = {"png", "pdf"};
+    for (int i = 0; i < 2; i++) {
+        snprintf(path, sizeof path, "%s/fig1.%s", dir, ext[i]);
+        FILE *fp = fopen(path, "rb");
+        assert_non_null(fp);
+        assert_int_equal(fread(head, 1, strlen(sig[i]), fp), strlen(sig[i]));
+        fclose(fp);
+        assert_memory_equal(head, sig[i], strlen(sig[i]));
+        remove(path);
+    }
+    run_free(&r);
+    const char *bin = getenv("RFBI_BIN") ? getenv("RFBI_BIN") : "build/rfbi";
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "ldd %s", bin);
+    FILE *pp = popen(cmd, "r");
+    assert_non_null(pp);
+    char line[512];
+    int libs = 0;
+    while (fgets(line, sizeof line, pp)) {
+        libs++;
+        if (strstr(line, "libcairo"))
+            fail_msg("%s loads cairo: %s", bin, line);
+    }
+    pclose(pp);
+    assert_true(libs > 2);
+    /* a lone copy of rfbi */
+    snprintf(path, sizeof path, "%s/rfbi", dir);
+    snprintf(cmd, sizeof cmd, "cp %s %s", bin, path);
+    assert_int_equal(system(cmd), 0);
+    setenv("RFBI_BIN", path, 1);
+    r = run_rfbi((const char *[]){"fig1", "--out", dir, NULL});
+    setenv("RFBI_BIN", bin, 1);
+    assert_int_equal(r.status, 1);
+    assert_int_equal(count_lines(r.err), 1);
+    assert_non_null(strstr(r.err, "rfbi-fig1"));
+    assert_non_null(strstr(r.err, "No such file"));
+    run_free(&r);
+    remove(path);
+    assert_int_equal(rmdir(dir), 0);
 }
 
 static void test_version_prints_the_version_baked_in_at_build(void **state)
@@ -560,6 +659,7 @@ int main(void)
         cmocka_unit_test(test_the_command_line_wins_over_the_config_file),
         cmocka_unit_test(test_csv_sigma_has_the_documented_header_and_rows),
         cmocka_unit_test(test_a_sweep_prints_one_row_per_point_equal_to_the_single_run),
+        cmocka_unit_test(test_a_sweep_longer_than_one_output_part_is_written_whole_and_in_order),
         cmocka_unit_test(test_the_same_inputs_give_byte_identical_output),
         cmocka_unit_test(test_psd_prints_a_header_and_the_requested_grid),
         cmocka_unit_test(test_a_locked_isolator_is_an_outcome_said_on_stderr),
@@ -569,6 +669,7 @@ int main(void)
         cmocka_unit_test(test_montecarlo_csv_has_the_documented_header_and_the_el_sigma),
         cmocka_unit_test(test_help_lists_every_key),
         cmocka_unit_test(test_every_command_prints_its_own_usage_on_help_and_exits_0),
+        cmocka_unit_test(test_fig1_is_drawn_by_rfbi_fig1_and_rfbi_itself_loads_no_cairo),
         cmocka_unit_test(test_version_prints_the_version_baked_in_at_build),
         cmocka_unit_test(test_an_option_value_may_follow_an_equals_sign_or_a_space),
         cmocka_unit_test(test_a_double_dash_ends_the_options),

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #define SWEEP_MAX_POINTS 1000000
 
@@ -380,6 +381,15 @@ int cli_emit(sbuf *sb)
     return 0;
 }
 
+int cli_emit_part(sbuf *sb)
+{
+    if (sb->len < CLI_EMIT_CHUNK && sbuf_status(sb) == RFBI_OK)
+        return 0;
+    const int rc = cli_emit(sb);
+    sbuf_reset(sb);
+    return rc;
+}
+
 void cli_num(sbuf *sb, double x)
 {
     if (isinf(x))
@@ -413,4 +423,19 @@ double cli_seconds(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int cli_sibling(const char *name, char *path, size_t size)
+{
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0 || (size_t)n >= sizeof self - 1)
+        return -1;
+    self[n] = '\0';
+    char *slash = strrchr(self, '/');
+    if (!slash)
+        return -1;
+    *slash = '\0';
+    const int len = snprintf(path, size, "%s/%s", self, name);
+    return len < 0 || (size_t)len >= size ? -1 : 0;
 }

@@ -100,6 +100,16 @@ figdef_file *cli_load_definitions(const char *cmd, const cli_args *a);
 /* Write the builder to stdout whole, or say why not: 0 or CLI_EXIT_NUMERIC. */
 int cli_emit(sbuf *sb);
 
+/* The bytes a long output holds before cli_emit_part sends them on. */
+#define CLI_EMIT_CHUNK 65536
+/* A long output in parts: when sb holds CLI_EMIT_CHUNK bytes or more, write
+   them to stdout and empty sb (cli_emit writes the rest), so that the text
+   of a large sweep never sits in memory whole: fresh pages are the dearest
+   part of a short run (BENCHMARKS.md).  Only for text that follows every
+   check, since what is written stays written.  Returns 0, or
+   CLI_EXIT_NUMERIC having said why (the caller then stops writing). */
+int cli_emit_part(sbuf *sb);
+
 /* A number of a table or csv: %.10e (by sbuf_sci), "inf" and "-inf" as such. */
 void cli_num(sbuf *sb, double x);
 
@@ -111,5 +121,10 @@ void cli_ensure_dir(const char *dir);
 
 /* Wall-clock seconds (monotonic), for the timings on stderr. */
 double cli_seconds(void);
+
+/* The path of program name in the folder of the running program (as
+   /proc/self/exe names it, links resolved): rfbi's helpers are installed
+   beside it.  Returns 0, or -1 when the path is not known or too long. */
+int cli_sibling(const char *name, char *path, size_t size);
 
 #endif

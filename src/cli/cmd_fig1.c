@@ -1,15 +1,43 @@
 /*
- * cmd_fig1.c — rfbi fig1: the schematic of Fig. 1 (cairo), PNG and PDF.
+ * cmd_fig1.c — rfbi fig1: the schematic of Fig. 1 (cairo), PNG and PDF,
+ * drawn by the rfbi-fig1 program beside rfbi (fig1_main.c), so that rfbi
+ * itself never loads cairo.
  */
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "core/errors.h"
-#include "figures/schematic.h"
 
+#include <errno.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+extern char **environ;
+
+/* Run rfbi-fig1 N PNG PDF and wait for it: 0, or CLI_EXIT_NUMERIC having
+   said why (rfbi-fig1 says its own errors). */
+static int draw(long N, const char *png, const char *pdf)
+{
+    char prog[4200], n[8];
+    if (cli_sibling("rfbi-fig1", prog, sizeof prog) != 0)
+        return cli_fail("fig1: cannot find the rfbi-fig1 program beside rfbi");
+    snprintf(n, sizeof n, "%ld", N);
+    char *argv[] = {prog, n, (char *)png, (char *)pdf, NULL};
+    pid_t pid;
+    const int err = posix_spawn(&pid, prog, NULL, NULL, argv, environ);
+    if (err != 0)
+        return cli_fail("fig1: cannot run %s: %s", prog, strerror(err));
+    int ws;
+    while (waitpid(pid, &ws, 0) < 0)
+        if (errno != EINTR)
+            return cli_fail("fig1: lost %s: %s", prog, strerror(errno));
+    if (WIFSIGNALED(ws))
+        return cli_fail("fig1: %s ended by signal %d", prog, WTERMSIG(ws));
+    return WIFEXITED(ws) && WEXITSTATUS(ws) == 0 ? 0 : CLI_EXIT_NUMERIC;
+}
 
 static const cli_command command = {
     "fig1",
@@ -53,8 +81,7 @@ int cmd_fig1(int argc, char **argv)
     snprintf(png, sizeof png, "%s/fig1.png", stage);
     snprintf(pdf, sizeof pdf, "%s/fig1.pdf", stage);
     const double t0 = cli_seconds();
-    const int st = schematic_draw((size_t)N, png, pdf);
-    int rc = st == RFBI_OK ? 0 : cli_fail("fig1: %s", rfbi_strerror(st));
+    int rc = draw(N, png, pdf);
     snprintf(to, sizeof to, "%s/fig1.png", out);
     if (rc == 0 && rename(png, to) != 0)
         rc = cli_fail("cannot write %s", to);

@@ -85,8 +85,9 @@ static void write_one(const config *c, const engine_result *r, const double *sig
     }
 }
 
-/* A sweep: a row (json: an object) per point. */
-static void write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t np,
+/* A sweep: a row (json: an object) per point, sent on in parts
+   (cli_emit_part).  Returns 0 or the exit status of a failed write. */
+static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t np,
                         const engine_result *info, const double *sigma, cli_format fmt,
                         sbuf *sb)
 {
@@ -125,9 +126,12 @@ static void write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_
                 cli_json_num(sb, sigma[k * nq + q]);
             }
             sbuf_puts(sb, "}}");
+            const int rc = cli_emit_part(sb);
+            if (rc != 0)
+                return rc;
         }
         sbuf_puts(sb, "\n  ]\n}\n");
-        return;
+        return 0;
     }
     const char *sep = fmt == CLI_CSV ? "," : " ";
     if (fmt == CLI_TABLE)
@@ -157,7 +161,11 @@ static void write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_
             cli_num(sb, sigma[k * nq + q]);
         }
         sbuf_puts(sb, "\n");
+        const int rc = cli_emit_part(sb);
+        if (rc != 0)
+            return rc;
     }
+    return 0;
 }
 
 int cmd_sigma(int argc, char **argv)
@@ -197,13 +205,14 @@ int cmd_sigma(int argc, char **argv)
         if (nax == 0)
             write_one(c, &info[0], sigma, a.format, &sb);
         else
-            write_sweep(c, ax, nax, np, info, sigma, a.format, &sb);
+            rc = write_sweep(c, ax, nax, np, info, sigma, a.format, &sb);
         if (nax == 0 && info[0].locked)
             fprintf(stderr,
                     "rfbi: note: mu = %g >= mu_lock = %.6g: the linearized isolator locks; "
                     "the building responds as fixed-base\n",
                     c->prob.mu, info[0].mu_lock);
-        rc = cli_emit(&sb);
+        if (rc == 0)
+            rc = cli_emit(&sb);
         sbuf_free(&sb);
     }
     free(sigma);

@@ -65,7 +65,9 @@ int provenance_set(rquery *q, const char *version)
     library_of(dlsym(RTLD_DEFAULT, "dgemm_"), lib, sizeof lib);
     if (st == RFBI_OK)
         st = rquery_set_meta(q, "blas", lib);
-    snprintf(buf, sizeof buf, "cairo %s", cairo_version_string());
+    /* the cairo of rfbi-fig1, which draws Fig. 1: the version of the headers
+       this build compiled against (rfbi itself does not load cairo) */
+    snprintf(buf, sizeof buf, "cairo %s", CAIRO_VERSION_STRING);
     if (st == RFBI_OK)
         st = rquery_set_meta(q, "cairo", buf);
     if (st == RFBI_OK)
