@@ -15,15 +15,20 @@
 #                   print the command and stop)
 #   make clean
 
+# the Fortran run-time that the reference LAPACK's archive needs (rfbi links
+# it statically, below), from the compiler's own version
+GCC_MAJOR := $(shell $(CC) -dumpversion 2>/dev/null | cut -d. -f1)
 PACKAGES := gcc make pkg-config liblapacke-dev liblapack-dev libblas-dev \
             libcmocka-dev libinih-dev libcairo2-dev gnuplot-nox fonts-dejavu-core \
             poppler-utils texlive-latex-base texlive-latex-recommended \
-            texlive-fonts-recommended lmodern libfftw3-dev pandoc
+            texlive-fonts-recommended lmodern libfftw3-dev pandoc \
+            libgfortran-$(GCC_MAJOR)-dev
 PKGS     := lapacke lapack blas inih cairo fftw3
-# when every pkg-config module and every tool below is present, `deps`
-# answers at once without asking the package manager
+# when every pkg-config module, every tool and every file below is present,
+# `deps` answers at once without asking the package manager
 TOOLS    := cc make pkg-config gnuplot pdflatex pdfinfo pdftotext pandoc
-FONTS    := /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
+DEP_FILES := /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf \
+             $(shell $(CC) -print-file-name=libgfortran.a)
 
 CC       ?= cc
 OPT      ?= -O2
@@ -45,11 +50,22 @@ REF_LIBDIRS  = $(shell for d in /usr/lib/$(MULTIARCH)/blas /usr/lib/$(MULTIARCH)
 rpath_of     = $(if $(1),-Wl$(comma)--disable-new-dtags -Wl$(comma)-rpath$(comma)$(patsubst %:,%,$(1)))
 comma       := ,
 LDLIBS_ALL = $(PKG_LIBS) -lm -pthread $(call rpath_of,$(REF_LIBDIRS)) $(LDLIBS)
-# rfbi itself without cairo: only build/rfbi-fig1 draws with it (Fig. 1),
-# and cairo's fifteen libraries cost a short run more than its sums
-# (BENCHMARKS.md, "The whole process")
+# rfbi itself: without cairo (only build/rfbi-fig1 draws with it, Fig. 1),
+# and LAPACKE, the reference LAPACK and BLAS (their archives, from the same
+# folders, searched first), FFTW and inih linked statically, with the
+# Fortran run-time LAPACK needs.  A short run of rfbi spent more on loading
+# and relocating libraries than on its sums (BENCHMARKS.md, "The whole
+# process"), and a static link keeps the reference libraries whatever the
+# system's alternatives point at.  The archives it took are recorded for
+# the report's provenance (build/version.h).
 RFBI_PKGS  := $(filter-out cairo,$(PKGS))
-RFBI_LIBS   = $(shell pkg-config --libs $(RFBI_PKGS)) -lm -pthread $(call rpath_of,$(REF_LIBDIRS)) $(LDLIBS)
+REF_LIBDIRS_L = $(addprefix -L,$(subst :, ,$(REF_LIBDIRS)))
+RFBI_LIBS   = $(REF_LIBDIRS_L) $(shell pkg-config --libs-only-L $(RFBI_PKGS)) \
+              -Wl,-Bstatic $(shell pkg-config --libs-only-l $(RFBI_PKGS)) -lgfortran -lquadmath \
+              -Wl,-Bdynamic -lm -pthread $(LDLIBS)
+# the archive the linker takes for -lNAME (the first folder that has it)
+archive_of  = $(firstword $(wildcard $(addsuffix /lib$(1).a,$(subst :, ,$(REF_LIBDIRS)) \
+                $(patsubst -L%,%,$(shell pkg-config --libs-only-L $(RFBI_PKGS))) /usr/lib/$(MULTIARCH))))
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 
@@ -71,7 +87,7 @@ all: deps
 	@$(MAKE) --no-print-directory build/rfbi build/rfbi-fig1
 
 deps:
-	@DEPS_PKGCONFIG="$(PKGS) cmocka" DEPS_TOOLS="$(TOOLS)" DEPS_FILES="$(FONTS)" sh .ci/deps.sh $(PACKAGES)
+	@DEPS_PKGCONFIG="$(PKGS) cmocka" DEPS_TOOLS="$(TOOLS)" DEPS_FILES="$(DEP_FILES)" sh .ci/deps.sh $(PACKAGES)
 
 # ---- provenance: rfbi's version and the date every output carries, both from
 # the last commit that touched the sources (not report/, which a report-only
@@ -86,7 +102,8 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 # the version header is rewritten (when the Makefile is read) only when the
 # version changes, so an unchanged tree stays up to date for make -q
-VERSION_H := $(shell mkdir -p build && printf '\043define RFBI_VERSION "%s"\n' '$(RFBI_VERSION)' \
+VERSION_H := $(shell mkdir -p build && printf '\043define RFBI_VERSION "%s"\n\043define RFBI_LAPACK_ARCHIVE "%s"\n\043define RFBI_BLAS_ARCHIVE "%s"\n' \
+               '$(RFBI_VERSION)' '$(call archive_of,lapack)' '$(call archive_of,blas)' \
                > build/version.h.tmp && { cmp -s build/version.h.tmp build/version.h && \
                rm -f build/version.h.tmp || mv build/version.h.tmp build/version.h; })
 

@@ -236,6 +236,25 @@ static void bench_linear(void)
     cfg_set(a, "damping", "story");
     printf("| N = 500, story damping, one configuration | <= 5 s | %.3g s |\n",
            time_config(a, 1, r));
+    /* whole processes, alternated, median of 21: the sweep, one
+       configuration, and the floor (fork, exec and wait of a program that
+       does nothing) */
+    char *sweep[] = {"build/rfbi", "sigma", "Ts=0.001:2.0:0.001", "--format", "csv", NULL};
+    char *one[] = {"build/rfbi", "sigma", "--format", "csv", NULL};
+    char *none[] = {"/bin/true", NULL};
+    double tw[3][21];
+    for (int k = 0; k < 21; k++) {
+        tw[0][k] = run_cli(sweep);
+        tw[1][k] = run_cli(one);
+        tw[2][k] = run_cli(none);
+    }
+    printf("| `rfbi sigma Ts=0.001:2.0:0.001 --format csv` (2000 points), whole process, both "
+           "cores | <= 25 ms | %.1f ms |\n",
+           median(tw[0], 21) * 1e3);
+    printf("| `rfbi sigma --format csv` (one configuration), whole process | - | %.2f ms |\n",
+           median(tw[1], 21) * 1e3);
+    printf("| `/bin/true`, whole process (the machine's floor for any program) | - | %.2f ms |\n",
+           median(tw[2], 21) * 1e3);
     /* growth of the modal route from N = 50 to 500 */
     const size_t Ng[] = {50, 100, 200, 500};
     double tg[4];

@@ -22,6 +22,9 @@ for keys in "" "Ts=0.8 mu=0.04" "base=fixed N=3 xi=0.05"; do
   cmp -s "$dest/got" "$dest/want" || { echo "test-install: the example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }
 done
 "$root/bin/rfbi" --version | grep -q '^rfbi ' || { echo "test-install: the installed rfbi does not run"; exit 1; }
+# the installed rfbi draws Fig. 1 through the rfbi-fig1 installed beside it
+"$root/bin/rfbi" fig1 --out "$dest/fig" 2>/dev/null && [ -s "$dest/fig/fig1.png" ] && [ -s "$dest/fig/fig1.pdf" ] ||
+  { echo "test-install: the installed rfbi fig1 does not draw"; exit 1; }
 # the Python binding against the installed library and program
 if command -v python3 >/dev/null 2>&1; then
   RFBI_LIB="$root/lib/librfbi.so.0" RFBI_BIN="$root/bin/rfbi" \

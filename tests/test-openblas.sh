@@ -1,8 +1,8 @@
 #!/bin/sh
-# test-openblas.sh RFBI RFBI_OPENBLAS — the default build loads the reference
-# BLAS and LAPACK from their own folders even where OpenBLAS is the system's
-# default libblas.so.3 (make openblas installs it so), build/openblas/rfbi
-# loads OpenBLAS, and the two agree where the BLAS matters: tall buildings
+# test-openblas.sh RFBI RFBI_OPENBLAS — the default build holds the reference
+# BLAS and LAPACK (linked statically from their own folders) even where
+# OpenBLAS is the system's default libblas.so.3 and libblas.a (make openblas
+# installs it so), build/openblas/rfbi loads OpenBLAS, and the two agree where the BLAS matters: tall buildings
 # (the modal route's dense solve above order 64, the Schur route's dgees and
 # dtrsyl3), small ones and the xi_e solve.  Tolerance: 1e-8 relative on every
 # sigma; the two builds round their products differently, the outputs formed
@@ -14,14 +14,20 @@ ref=$1; opt=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-libs() { ldd "$1" | awk '/libblas\.so\.3|liblapack\.so\.3/ {print $3}'; }
+libs() { ldd "$1" | awk '/libblas\.so\.3|liblapack\.so\.3|openblas/ {print $3}'; }
+# the default build links the reference archives statically (Makefile,
+# RFBI_LIBS): it loads no BLAS or LAPACK at all, holds none of OpenBLAS's own
+# symbols, and does hold the reference dgemm_ and dgees_
 for l in $(libs "$ref"); do
-  case "$l" in
-    */blas/libblas.so.3|*/lapack/liblapack.so.3) ;;
-    *) echo "test-openblas: $ref loads $l, not the reference library"; fail=1 ;;
-  esac
+  echo "test-openblas: $ref loads $l; the default build links the reference BLAS and LAPACK statically"
+  fail=1
 done
-[ "$(libs "$ref" | wc -l)" -eq 2 ] || { echo "test-openblas: $ref: no BLAS and LAPACK found"; fail=1; }
+if nm "$ref" | grep -qi 'openblas\|gotoblas'; then
+  echo "test-openblas: $ref holds OpenBLAS symbols"; fail=1
+fi
+for s in dgemm_ dgees_; do
+  nm "$ref" | grep -q " T $s\$" || { echo "test-openblas: $ref does not define $s"; fail=1; }
+done
 for l in $(libs "$opt"); do
   case "$l" in
     */openblas*) ;;

@@ -23,6 +23,7 @@
 #include "core/sweep.h"
 #include "figures/figdef.h"
 #include "input/config.h"
+#include "report/provenance.h"
 
 #include <stddef.h>
 #include <stdio.h>
@@ -66,6 +67,8 @@ typedef struct {
 
 /* The version baked in at build (main.c). */
 extern const char *const cli_version;
+/* the version and the archives of a static link (build/version.h) */
+extern const provenance_build cli_build;
 
 /* One line "rfbi: MESSAGE" on stderr, then exit 2. */
 void cli_die(const char *fmt, ...)

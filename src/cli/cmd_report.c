@@ -105,7 +105,7 @@ int cmd_report(int argc, char **argv)
     const rquery_opts o = {a.cache, defs, nfiles, a.threads};
     int st = rquery_alloc(&o, &q);
     if (st == RFBI_OK)
-        st = provenance_set(q, cli_version);
+        st = provenance_set(q, &cli_build);
     if (st != RFBI_OK)
         rc = cli_fail("report: %s", rfbi_strerror(st));
     if (rc == 0 && (st = rquery_verify_panels(q, err, sizeof err)) != RFBI_OK) {

@@ -25,8 +25,15 @@
 #ifndef RFBI_VERSION
 #define RFBI_VERSION "unknown"
 #endif
+#ifndef RFBI_LAPACK_ARCHIVE
+#define RFBI_LAPACK_ARCHIVE ""
+#endif
+#ifndef RFBI_BLAS_ARCHIVE
+#define RFBI_BLAS_ARCHIVE ""
+#endif
 
 const char *const cli_version = RFBI_VERSION;
+const provenance_build cli_build = {RFBI_VERSION, RFBI_LAPACK_ARCHIVE, RFBI_BLAS_ARCHIVE};
 
 static const struct {
     const char *name;

@@ -9,6 +9,7 @@
 #include <dlfcn.h>
 #include <fftw3.h>
 #include <lapacke.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,25 +30,41 @@ static void tool_version(const char *cmd, char *out, size_t size)
     pclose(pp);
 }
 
-/* The shared object that defines symbol sym, resolved through links. */
-static void library_of(void *sym, char *out, size_t size)
+/* The file a path names, links resolved (the path itself when it cannot
+   be), cut to size - 1 bytes. */
+static void real_path(const char *path, char *out, size_t size)
+{
+    char real[PATH_MAX];
+    const char *src = realpath(path, real) ? real : path;
+    size_t n = strlen(src);
+    if (n >= size)
+        n = size - 1;
+    memcpy(out, src, n);
+    out[n] = '\0';
+}
+
+/* The shared object that defines symbol sym, or else (a static link, whose
+   symbols the dynamic table does not hold) the archive it came from. */
+static void library_of(const char *sym, const char *archive, char *out, size_t size)
 {
     Dl_info info;
-    snprintf(out, size, "(statically linked)");
-    if (sym && dladdr(sym, &info) && info.dli_fname) {
-        char real[4096];
-        if (realpath(info.dli_fname, real))
-            snprintf(out, size, "%s", real);
-        else
-            snprintf(out, size, "%s", info.dli_fname);
+    void *p = dlsym(RTLD_DEFAULT, sym);
+    if (p && dladdr(p, &info) && info.dli_fname) {
+        real_path(info.dli_fname, out, size);
+    } else if (archive && *archive) {
+        static const char words[] = "linked statically from ";
+        snprintf(out, size, "%s", words);
+        real_path(archive, out + sizeof words - 1, size - (sizeof words - 1));
+    } else {
+        snprintf(out, size, "(statically linked)");
     }
 }
 
 /* The report's provenance: what was linked and found now, never the clock. */
-int provenance_set(rquery *q, const char *version)
+int provenance_set(rquery *q, const provenance_build *b)
 {
     char buf[8192];
-    int st = rquery_set_meta(q, "version", version);
+    int st = rquery_set_meta(q, "version", b->version);
     const char *sde = getenv("SOURCE_DATE_EPOCH");
     time_t t = sde && *sde ? (time_t)strtoll(sde, NULL, 10) : 0;
     struct tm tm;
@@ -58,11 +75,11 @@ int provenance_set(rquery *q, const char *version)
     int maj, min, pat;
     LAPACKE_ilaver(&maj, &min, &pat);
     char lib[4096];
-    library_of(dlsym(RTLD_DEFAULT, "dgeev_"), lib, sizeof lib);
+    library_of("dgeev_", b->lapack_archive, lib, sizeof lib);
     snprintf(buf, sizeof buf, "LAPACK %d.%d.%d (%s)", maj, min, pat, lib);
     if (st == RFBI_OK)
         st = rquery_set_meta(q, "lapack", buf);
-    library_of(dlsym(RTLD_DEFAULT, "dgemm_"), lib, sizeof lib);
+    library_of("dgemm_", b->blas_archive, lib, sizeof lib);
     if (st == RFBI_OK)
         st = rquery_set_meta(q, "blas", lib);
     /* the cairo of rfbi-fig1, which draws Fig. 1: the version of the headers
