@@ -307,7 +307,9 @@ mpi: deps mpi-deps
 build/mpi/obj/core/dist.o: src/core/dist.c src/core/dist.h src/core/errors.h
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) -DRFBI_MPI $(shell pkg-config --cflags ompi-c) -c $< -o $@
-build/rfbi-mpi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC) $(filter-out src/core/dist.c,$(LIB_SRC))) \
+# (not the library's two cairo users, which rfbi does not take from the archive either)
+build/rfbi-mpi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC) \
+                  $(filter-out src/core/dist.c src/figures/schematic.c src/figures/figdiff.c,$(LIB_SRC))) \
                 build/mpi/obj/core/dist.o
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(RFBI_LIBS) $(shell pkg-config --libs ompi-c)
 # rfbi-mpi on 1, 2 and 3 processes against build/rfbi, byte for byte
