@@ -231,13 +231,13 @@ static void test_the_exponential_of_a_damped_rotation_is_its_closed_form(void **
 static void test_the_small_products_are_the_plain_sums_in_column_order(void **state)
 {
     (void)state;
-    /* every row count from 1 to 21 (the blocks of eight and four, and the
-       rows left over) and column counts 1 to 15: linalg_gemv,
+    /* every row count from 1 to 31 (the blocks of twelve, eight, six and
+       four, and the rows left over) and column counts 1 to 15: linalg_gemv,
        linalg_gemv_from (also in place, y = e) and linalg_gemv_div (with and
        without e) against the naive loops, bit for bit; the entries span
        seven orders of magnitude and both signs, so a changed order of
        summation would show */
-    enum { MX = 21, KX = 15 };
+    enum { MX = 31, KX = 15 };
     double A[MX * KX], x[KX], e[MX], y[MX], z[MX];
     for (int i = 0; i < MX * KX; i++)
         A[i] = sin(1.0 + i) * (i % 3 ? 1.0 : 1e-7);

@@ -28,52 +28,36 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
 
 /* The rows of y = A x for the linalg_gemv family: row r + i's sum starts
    from INIT(i) and adds A's columns left to right; OUT(i, sum) writes it.
-   Eight rows at a time: eight independent sums keep the adder busy where
-   four wait on each other's latency (the compiler pairs them into vector
-   operations); then four, then one.  (A macro, so that each caller's INIT
-   and OUT are compiled into the loops.) */
+   Many rows at a time: independent sums keep the adder busy where a few
+   wait on each other's latency (the compiler pairs them into vector
+   operations).  Blocks of twelve, eight, six and four rows, then one: so
+   the stepper's twelve-row and six-row products (nonlinear/stickslip.c,
+   N = 5) are each one block, every sum in flight at once.  (Macros, so that
+   each caller's INIT and OUT are compiled into the loops.) */
+#define GEMV_T(i, INIT, OUT) s##i += a[i] * v;
+#define GEMV_S(i, INIT, OUT) double s##i = INIT(i);
+#define GEMV_O(i, INIT, OUT) OUT(i, s##i);
+#define GEMV_BLOCK(B, EACH, INIT, OUT)                                         \
+    for (; r + (B) <= m; r += (B)) {                                           \
+        EACH(GEMV_S, INIT, OUT)                                                \
+        const double *a = A + r;                                               \
+        for (size_t j = 0; j < k; j++, a += m) {                               \
+            const double v = x[j];                                             \
+            EACH(GEMV_T, INIT, OUT)                                            \
+        }                                                                      \
+        EACH(GEMV_O, INIT, OUT)                                                \
+    }
+#define GEMV_EACH4(F, P, Q) F(0, P, Q) F(1, P, Q) F(2, P, Q) F(3, P, Q)
+#define GEMV_EACH6(F, P, Q) GEMV_EACH4(F, P, Q) F(4, P, Q) F(5, P, Q)
+#define GEMV_EACH8(F, P, Q) GEMV_EACH6(F, P, Q) F(6, P, Q) F(7, P, Q)
+#define GEMV_EACH12(F, P, Q) GEMV_EACH8(F, P, Q) F(8, P, Q) F(9, P, Q) F(10, P, Q) F(11, P, Q)
 #define GEMV_ROWS(INIT, OUT)                                                   \
     do {                                                                       \
         size_t r = 0;                                                          \
-        for (; r + 8 <= m; r += 8) {                                           \
-            double s0 = INIT(0), s1 = INIT(1), s2 = INIT(2), s3 = INIT(3);     \
-            double s4 = INIT(4), s5 = INIT(5), s6 = INIT(6), s7 = INIT(7);     \
-            const double *a = A + r;                                           \
-            for (size_t j = 0; j < k; j++, a += m) {                           \
-                const double v = x[j];                                         \
-                s0 += a[0] * v;                                                \
-                s1 += a[1] * v;                                                \
-                s2 += a[2] * v;                                                \
-                s3 += a[3] * v;                                                \
-                s4 += a[4] * v;                                                \
-                s5 += a[5] * v;                                                \
-                s6 += a[6] * v;                                                \
-                s7 += a[7] * v;                                                \
-            }                                                                  \
-            OUT(0, s0);                                                        \
-            OUT(1, s1);                                                        \
-            OUT(2, s2);                                                        \
-            OUT(3, s3);                                                        \
-            OUT(4, s4);                                                        \
-            OUT(5, s5);                                                        \
-            OUT(6, s6);                                                        \
-            OUT(7, s7);                                                        \
-        }                                                                      \
-        for (; r + 4 <= m; r += 4) {                                           \
-            double s0 = INIT(0), s1 = INIT(1), s2 = INIT(2), s3 = INIT(3);     \
-            const double *a = A + r;                                           \
-            for (size_t j = 0; j < k; j++, a += m) {                           \
-                const double v = x[j];                                         \
-                s0 += a[0] * v;                                                \
-                s1 += a[1] * v;                                                \
-                s2 += a[2] * v;                                                \
-                s3 += a[3] * v;                                                \
-            }                                                                  \
-            OUT(0, s0);                                                        \
-            OUT(1, s1);                                                        \
-            OUT(2, s2);                                                        \
-            OUT(3, s3);                                                        \
-        }                                                                      \
+        GEMV_BLOCK(12, GEMV_EACH12, INIT, OUT)                                 \
+        GEMV_BLOCK(8, GEMV_EACH8, INIT, OUT)                                   \
+        GEMV_BLOCK(6, GEMV_EACH6, INIT, OUT)                                   \
+        GEMV_BLOCK(4, GEMV_EACH4, INIT, OUT)                                   \
         for (; r < m; r++) {                                                   \
             double s0 = INIT(0);                                               \
             for (size_t j = 0; j < k; j++)                                     \
