@@ -111,6 +111,10 @@ VERSION_H := $(shell mkdir -p build && printf '\043define RFBI_VERSION "%s"\n\04
 build/obj/%.o: src/%.c $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
+# the modal route's 2 x 2 and 4 x 4 block loops at -O3 (after OPT, so it
+# wins): a 2000-point sweep 3 ms (12 %) faster, the same bits (BENCHMARKS.md)
+MODAL_OPT ?= -O3
+build/obj/core/covariance_modal.o build/pic/obj/core/covariance_modal.o: CFLAGS += $(MODAL_OPT)
 build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 # only the CLI carries the version, so a new version recompiles main.o alone
