@@ -342,7 +342,7 @@ build/openblas/bench: bench/bench.c build/librfbi.a
 # build's are (OpenBLAS's own threads cost more than they give on two cores),
 # without the Monte Carlo, which makes no BLAS calls
 bench-openblas: openblas
-	OPENBLAS_NUM_THREADS=1 RFBI_BENCH_NO_MC=1 ./build/openblas/bench
+	OPENBLAS_NUM_THREADS=1 RFBI_BENCH_NO_MC=1 RFBI_BENCH_RFBI=build/openblas/rfbi ./build/openblas/bench
 # each build on the BLAS it names, and the two agreeing on tall buildings
 test-openblas: openblas
 	@$(MAKE) --no-print-directory build/rfbi

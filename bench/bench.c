@@ -15,13 +15,17 @@
 #include "core/spectrum.h"
 #include "../tests/testengine.h"
 
+#include <fcntl.h>
 #include <math.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+extern char **environ;
 
 static double now(void)
 {
@@ -111,20 +115,32 @@ static size_t figs56(config *c)
     return n;
 }
 
+/* The rfbi program the whole-process lines time: RFBI_BENCH_RFBI, or the
+   default build's (make bench-openblas names build/openblas/rfbi). */
+static char *rfbi_program(void)
+{
+    char *p = getenv("RFBI_BENCH_RFBI");
+    return p && *p ? p : "build/rfbi";
+}
+
+/* Seconds to run argv (stdout to /dev/null) and wait for it.  posix_spawn,
+   not fork: glibc's spawns without copying this process's page tables, which
+   for a benchmark holding N = 500 workspaces cost more than rfbi's start. */
 static double run_cli(char *const argv[])
 {
     fflush(stdout);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     double t0 = now();
-    pid_t pid = fork();
-    if (pid == 0) {
-        freopen("/dev/null", "w", stdout);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int ws;
-    waitpid(pid, &ws, 0);
+    pid_t pid;
+    int ws = 0;
+    const int err = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
+    if (err == 0)
+        waitpid(pid, &ws, 0);
     double t = now() - t0;
-    if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) {
+    posix_spawn_file_actions_destroy(&fa);
+    if (err != 0 || !WIFEXITED(ws) || WEXITSTATUS(ws) != 0) {
         fprintf(stderr, "bench: %s failed\n", argv[0]);
         exit(1);
     }
@@ -239,8 +255,8 @@ static void bench_linear(void)
     /* whole processes, alternated, median of 21: the sweep, one
        configuration, and the floor (fork, exec and wait of a program that
        does nothing) */
-    char *sweep[] = {"build/rfbi", "sigma", "Ts=0.001:2.0:0.001", "--format", "csv", NULL};
-    char *one[] = {"build/rfbi", "sigma", "--format", "csv", NULL};
+    char *sweep[] = {rfbi_program(), "sigma", "Ts=0.001:2.0:0.001", "--format", "csv", NULL};
+    char *one[] = {rfbi_program(), "sigma", "--format", "csv", NULL};
     char *none[] = {"/bin/true", NULL};
     double tw[3][21];
     for (int k = 0; k < 21; k++) {
@@ -388,7 +404,7 @@ int main(void)
     printf("| Figs. 5 and 6, every point of every curve (%zu configurations, one core) | <= 50 ms | "
            "%.1f ms |\n",
            npts, median(ts, 5) * 1e3);
-    char *argv[] = {"build/rfbi", "sigma", "Ts=0.001:2.0:0.001", "--format", "csv", NULL};
+    char *argv[] = {rfbi_program(), "sigma", "Ts=0.001:2.0:0.001", "--format", "csv", NULL};
     double tc[7];
     for (int k = 0; k < 7; k++)
         tc[k] = run_cli(argv);
