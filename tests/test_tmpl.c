@@ -429,6 +429,30 @@ static void test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_al
     free(b);
 }
 
+/* The provenance names what the running rfbi holds: it links the reference
+   LAPACK and BLAS statically (Makefile, RFBI_LIBS), so neither is a shared
+   object dladdr can find and the report names the archives the build took
+   from the reference folders; and the cairo that rfbi-fig1 draws with. */
+static void test_the_provenance_names_the_reference_archives_rfbi_holds(void **state)
+{
+    (void)state;
+    char *out = NULL;
+    run_result r = render("L: {{meta lapack}}\n\nB: {{meta blas}}\n\nC: {{meta cairo}}\n",
+                          "/tmp/rfbi-tmpl-provenance.md", &out);
+    if (r.status != 0 || !out)
+        fail_msg("rfbi report: status %d: %s", r.status, r.err);
+    const char *want[] = {"LAPACK 3.", "/lapack/liblapack.a", "/blas/libblas.a", "statically",
+                          "cairo 1."};
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++)
+        if (!strstr(out, want[i]))
+            fail_msg("the provenance lacks '%s': %s", want[i], out);
+    if (strstr(out, ".so"))
+        fail_msg("the provenance names a shared LAPACK or BLAS: %s", out);
+    free(out);
+    run_free(&r);
+    unlink("/tmp/rfbi-tmpl-provenance.md");
+}
+
 static void test_the_design_quantities_match_their_independent_computations(void **state)
 {
     (void)state;
@@ -480,6 +504,7 @@ int main(void)
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),
         cmocka_unit_test(test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike),
         cmocka_unit_test(test_the_design_quantities_match_their_independent_computations),
+        cmocka_unit_test(test_the_provenance_names_the_reference_archives_rfbi_holds),
     };
     return cmocka_run_group_tests_name("tmpl", tests, NULL, NULL);
 }

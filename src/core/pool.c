@@ -112,6 +112,10 @@ int pool_run(const pool_job *job, size_t *bad)
     for (size_t k = 1; k < nt; k++) {
         t[k].all = spread ? &all : NULL;
         t[k].started = pthread_create(&t[k].th, spread ? &attr : NULL, pool_work, &t[k]) == 0;
+        if (!t[k].started && spread) { /* as it would have started */
+            t[k].all = NULL;
+            t[k].started = pthread_create(&t[k].th, NULL, pool_work, &t[k]) == 0;
+        }
     }
     if (spread)
         pthread_attr_destroy(&attr);

@@ -47,12 +47,12 @@ static void real_path(const char *path, char *out, size_t size)
    symbols the dynamic table does not hold) the archive it came from. */
 static void library_of(const char *sym, const char *archive, char *out, size_t size)
 {
+    static const char words[] = "linked statically from ";
     Dl_info info;
     void *p = dlsym(RTLD_DEFAULT, sym);
     if (p && dladdr(p, &info) && info.dli_fname) {
         real_path(info.dli_fname, out, size);
-    } else if (archive && *archive) {
-        static const char words[] = "linked statically from ";
+    } else if (archive && *archive && size > sizeof words) {
         snprintf(out, size, "%s", words);
         real_path(archive, out + sizeof words - 1, size - (sizeof words - 1));
     } else {
