@@ -254,6 +254,51 @@ static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
     model_free(m);
 }
 
+/* A runner keeps its screening of the running peaks between steps (each
+   output's cflag P, and whether its last end came near it): a run after a
+   stronger one must not see the earlier run's: its peaks, their times and
+   its transitions are a fresh runner's, bit for bit.  (The second record is
+   too weak to make the base slip, so every step goes on from the last, and
+   a threshold kept from the first run would pass every end unscreened.) */
+static void test_a_runner_run_again_forgets_the_last_runs_peaks(void **state)
+{
+    (void)state;
+    model_params p;
+    model_params_default(&p);
+    model_damping_set('A', p.n_stories, p.xi);
+    model *m = NULL;
+    double fmax;
+    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, &m, &fmax), RFBI_OK);
+    enum { NPTS = 1500 };
+    double strong[NPTS], weak[NPTS];
+    for (size_t i = 0; i < NPTS; i++) {
+        strong[i] = 4.0 * sin(0.09 * (double)i) * sin(0.013 * (double)i);
+        weak[i] = 0.05 * strong[i] + 0.05 * sin(0.21 * (double)i);
+    }
+    const size_t nq = m->nq;
+    double *pk = malloc(4 * nq * sizeof *pk);
+    timehist_opts o;
+    timehist_opts_default(&o);
+    timehist_runner *r1 = NULL, *r2 = NULL;
+    assert_int_equal(timehist_runner_alloc(m, fmax, 0.01, &o, &r1), RFBI_OK);
+    assert_int_equal(timehist_runner_alloc(m, fmax, 0.01, &o, &r2), RFBI_OK);
+    timehist_summary a = {pk, pk + nq, 0.0, 0, 0.0, 0}, b = {pk + 2 * nq, pk + 3 * nq, 0.0, 0, 0.0, 0};
+    assert_int_equal(timehist_runner_run(r1, strong, NPTS, NULL, NULL, &a), RFBI_OK);
+    assert_int_equal(timehist_runner_run(r1, weak, NPTS, NULL, NULL, &a), RFBI_OK);
+    assert_int_equal(timehist_runner_run(r2, weak, NPTS, NULL, NULL, &b), RFBI_OK);
+    for (size_t k = 0; k < nq; k++) {
+        if (memcmp(&pk[k], &pk[2 * nq + k], sizeof(double)) != 0 ||
+            memcmp(&pk[nq + k], &pk[3 * nq + k], sizeof(double)) != 0)
+            fail_msg("output %zu: peak %.17g at %.17g s after a stronger run, %.17g at %.17g s "
+                     "fresh", k, pk[k], pk[nq + k], pk[2 * nq + k], pk[3 * nq + k]);
+    }
+    assert_int_equal(a.transitions, b.transitions);
+    timehist_runner_free(r1);
+    timehist_runner_free(r2);
+    free(pk);
+    model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -262,6 +307,7 @@ int main(void)
         cmocka_unit_test(test_without_friction_the_steady_response_is_the_frequency_response),
         cmocka_unit_test(test_the_energy_balance_closes_and_the_error_falls_as_h_to_the_fourth),
         cmocka_unit_test(test_a_streamed_history_is_the_stored_one_row_by_row),
+        cmocka_unit_test(test_a_runner_run_again_forgets_the_last_runs_peaks),
     };
     return cmocka_run_group_tests_name("timehist", tests, NULL, NULL);
 }

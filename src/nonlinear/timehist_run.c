@@ -31,6 +31,8 @@ struct timehist_runner {
                                       for its slope): [nq x 2 x ns], [nq x 2] */
     size_t K;
     double *o0, *o1, *orow, *x, *qdd, *P, *tP, *lrow;
+    double *thr;                   /* [nq] cflag P: an end below it is not near the peak */
+    unsigned char *nearb;          /* [nq] the last step's end came to thr or past it */
     double *dend;                  /* [nq] an output's slope at the last step's end ... */
     size_t *dstep, nstep;          /* [nq] ... when dstep[k] is that step's number */
     double pk[SERIES_MAX], dp[SERIES_MAX];
@@ -95,6 +97,8 @@ void timehist_runner_free(timehist_runner *r)
     free(r->qdd);
     free(r->P);
     free(r->tP);
+    free(r->thr);
+    free(r->nearb);
     free(r);
 }
 
@@ -171,7 +175,8 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->qdd = malloc(r->n * sizeof(double))) &&
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
                  (r->dend = malloc(nq * sizeof(double))) &&
-                 (r->dstep = calloc(nq, sizeof(size_t)));
+                 (r->dstep = calloc(nq, sizeof(size_t))) &&
+                 (r->thr = malloc(nq * sizeof(double))) && (r->nearb = malloc(nq));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
     if (st == RFBI_OK && o->method == TIMEHIST_EXACT) {
@@ -230,6 +235,7 @@ static void peak_at(timehist_runner *r, size_t k, double v, double t)
     if (fabs(v) > r->P[k]) {
         r->P[k] = fabs(v);
         r->tP[k] = t;
+        r->thr[k] = r->cflag * r->P[k];
     }
 }
 
@@ -291,12 +297,22 @@ static int step_peaks(timehist_runner *r, int cont)
            either, raises it is data) */
         const double t0 = g->t0, t1 = g->t0 + g->len, cf = r->cflag;
         const int inside = g->len > 0.0;
+        /* A step that goes on from the last one's end in its phase: its
+           start is that end, already in P and screened then (nearb), and P
+           has only grown since; so an output whose end stays below cf P and
+           whose start was below it then has nothing to do here (what the
+           full update below would find for it). */
+        const int after = i == 0 && cont;
         for (size_t k = 0; k < nq; k++) {
+            if (after && !r->nearb[k] && fabs(r->o1[k]) < r->thr[k])
+                continue;
             const double a = fabs(r->o0[k]), b = fabs(r->o1[k]), P0 = r->P[k];
             const double Pa = a > P0 ? a : P0, ta = a > P0 ? t0 : r->tP[k];
             const double P = b > Pa ? b : Pa;
             r->tP[k] = b > Pa ? t1 : ta;
             r->P[k] = P;
+            r->thr[k] = cf * P;
+            r->nearb[k] = b >= cf * P;
             if (!((a >= cf * P) | (b >= cf * P)) || !inside)
                 continue;
             /* the slope at the start is the last step's at its end when the
@@ -396,6 +412,8 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
                 for (size_t k = 0; k < nq; k++) {
                     r->P[k] = fabs(r->o0[k]);
                     r->tP[k] = ti;
+                    r->thr[k] = r->cflag * r->P[k];
+                    r->nearb[k] = 1; /* the start is the peak */
                 }
             }
             /* a row at this point: every point, or the output time that falls on it */
