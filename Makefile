@@ -1,5 +1,5 @@
 # rfbi — build, test, benchmark.
-#   make            build build/rfbi
+#   make            build build/rfbi and build/rfbi-fig1 (Fig. 1, the one that loads cairo)
 #   make test       install missing Debian packages, run every test, then the
 #                   same tests built with AddressSanitizer and UBSan
 #   make report     the main job: figures, report/report.md and report/report.pdf
