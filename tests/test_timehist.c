@@ -221,15 +221,23 @@ static int compare_row(void *ctx, size_t i, double t, double ag, const double *x
     return RFBI_OK;
 }
 
-static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
+/* The default building (N = 5, set A) on the isolator, mu' = 0.05: the
+   model (free it) and its friction capacity *fmax. */
+static model *default_building(double *fmax)
 {
-    (void)state;
     model_params p;
     model_params_default(&p);
     model_damping_set('A', p.n_stories, p.xi);
     model *m = NULL;
+    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, &m, fmax), RFBI_OK);
+    return m;
+}
+
+static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
+{
+    (void)state;
     double fmax;
-    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, &m, &fmax), RFBI_OK);
+    model *m = default_building(&fmax);
     enum { NPTS = 600 };
     double ag[NPTS];
     for (size_t i = 0; i < NPTS; i++)
@@ -263,12 +271,8 @@ static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
 static void test_a_runner_run_again_forgets_the_last_runs_peaks(void **state)
 {
     (void)state;
-    model_params p;
-    model_params_default(&p);
-    model_damping_set('A', p.n_stories, p.xi);
-    model *m = NULL;
     double fmax;
-    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, &m, &fmax), RFBI_OK);
+    model *m = default_building(&fmax);
     enum { NPTS = 1500 };
     double strong[NPTS], weak[NPTS];
     for (size_t i = 0; i < NPTS; i++) {
