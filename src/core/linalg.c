@@ -92,20 +92,27 @@ void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const
         GEMV_ROWS(GEMV_ZERO, GEMV_DIV);
 }
 
+/* A dtrsyl or dtrsyl3 call's outcome: its info as a status, and C (count
+   entries) with the scale LAPACK applied against overflow divided out. */
+static int sylvester_done(lapack_int info, double scale, size_t count, double *C)
+{
+    if (info < 0)
+        return RFBI_ELAPACK;
+    if (info > 0)
+        return RFBI_ESING;
+    if (scale != 1.0)
+        for (size_t i = 0; i < count; i++)
+            C[i] /= scale;
+    return RFBI_OK;
+}
+
 int linalg_sylvester_schur(size_t m, size_t n, const double *T, const double *B, double *C)
 {
     double scale = 1.0;
     lapack_int info = LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, 'N', 'T', 1, (lapack_int)m,
                                           (lapack_int)n, T, (lapack_int)m, B, (lapack_int)n, C,
                                           (lapack_int)m, &scale);
-    if (info < 0)
-        return RFBI_ELAPACK;
-    if (info > 0)
-        return RFBI_ESING;
-    if (scale != 1.0)
-        for (size_t i = 0; i < m * n; i++)
-            C[i] /= scale;
-    return RFBI_OK;
+    return sylvester_done(info, scale, m * n, C);
 }
 
 /* dtrsyl3's workspace for m x n: *liwork integers, a *rows x *cols scale
@@ -146,24 +153,19 @@ int linalg_sylvester_schur_ws(size_t m, size_t n, const double *T, const double 
 {
     lapack_int liwork, rows, cols;
     if (!work || m <= LINALG_SYLVESTER_BLOCKED || n <= LINALG_SYLVESTER_BLOCKED ||
-        !sylvester3_query(m, n, &liwork, &rows, &cols) ||
-        sylvester3_doubles(liwork, rows, cols) > lwork)
+        !sylvester3_query(m, n, &liwork, &rows, &cols))
+        return linalg_sylvester_schur(m, n, T, B, C);
+    const size_t need = sylvester3_doubles(liwork, rows, cols);
+    if (need > lwork)
         return linalg_sylvester_schur(m, n, T, B, C);
     /* the integers first, the scale matrix after them */
     lapack_int *iwork = (lapack_int *)(void *)work;
-    double *swork = work + (sylvester3_doubles(liwork, rows, cols) - (size_t)rows * (size_t)cols);
+    double *swork = work + (need - (size_t)rows * (size_t)cols);
     double scale = 1.0;
     lapack_int info = LAPACKE_dtrsyl3_work(LAPACK_COL_MAJOR, 'N', 'T', 1, (lapack_int)m,
                                            (lapack_int)n, T, (lapack_int)m, B, (lapack_int)n, C,
                                            (lapack_int)m, &scale, iwork, liwork, swork, rows);
-    if (info < 0)
-        return RFBI_ELAPACK;
-    if (info > 0)
-        return RFBI_ESING;
-    if (scale != 1.0)
-        for (size_t i = 0; i < m * n; i++)
-            C[i] /= scale;
-    return RFBI_OK;
+    return sylvester_done(info, scale, m * n, C);
 }
 
 int linalg_spd_inverse(size_t n, double *A)

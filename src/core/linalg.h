@@ -17,12 +17,12 @@
 void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *B, double *C);
 
 /*
- * y (m) = A (m x k, column-major) x (k), y not aliasing A or x: eight rows
- * (then four, then one) at a time, each row's sum in registers over the
- * columns in order (so the sum is the plain left-to-right one, whatever
- * m).  For the small products
- * inside the time steppers, where the column-by-column update of y is bound
- * by its store-to-load latency.  Never fails.
+ * y (m) = A (m x k, column-major) x (k), y not aliasing A or x: twelve,
+ * eight, six or four rows (then one) at a time, each row's sum in registers
+ * over the columns in order (so the sum is the plain left-to-right one,
+ * whatever m).  For the small products inside the time steppers, where the
+ * column-by-column update of y is bound by its store-to-load latency.
+ * Never fails.
  */
 void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y);
 
