@@ -262,12 +262,12 @@ static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
     model_free(m);
 }
 
-/* A runner keeps its screening of the running peaks between steps (each
-   output's cflag P, and whether its last end came near it): a run after a
+/* A runner keeps its running peaks and their screening between steps
+   (whether each output's last end came near its peak): a run after a
    stronger one must not see the earlier run's: its peaks, their times and
    its transitions are a fresh runner's, bit for bit.  (The second record is
    too weak to make the base slip, so every step goes on from the last, and
-   a threshold kept from the first run would pass every end unscreened.) */
+   a peak kept from the first run would hide every end of the second.) */
 static void test_a_runner_run_again_forgets_the_last_runs_peaks(void **state)
 {
     (void)state;

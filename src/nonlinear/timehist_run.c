@@ -31,8 +31,7 @@ struct timehist_runner {
                                       for its slope): [nq x 2 x ns], [nq x 2] */
     size_t K;
     double *o0, *o1, *orow, *x, *qdd, *P, *tP, *lrow;
-    double *thr;                   /* [nq] cflag P: an end below it is not near the peak */
-    unsigned char *nearb;          /* [nq] the last step's end came to thr or past it */
+    unsigned char *nearb;          /* [nq] the last step's end came to cflag P or past it */
     double *dend;                  /* [nq] an output's slope at the last step's end ... */
     size_t *dstep, nstep;          /* [nq] ... when dstep[k] is that step's number */
     double pk[SERIES_MAX], dp[SERIES_MAX];
@@ -97,7 +96,6 @@ void timehist_runner_free(timehist_runner *r)
     free(r->qdd);
     free(r->P);
     free(r->tP);
-    free(r->thr);
     free(r->nearb);
     free(r);
 }
@@ -175,8 +173,7 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->qdd = malloc(r->n * sizeof(double))) &&
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
                  (r->dend = malloc(nq * sizeof(double))) &&
-                 (r->dstep = calloc(nq, sizeof(size_t))) &&
-                 (r->thr = malloc(nq * sizeof(double))) && (r->nearb = malloc(nq));
+                 (r->dstep = calloc(nq, sizeof(size_t))) && (r->nearb = malloc(nq));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
     if (st == RFBI_OK && o->method == TIMEHIST_EXACT) {
@@ -235,7 +232,6 @@ static void peak_at(timehist_runner *r, size_t k, double v, double t)
     if (fabs(v) > r->P[k]) {
         r->P[k] = fabs(v);
         r->tP[k] = t;
-        r->thr[k] = r->cflag * r->P[k];
     }
 }
 
@@ -304,14 +300,13 @@ static int step_peaks(timehist_runner *r, int cont)
            full update below would find for it). */
         const int after = i == 0 && cont;
         for (size_t k = 0; k < nq; k++) {
-            if (after && !r->nearb[k] && fabs(r->o1[k]) < r->thr[k])
+            if (after && !r->nearb[k] && fabs(r->o1[k]) < cf * r->P[k])
                 continue;
             const double a = fabs(r->o0[k]), b = fabs(r->o1[k]), P0 = r->P[k];
             const double Pa = a > P0 ? a : P0, ta = a > P0 ? t0 : r->tP[k];
             const double P = b > Pa ? b : Pa;
             r->tP[k] = b > Pa ? t1 : ta;
             r->P[k] = P;
-            r->thr[k] = cf * P;
             r->nearb[k] = b >= cf * P;
             if (!((a >= cf * P) | (b >= cf * P)) || !inside)
                 continue;
@@ -412,7 +407,6 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
                 for (size_t k = 0; k < nq; k++) {
                     r->P[k] = fabs(r->o0[k]);
                     r->tP[k] = ti;
-                    r->thr[k] = r->cflag * r->P[k];
                     r->nearb[k] = 1; /* the start is the peak */
                 }
             }
