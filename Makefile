@@ -115,6 +115,14 @@ build/obj/%.o: src/%.c $(HDRS)
 # wins): a 2000-point sweep 3 ms (12 %) faster, the same bits (BENCHMARKS.md)
 MODAL_OPT ?= -O3
 build/obj/core/covariance_modal.o build/pic/obj/core/covariance_modal.o: CFLAGS += $(MODAL_OPT)
+# the time domain's loops over the state (ns entries) and the outputs (nq),
+# counts known only at run time: GCC's -O2 cost model ("very cheap")
+# vectorizes no loop that needs a scalar tail, the dynamic one does.  Each
+# entry's operations stay the same and in the same order, so the same bits;
+# the Monte Carlo 5 % faster (BENCHMARKS.md)
+NL_OPT ?= -fvect-cost-model=dynamic
+NL_OBJ := $(patsubst src/%.c,%.o,$(wildcard src/nonlinear/*.c))
+$(addprefix build/obj/,$(NL_OBJ)) $(addprefix build/pic/obj/,$(NL_OBJ)): CFLAGS += $(NL_OPT)
 build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
 # only the CLI carries the version, so a new version recompiles main.o alone

@@ -228,9 +228,10 @@ static void test_the_exponential_of_a_damped_rotation_is_its_closed_form(void **
     assert_int_equal(linalg_expm(1, bad, eb, wb), RFBI_EINVAL);
 }
 
-static void test_the_small_products_are_the_plain_sums_in_column_order(void **state)
+/* The linalg_gemv family against the naive loops, bit for bit, on the
+   instruction set linalg_simd has chosen. */
+static void products_are_the_plain_sums(void)
 {
-    (void)state;
     /* every row count from 1 to 31 (the blocks of twelve, eight, six and
        four, and the rows left over) and column counts 1 to 15: linalg_gemv,
        linalg_gemv_from (also in place, y = e) and linalg_gemv_div (with and
@@ -273,6 +274,36 @@ static void test_the_small_products_are_the_plain_sums_in_column_order(void **st
         }
 }
 
+static void test_the_small_products_are_the_plain_sums_in_column_order(void **state)
+{
+    (void)state;
+    print_message("linalg_simd: %s\n", linalg_simd() == LINALG_SIMD_AVX2 ? "AVX2" : "baseline");
+    products_are_the_plain_sums();
+}
+
+static void test_the_baseline_products_are_the_same_sums_as_the_avx2_ones(void **state)
+{
+    (void)state;
+    /* where the processor has AVX2 it is the choice, and both kernels give
+       the naive loops' bits; where it lacks it, AVX2 is refused */
+    const int had = linalg_simd();
+#if defined(__x86_64__) && defined(__GNUC__)
+    assert_int_equal(had, __builtin_cpu_supports("avx2") ? LINALG_SIMD_AVX2 : LINALG_SIMD_BASE);
+#endif
+    assert_int_equal(linalg_simd_set(LINALG_SIMD_BASE), RFBI_OK);
+    assert_int_equal(linalg_simd(), LINALG_SIMD_BASE);
+    products_are_the_plain_sums();
+    if (had == LINALG_SIMD_AVX2) {
+        assert_int_equal(linalg_simd_set(LINALG_SIMD_AVX2), RFBI_OK);
+        products_are_the_plain_sums();
+    } else {
+        assert_int_equal(linalg_simd_set(LINALG_SIMD_AVX2), RFBI_EINVAL);
+        print_message("no AVX2 here: the baseline kernels alone were compared\n");
+    }
+    assert_int_equal(linalg_simd_set(7), RFBI_EINVAL);
+    assert_int_equal(linalg_simd(), had);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -282,6 +313,7 @@ int main(void)
         cmocka_unit_test(test_a_singular_sylvester_equation_is_reported),
         cmocka_unit_test(test_the_exponential_of_a_damped_rotation_is_its_closed_form),
         cmocka_unit_test(test_the_small_products_are_the_plain_sums_in_column_order),
+        cmocka_unit_test(test_the_baseline_products_are_the_same_sums_as_the_avx2_ones),
         cmocka_unit_test(test_the_small_lu_solve_is_lapacks_dgesv),
         cmocka_unit_test(test_a_singular_matrix_is_reported_by_the_small_lu),
     };

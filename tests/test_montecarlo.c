@@ -27,6 +27,7 @@
 #include "core/model.h"
 #include "nonlinear/montecarlo.h"
 #include "core/errors.h"
+#include "core/linalg.h"
 #include "testutil.h"
 #include "testengine.h"
 
@@ -260,6 +261,42 @@ static void test_the_numbers_do_not_depend_on_the_threads(void **state)
     }
 }
 
+static void test_the_numbers_do_not_depend_on_the_instruction_set(void **state)
+{
+    (void)state;
+    /* the whole ensemble, stick-slip and peaks, with the small products on
+       the baseline kernels and on AVX2 (where the processor has it): the
+       same bits */
+    const int had = linalg_simd();
+    if (had != LINALG_SIMD_AVX2) {
+        print_message("no AVX2 here: nothing to compare\n");
+        skip();
+    }
+    config c;
+    make_config(&c, (const char *const[]){"mu", "0.05", NULL});
+    montecarlo_opts o;
+    montecarlo_opts_default(&o);
+    o.samples = 12;
+    o.duration = 5.0;
+    o.threads = 1;
+    double *ms[2], *pk[2];
+    model *m[2];
+    montecarlo_plan plan;
+    for (int t = 0; t < 2; t++) {
+        assert_int_equal(linalg_simd_set(t ? LINALG_SIMD_BASE : LINALG_SIMD_AVX2), RFBI_OK);
+        config cc = c;
+        ensemble(&cc, 0.05 * 6.0 * RFBI_G, &o, &m[t], &ms[t], &pk[t], &plan);
+    }
+    assert_int_equal(linalg_simd_set(had), RFBI_OK);
+    assert_memory_equal(ms[0], ms[1], o.samples * m[0]->nq * sizeof(double));
+    assert_memory_equal(pk[0], pk[1], o.samples * m[0]->nq * sizeof(double));
+    for (int t = 0; t < 2; t++) {
+        free(ms[t]);
+        free(pk[t]);
+        model_free(m[t]);
+    }
+}
+
 static void test_friction_makes_the_base_move_less(void **state)
 {
     (void)state;
@@ -299,6 +336,7 @@ int main(void)
         cmocka_unit_test(test_without_friction_the_ensemble_sigma_is_the_exact_sigma),
         cmocka_unit_test(test_the_95_percent_interval_covers_95_percent_of_the_time),
         cmocka_unit_test(test_the_numbers_do_not_depend_on_the_threads),
+        cmocka_unit_test(test_the_numbers_do_not_depend_on_the_instruction_set),
         cmocka_unit_test(test_friction_makes_the_base_move_less),
     };
     return cmocka_run_group_tests_name("montecarlo", tests, NULL, NULL);

@@ -72,24 +72,102 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
 #define GEMV_ADD_DIV(i, v) (y[r + (i)] = ((v) + e[r + (i)]) / d)
 #define GEMV_DIV(i, v) (y[r + (i)] = (v) / d)
 
+/* Each kernel of the family twice where the compiler can target x86-64's
+   AVX2 (four doubles a vector, where the baseline has SSE2's two): the same
+   loops, so the same operations on each element in the same order, hence
+   the same bits (AVX2 brings no fused multiply-add, and -std=c11 contracts
+   none); only fewer instructions.  linalg_simd picks one at run time. */
+#define GEMV_KERNELS(SFX, ATTR)                                                \
+    ATTR static void gemv_##SFX(size_t m, size_t k, const double *A,          \
+                                const double *x, double *y)                    \
+    {                                                                          \
+        GEMV_ROWS(GEMV_ZERO, GEMV_PLAIN);                                      \
+    }                                                                          \
+    ATTR static void gemv_from_##SFX(size_t m, size_t k, const double *A,     \
+                                     const double *x, const double *e,        \
+                                     double *y)                                \
+    {                                                                          \
+        GEMV_ROWS(GEMV_FROM_E, GEMV_PLAIN);                                    \
+    }                                                                          \
+    ATTR static void gemv_div_##SFX(size_t m, size_t k, const double *A,      \
+                                    const double *x, const double *e,         \
+                                    double d, double *y)                       \
+    {                                                                          \
+        if (e)                                                                 \
+            GEMV_ROWS(GEMV_ZERO, GEMV_ADD_DIV);                                \
+        else                                                                   \
+            GEMV_ROWS(GEMV_ZERO, GEMV_DIV);                                    \
+    }
+
+GEMV_KERNELS(base, )
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define LINALG_HAVE_AVX2 1
+GEMV_KERNELS(avx2, __attribute__((target("avx2"))))
+
+/* AVX2 where the processor has it (and the system saves its registers),
+   asked once, before main; linalg_simd_set may change it. */
+static int use_avx2;
+
+__attribute__((constructor)) static void simd_detect(void)
+{
+    __builtin_cpu_init();
+    use_avx2 = __builtin_cpu_supports("avx2") != 0;
+}
+#else
+#define LINALG_HAVE_AVX2 0
+static const int use_avx2 = 0;
+#endif
+
+int linalg_simd(void) { return use_avx2 ? LINALG_SIMD_AVX2 : LINALG_SIMD_BASE; }
+
+int linalg_simd_set(int simd)
+{
+    if (simd != LINALG_SIMD_BASE && simd != LINALG_SIMD_AVX2)
+        return RFBI_EINVAL;
+#if LINALG_HAVE_AVX2
+    if (simd == LINALG_SIMD_AVX2 && !__builtin_cpu_supports("avx2"))
+        return RFBI_EINVAL;
+    use_avx2 = simd == LINALG_SIMD_AVX2;
+    return RFBI_OK;
+#else
+    return simd == LINALG_SIMD_BASE ? RFBI_OK : RFBI_EINVAL;
+#endif
+}
+
 void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y)
 {
-    GEMV_ROWS(GEMV_ZERO, GEMV_PLAIN);
+#if LINALG_HAVE_AVX2
+    if (use_avx2) {
+        gemv_avx2(m, k, A, x, y);
+        return;
+    }
+#endif
+    gemv_base(m, k, A, x, y);
 }
 
 void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, const double *e,
                       double *y)
 {
-    GEMV_ROWS(GEMV_FROM_E, GEMV_PLAIN);
+#if LINALG_HAVE_AVX2
+    if (use_avx2) {
+        gemv_from_avx2(m, k, A, x, e, y);
+        return;
+    }
+#endif
+    gemv_from_base(m, k, A, x, e, y);
 }
 
 void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const double *e,
                      double d, double *y)
 {
-    if (e)
-        GEMV_ROWS(GEMV_ZERO, GEMV_ADD_DIV);
-    else
-        GEMV_ROWS(GEMV_ZERO, GEMV_DIV);
+#if LINALG_HAVE_AVX2
+    if (use_avx2) {
+        gemv_div_avx2(m, k, A, x, e, d, y);
+        return;
+    }
+#endif
+    gemv_div_base(m, k, A, x, e, d, y);
 }
 
 /* A dtrsyl or dtrsyl3 call's outcome: its info as a status, and C (count

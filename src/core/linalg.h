@@ -46,6 +46,19 @@ void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const
                      double d, double *y);
 
 /*
+ * The linalg_gemv family's instruction set, chosen at start-up: AVX2 on an
+ * x86-64 processor that has it, else the baseline (SSE2 on x86-64).  Both
+ * run the same loops, each element's products and sums in the same order,
+ * so they give the same bits; AVX2 takes fewer instructions.
+ * linalg_simd_set(LINALG_SIMD_BASE) keeps to the baseline (for the tests
+ * that compare the two; call it before other threads start).  Errors:
+ * RFBI_EINVAL (an unknown choice, or AVX2 where the processor lacks it).
+ */
+enum { LINALG_SIMD_BASE = 0, LINALG_SIMD_AVX2 = 1 };
+int linalg_simd(void);
+int linalg_simd_set(int simd);
+
+/*
  * Solve T X + X B' = C in place (C is m x n, leading dimension m) for
  * quasi-triangular real Schur forms T (m x m) and B (n x n), by
  * LAPACKE_dtrsyl; the scale LAPACK applies against overflow is divided out.

@@ -33,6 +33,8 @@ struct stickslip {
     size_t series_of, series_K;    /* the segment it belongs to (SIZE_MAX: none), its order */
     double *Rv, Rvb[K_MAX + 1], Rvf[K_MAX + 1]; /* rows of q_0' while slipping */
     double *Rh, Rhb[K_MAX + 1], Rhf[K_MAX + 1]; /* rows of the holding force while stuck */
+    double *RvT, *RhT;             /* [(K + 1) x ns] the same rows as columns, for
+                                      linalg_gemv (event_series) */
     double gp[K_MAX + 1], dgp[K_MAX + 1]; /* an event's series, its derivative */
     double *in, *in2;              /* [ns + 3] the product's input (in: segment 0's x0) */
     double eslope, eslope_s;       /* the event function's slope at the state (and the
@@ -59,6 +61,8 @@ void stickslip_free(stickslip *w)
     free(w->hx);
     free(w->Rv);
     free(w->Rh);
+    free(w->RvT);
+    free(w->RhT);
     free(w->xbuf);
     free(w->in);
     free(w->in2);
@@ -180,7 +184,9 @@ static int arrays_alloc(stickslip *w, size_t n)
              (w->series = calloc((K_MAX + 1) * ns, sizeof(double))) &&
              (w->force = calloc(ns, sizeof(double))) &&
              (w->Rv = calloc((K_MAX + 1) * ns, sizeof(double))) &&
-             (w->Rh = calloc((K_MAX + 1) * ns, sizeof(double)));
+             (w->Rh = calloc((K_MAX + 1) * ns, sizeof(double))) &&
+             (w->RvT = calloc((K_MAX + 1) * ns, sizeof(double))) &&
+             (w->RhT = calloc((K_MAX + 1) * ns, sizeof(double)));
     for (int p = 0; p < 2 && ok; p++)
         ok = (w->A[p] = malloc(ns * ns * sizeof(double))) &&
              (w->Ab[p] = malloc(n * ns * sizeof(double))) &&
@@ -288,6 +294,11 @@ int stickslip_alloc(const stickslip_system *s, double h, stickslip **out)
     ev[w->n] = 1.0;
     stickslip_rows(w, STICKSLIP_SLIP, ev, w->K, w->Rv, w->Rvb, w->Rvf);
     stickslip_rows(w, STICKSLIP_STICK, w->hx, w->K, w->Rh, w->Rhb, w->Rhf);
+    for (size_t j = 0; j <= w->K; j++)
+        for (size_t q = 0; q < w->ns; q++) {
+            w->RvT[j + q * (w->K + 1)] = w->Rv[j * w->ns + q];
+            w->RhT[j + q * (w->K + 1)] = w->Rh[j * w->ns + q];
+        }
     *out = w;
     return RFBI_OK;
 }
@@ -396,10 +407,14 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
         if (k == 2)
             for (size_t r = 0; r < ns; r++)
                 e[r] = w->b[p][r] * g->s;
-        for (size_t r = 0; r < n; r++) {
-            const double v = held && r == 0 ? 0.0 : 0.0 + prev[n + r];
-            cur[r] = (k <= 2 ? v + e[r] : v) / dk;
-        }
+        if (k <= 2)
+            for (size_t r = 0; r < n; r++)
+                cur[r] = ((0.0 + prev[n + r]) + e[r]) / dk;
+        else
+            for (size_t r = 0; r < n; r++)
+                cur[r] = (0.0 + prev[n + r]) / dk;
+        if (held)
+            cur[0] = (k <= 2 ? 0.0 + e[0] : 0.0) / dk;
         linalg_gemv_div(n, ns, w->Ab[p], prev, k <= 2 ? e + n : NULL, dk, cur + n);
     }
     w->series_of = key;
@@ -423,11 +438,12 @@ static void series_eval_at(stickslip *w, size_t i, int end, double tau, double *
 {
     series_build_at(w, i, end, order_for(w, fabs(tau)));
     const size_t ns = w->ns, K = w->series_K;
-    const double *c = w->series;
-    memcpy(x, c + K * ns, ns * sizeof *x);
+    const double *restrict c = w->series;
+    double *restrict y = x; /* (never the series) */
+    memcpy(y, c + K * ns, ns * sizeof *y);
     for (size_t k = K; k-- > 0;)
         for (size_t r = 0; r < ns; r++)
-            x[r] = x[r] * tau + c[k * ns + r];
+            y[r] = y[r] * tau + c[k * ns + r];
 }
 
 static void series_eval(stickslip *w, size_t i, double tau, double *x)
@@ -470,17 +486,15 @@ void stickslip_rows(const stickslip *w, int phase, const double *l, size_t J, do
     }
 }
 
-void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const double *R,
-                       const double *Rb, const double *Rf, double la, double lf, double *p)
+/* The rest of stickslip_fseries: p[j] holds R_j . x0 on entry. */
+static void fseries_finish(const stickslip *w, const stickslip_segment *g, const double *Rb,
+                           const double *Rf, double la, double lf, double *p)
 {
-    const size_t ns = w->ns, K = w->K;
+    const size_t K = w->K;
     const double d = (double)g->dir;
     double fact = 1.0;
     for (size_t j = 0; j <= K; j++) {
-        const double *r = R + j * ns;
-        double v = 0.0;
-        for (size_t q = 0; q < ns; q++)
-            v += r[q] * g->x0[q];
+        double v = p[j];
         if (j == 0) {
             v += la * g->a0 + d * lf;
         } else {
@@ -493,6 +507,32 @@ void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const dou
         }
         p[j] = v / fact;
     }
+}
+
+void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const double *R,
+                       const double *Rb, const double *Rf, double la, double lf, double *p)
+{
+    const size_t ns = w->ns, K = w->K;
+    for (size_t j = 0; j <= K; j++) {
+        const double *r = R + j * ns;
+        double v = 0.0;
+        for (size_t q = 0; q < ns; q++)
+            v += r[q] * g->x0[q];
+        p[j] = v;
+    }
+    fseries_finish(w, g, Rb, Rf, la, lf, p);
+}
+
+/* The event function's series on segment g (stickslip_fseries of q_0'
+   while slipping, of the holding force while stuck), its K + 1 dot
+   products as one linalg_gemv on the rows' columns: each sum the same,
+   in the same order, so the same bits. */
+static void event_series(const stickslip *w, const stickslip_segment *g, double *p)
+{
+    const int slip = g->phase == STICKSLIP_SLIP;
+    linalg_gemv(w->K + 1, w->ns, slip ? w->RvT : w->RhT, g->x0, p);
+    fseries_finish(w, g, slip ? w->Rvb : w->Rhb, slip ? w->Rvf : w->Rhf, slip ? 0.0 : w->ha, 0.0,
+                   p);
 }
 
 double stickslip_fslope(const stickslip *w, const double *R, const double *Rb, const double *Rf,
@@ -643,7 +683,7 @@ int stickslip_step(stickslip *w, double a0, double a1)
                 if (maybe) {
                     /* the function's own series, its extremum inside */
                     double *gp = w->gp;
-                    stickslip_fseries(w, g, R, Rb, Rf, la, 0.0, gp);
+                    event_series(w, g, gp);
                     for (size_t k = 0; k < w->K; k++)
                         w->dgp[k] = (double)(k + 1) * gp[k + 1];
                     double tx;
@@ -673,15 +713,16 @@ int stickslip_step(stickslip *w, double a0, double a1)
         double *gp = w->gp, g0, g1, sg = 0.0;
         /* (the bracket: the segment, or its start to the inside extremum) */
         const int inside = thi < rem;
+        /* (an event inside has its series in gp already) */
+        if (!inside)
+            event_series(w, g, gp);
         if (w->phase == STICKSLIP_SLIP) {
-            stickslip_fseries(w, g, w->Rv, w->Rvb, w->Rvf, 0.0, 0.0, gp);
             for (size_t k = 0; k <= K; k++)
                 gp[k] *= (double)w->dir;
             g0 = gp[0];
             g1 = (double)w->dir * (inside ? gthi : x1[n]);
         } else {
             sg = inside ? sgi : Fend > 0.0 ? 1.0 : -1.0;
-            stickslip_fseries(w, g, w->Rh, w->Rhb, w->Rhf, w->ha, 0.0, gp);
             for (size_t k = 0; k <= K; k++)
                 gp[k] *= sg;
             gp[0] -= w->fmax;

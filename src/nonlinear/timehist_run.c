@@ -10,6 +10,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,7 +32,11 @@ struct timehist_runner {
                                       for its slope): [nq x 2 x ns], [nq x 2] */
     size_t K;
     double *o0, *o1, *orow, *x, *qdd, *P, *tP, *lrow;
-    unsigned char *nearb;          /* [nq] the last step's end came to cflag P or past it */
+    double *gate;                  /* [nq] cflag P as of an output's last update (a refine
+                                      may raise P since), or 0 where the last step's end
+                                      came to cflag P or past it: an end below has no work */
+    size_t *work;                  /* [nq] step_peaks' list of the outputs with work */
+    unsigned char *pass;           /* [nq rounded up to 8] step_peaks' tests (zeros past nq) */
     double *dend;                  /* [nq] an output's slope at the last step's end ... */
     size_t *dstep, nstep;          /* [nq] ... when dstep[k] is that step's number */
     double pk[SERIES_MAX], dp[SERIES_MAX];
@@ -96,7 +101,9 @@ void timehist_runner_free(timehist_runner *r)
     free(r->qdd);
     free(r->P);
     free(r->tP);
-    free(r->nearb);
+    free(r->gate);
+    free(r->work);
+    free(r->pass);
     free(r);
 }
 
@@ -173,7 +180,9 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->qdd = malloc(r->n * sizeof(double))) &&
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
                  (r->dend = malloc(nq * sizeof(double))) &&
-                 (r->dstep = calloc(nq, sizeof(size_t))) && (r->nearb = malloc(nq));
+                 (r->dstep = calloc(nq, sizeof(size_t))) && (r->gate = malloc(nq * sizeof(double))) &&
+                 (r->work = malloc(nq * sizeof(size_t))) &&
+                 (r->pass = calloc((nq + 7) / 8 * 8, 1));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
     if (st == RFBI_OK && o->method == TIMEHIST_EXACT) {
@@ -281,6 +290,9 @@ static int step_peaks(timehist_runner *r, int cont)
 {
     const stickslip_segment *sg;
     const size_t nseg = stickslip_segments(r->ss, &sg), nq = r->nq, step = ++r->nstep;
+    double *const P = r->P, *const tP = r->tP;
+    double *const gate = r->gate;
+    size_t *const work = r->work;
     for (size_t i = 0; i < nseg; i++) {
         const stickslip_segment *g = &sg[i];
         const int p = g->phase == STICKSLIP_STICK;
@@ -288,27 +300,49 @@ static int step_peaks(timehist_runner *r, int cont)
         if (i > 0)
             outputs(r, p, g->dir, g->x0, g->a0, r->o0);
         outputs(r, p, g->dir, g->x1, a1, r->o1);
+        const double *const o0 = r->o0, *const o1 = r->o1;
         /* the ends; then, only where an end is near its peak, the inside
            (the running peak and its time without branches: which end, if
            either, raises it is data) */
         const double t0 = g->t0, t1 = g->t0 + g->len, cf = r->cflag;
         const int inside = g->len > 0.0;
-        /* A step that goes on from the last one's end in its phase: its
-           start is that end, already in P and screened then (nearb), and P
+        /* The outputs with work here, listed first in a loop of no calls.
+           A step that goes on from the last one's end in its phase: its
+           start is that end, already in P and screened then (gate), and P
            has only grown since; so an output whose end stays below cf P and
            whose start was below it then has nothing to do here (what the
            full update below would find for it). */
-        const int after = i == 0 && cont;
-        for (size_t k = 0; k < nq; k++) {
-            if (after && !r->nearb[k] && fabs(r->o1[k]) < cf * r->P[k])
-                continue;
-            const double a = fabs(r->o0[k]), b = fabs(r->o1[k]), P0 = r->P[k];
-            const double Pa = a > P0 ? a : P0, ta = a > P0 ? t0 : r->tP[k];
-            const double P = b > Pa ? b : Pa;
-            r->tP[k] = b > Pa ? t1 : ta;
-            r->P[k] = P;
-            r->nearb[k] = b >= cf * P;
-            if (!((a >= cf * P) | (b >= cf * P)) || !inside)
+        size_t nw = 0;
+        if (i == 0 && cont) {
+            /* each output's test, in a loop the compiler vectorizes; then
+               the list, eight tests (a word of them) at a time */
+            unsigned char *const pass = r->pass;
+            for (size_t k = 0; k < nq; k++)
+                pass[k] = !(fabs(o1[k]) < gate[k]);
+            for (size_t k0 = 0; k0 < nq; k0 += 8) {
+                uint64_t word;
+                memcpy(&word, pass + k0, sizeof word);
+                if (!word)
+                    continue;
+                for (size_t k = k0; k < k0 + 8 && k < nq; k++) {
+                    work[nw] = k;
+                    nw += pass[k];
+                }
+            }
+        } else {
+            for (size_t k = 0; k < nq; k++)
+                work[k] = k;
+            nw = nq;
+        }
+        for (size_t w = 0; w < nw; w++) {
+            const size_t k = work[w];
+            const double a = fabs(o0[k]), b = fabs(o1[k]), P0 = P[k];
+            const double Pa = a > P0 ? a : P0, ta = a > P0 ? t0 : tP[k];
+            const double Pk = b > Pa ? b : Pa;
+            tP[k] = b > Pa ? t1 : ta;
+            P[k] = Pk;
+            gate[k] = b >= cf * Pk ? 0.0 : cf * Pk;
+            if (!((a >= cf * Pk) | (b >= cf * Pk)) || !inside)
                 continue;
             /* the slope at the start is the last step's at its end when the
                phase goes on (kept from there), else computed */
@@ -322,8 +356,8 @@ static int step_peaks(timehist_runner *r, int cont)
             }
             double th;
             if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
-                fabs(poly_hermite_extremum(r->o0[k], r->o1[k], d0, d1, g->len, &th)) >=
-                    r->hflag * r->P[k]) {
+                fabs(poly_hermite_extremum(o0[k], o1[k], d0, d1, g->len, &th)) >=
+                    r->hflag * P[k]) {
                 int st = refine(r, i, g, k, d0, d1);
                 if (st != RFBI_OK)
                     return st;
@@ -407,7 +441,7 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
                 for (size_t k = 0; k < nq; k++) {
                     r->P[k] = fabs(r->o0[k]);
                     r->tP[k] = ti;
-                    r->nearb[k] = 1; /* the start is the peak */
+                    r->gate[k] = 0.0; /* the start is the peak */
                 }
             }
             /* a row at this point: every point, or the output time that falls on it */
