@@ -10,7 +10,6 @@
 
 #include <float.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,7 +35,6 @@ struct timehist_runner {
                                       may raise P since), or 0 where the last step's end
                                       came to cflag P or past it: an end below has no work */
     size_t *work;                  /* [nq] step_peaks' list of the outputs with work */
-    unsigned char *pass;           /* [nq rounded up to 8] step_peaks' tests (zeros past nq) */
     double *dend;                  /* [nq] an output's slope at the last step's end ... */
     size_t *dstep, nstep;          /* [nq] ... when dstep[k] is that step's number */
     double pk[SERIES_MAX], dp[SERIES_MAX];
@@ -103,7 +101,6 @@ void timehist_runner_free(timehist_runner *r)
     free(r->tP);
     free(r->gate);
     free(r->work);
-    free(r->pass);
     free(r);
 }
 
@@ -181,8 +178,7 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
                  (r->dend = malloc(nq * sizeof(double))) &&
                  (r->dstep = calloc(nq, sizeof(size_t))) && (r->gate = malloc(nq * sizeof(double))) &&
-                 (r->work = malloc(nq * sizeof(size_t))) &&
-                 (r->pass = calloc((nq + 7) / 8 * 8, 1));
+                 (r->work = malloc(nq * sizeof(size_t)));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
     if (st == RFBI_OK && o->method == TIMEHIST_EXACT) {
@@ -314,20 +310,9 @@ static int step_peaks(timehist_runner *r, int cont)
            full update below would find for it). */
         size_t nw = 0;
         if (i == 0 && cont) {
-            /* each output's test, in a loop the compiler vectorizes; then
-               the list, eight tests (a word of them) at a time */
-            unsigned char *const pass = r->pass;
-            for (size_t k = 0; k < nq; k++)
-                pass[k] = !(fabs(o1[k]) < gate[k]);
-            for (size_t k0 = 0; k0 < nq; k0 += 8) {
-                uint64_t word;
-                memcpy(&word, pass + k0, sizeof word);
-                if (!word)
-                    continue;
-                for (size_t k = k0; k < k0 + 8 && k < nq; k++) {
-                    work[nw] = k;
-                    nw += pass[k];
-                }
+            for (size_t k = 0; k < nq; k++) {
+                work[nw] = k;
+                nw += !(fabs(o1[k]) < gate[k]);
             }
         } else {
             for (size_t k = 0; k < nq; k++)
