@@ -294,11 +294,8 @@ int stickslip_alloc(const stickslip_system *s, double h, stickslip **out)
     ev[w->n] = 1.0;
     stickslip_rows(w, STICKSLIP_SLIP, ev, w->K, w->Rv, w->Rvb, w->Rvf);
     stickslip_rows(w, STICKSLIP_STICK, w->hx, w->K, w->Rh, w->Rhb, w->Rhf);
-    for (size_t j = 0; j <= w->K; j++)
-        for (size_t q = 0; q < w->ns; q++) {
-            w->RvT[j + q * (w->K + 1)] = w->Rv[j * w->ns + q];
-            w->RhT[j + q * (w->K + 1)] = w->Rh[j * w->ns + q];
-        }
+    stickslip_rows_cols(w, w->Rv, w->RvT);
+    stickslip_rows_cols(w, w->Rh, w->RhT);
     *out = w;
     return RFBI_OK;
 }
@@ -523,16 +520,28 @@ void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const dou
     fseries_finish(w, g, Rb, Rf, la, lf, p);
 }
 
-/* The event function's series on segment g (stickslip_fseries of q_0'
-   while slipping, of the holding force while stuck), its K + 1 dot
-   products as one linalg_gemv on the rows' columns: each sum the same,
-   in the same order, so the same bits. */
+void stickslip_fseries_cols(const stickslip *w, const stickslip_segment *g, const double *RT,
+                            const double *Rb, const double *Rf, double la, double lf, double *p)
+{
+    linalg_gemv(w->K + 1, w->ns, RT, g->x0, p);
+    fseries_finish(w, g, Rb, Rf, la, lf, p);
+}
+
+void stickslip_rows_cols(const stickslip *w, const double *R, double *RT)
+{
+    const size_t K = w->K, ns = w->ns;
+    for (size_t j = 0; j <= K; j++)
+        for (size_t q = 0; q < ns; q++)
+            RT[j + q * (K + 1)] = R[j * ns + q];
+}
+
+/* The event function's series on segment g: of q_0' while slipping, of
+   the holding force while stuck. */
 static void event_series(const stickslip *w, const stickslip_segment *g, double *p)
 {
     const int slip = g->phase == STICKSLIP_SLIP;
-    linalg_gemv(w->K + 1, w->ns, slip ? w->RvT : w->RhT, g->x0, p);
-    fseries_finish(w, g, slip ? w->Rvb : w->Rhb, slip ? w->Rvf : w->Rhf, slip ? 0.0 : w->ha, 0.0,
-                   p);
+    stickslip_fseries_cols(w, g, slip ? w->RvT : w->RhT, slip ? w->Rvb : w->Rhb,
+                           slip ? w->Rvf : w->Rhf, slip ? 0.0 : w->ha, 0.0, p);
 }
 
 double stickslip_fslope(const stickslip *w, const double *R, const double *Rb, const double *Rf,

@@ -168,6 +168,20 @@ void stickslip_fseries(const stickslip *w, const stickslip_segment *g, const dou
                        const double *Rb, const double *Rf, double la, double lf, double *p);
 
 /*
+ * stickslip_rows' R[0..K] (K = stickslip_order) as the columns of RT
+ * [(K + 1) x ns]: RT[j + q (K + 1)] = R[j ns + q].  Never fails.
+ */
+void stickslip_rows_cols(const stickslip *w, const double *R, double *RT);
+
+/*
+ * stickslip_fseries from the rows as columns (stickslip_rows_cols): its
+ * K + 1 dot products as one linalg_gemv, each sum the same and in the same
+ * order, so the same bits, in fewer instructions.  Never fails.
+ */
+void stickslip_fseries_cols(const stickslip *w, const stickslip_segment *g, const double *RT,
+                            const double *Rb, const double *Rf, double la, double lf, double *p);
+
+/*
  * The slope d/dt of l . x + la yg'' at state x under yg'' = a rising at s,
  * in direction d, from l's rows (stickslip_rows, J >= 1): R_1 . x + Rb_0 a
  * + d Rf_0 + la s.  Never fails.

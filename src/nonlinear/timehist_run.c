@@ -28,7 +28,10 @@ struct timehist_runner {
     double *Aq[2];                 /* [n x ns]: q'' = Aq x + bq a + d fq */
     double *bq[2], *fq[2];         /* [n] */
     double *R[2], *Rb[2], *Rf[2];  /* each output's rows L and L A (stickslip_rows,
-                                      for its slope): [nq x 2 x ns], [nq x 2] */
+                                      for its slope): [nq x 2 x ns], and its Rb, Rf to
+                                      order K: [nq x (K + 1)] */
+    double *RT[2];                 /* [nq x (K + 1) x ns] each output's rows to order K
+                                      as columns (stickslip_rows_cols), for its series */
     size_t K;
     double *o0, *o1, *orow, *x, *qdd, *P, *tP, *lrow;
     double *gate;                  /* [nq] cflag P as of an output's last update (a refine
@@ -88,6 +91,7 @@ void timehist_runner_free(timehist_runner *r)
         free(r->R[p]);
         free(r->Rb[p]);
         free(r->Rf[p]);
+        free(r->RT[p]);
     }
     free(r->lrow);
     free(r->dend);
@@ -110,9 +114,14 @@ void timehist_runner_free(timehist_runner *r)
 static int output_maps(timehist_runner *r)
 {
     const size_t n = r->n, ns = r->ns, nq = r->nq;
-    double *z = r->x, *qdd = r->qdd, *L = malloc(nq * ns * sizeof *L);
-    if (!L)
+    const size_t K = r->K;
+    double *z = r->x, *qdd = r->qdd, *L = malloc(nq * ns * sizeof *L),
+           *Rk = malloc((K + 1) * ns * sizeof *Rk);
+    if (!L || !Rk) {
+        free(L);
+        free(Rk);
         return RFBI_ENOMEM;
+    }
     for (int p = 0; p < 2; p++) {
         const stickslip_phase ph = stickslip_phase_of(r->ss, p);
         for (size_t j = 0; j < ns; j++) {
@@ -139,11 +148,14 @@ static int output_maps(timehist_runner *r)
         for (size_t k = 0; k < nq; k++) {
             for (size_t j = 0; j < ns; j++)
                 r->lrow[j] = L[k + j * nq];
-            stickslip_rows(r->ss, p, r->lrow, 1, r->R[p] + k * 2 * ns, r->Rb[p] + k * 2,
-                           r->Rf[p] + k * 2);
+            stickslip_rows(r->ss, p, r->lrow, K, Rk, r->Rb[p] + k * (K + 1),
+                           r->Rf[p] + k * (K + 1));
+            memcpy(r->R[p] + k * 2 * ns, Rk, 2 * ns * sizeof *Rk);
+            stickslip_rows_cols(r->ss, Rk, r->RT[p] + k * (K + 1) * ns);
         }
     }
     free(L);
+    free(Rk);
     return RFBI_OK;
 }
 
@@ -192,8 +204,9 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                      (r->bq[p] = malloc(n * sizeof(double))) &&
                      (r->fq[p] = malloc(n * sizeof(double))) &&
                      (r->R[p] = malloc(nq * 2 * ns * sizeof(double))) &&
-                     (r->Rb[p] = malloc(nq * 2 * sizeof(double))) &&
-                     (r->Rf[p] = malloc(nq * 2 * sizeof(double))) &&
+                     (r->Rb[p] = malloc(nq * (r->K + 1) * sizeof(double))) &&
+                     (r->Rf[p] = malloc(nq * (r->K + 1) * sizeof(double))) &&
+                     (r->RT[p] = malloc(nq * (r->K + 1) * ns * sizeof(double))) &&
                      (r->la[p] = malloc(nq * sizeof(double))) &&
                      (r->lf[p] = malloc(nq * sizeof(double)));
             st = ok ? output_maps(r) : RFBI_ENOMEM;
@@ -245,29 +258,20 @@ static double slope(const timehist_runner *r, const stickslip_segment *g, size_t
                     const double *x, double a)
 {
     const int p = g->phase == STICKSLIP_STICK;
-    return stickslip_fslope(r->ss, r->R[p] + k * 2 * r->ns, r->Rb[p] + k * 2, r->Rf[p] + k * 2,
+    return stickslip_fslope(r->ss, r->R[p] + k * 2 * r->ns, r->Rb[p] + k * (r->K + 1),
+                            r->Rf[p] + k * (r->K + 1),
                             r->la[p][k], g->dir, x, a, g->s);
 }
 
-/* The extremum of output k inside segment i (g), where its slope goes from
-   d0 to d1 of the other sign: its series from the state's (shared by the
-   outputs searched in the segment), y(tau) = L_k x(tau) + la a(tau) + d lf. */
-static int refine(timehist_runner *r, size_t i, const stickslip_segment *g, size_t k, double d0,
-                  double d1)
+/* The extremum of output k inside segment g, where its slope goes from d0
+   to d1 of the other sign: on the output's own series (stickslip_fseries
+   from its rows), y(tau) = L_k x(tau) + la a(tau) + d lf. */
+static int refine(timehist_runner *r, const stickslip_segment *g, size_t k, double d0, double d1)
 {
     const int p = g->phase == STICKSLIP_STICK;
-    const size_t ns = r->ns;
-    size_t K = 0;
-    const double *c = stickslip_series(r->ss, i, &K);
-    const double *L = r->R[p] + k * 2 * ns; /* L_k */
-    for (size_t j = 0; j <= K; j++) {
-        double v = 0.0;
-        for (size_t q = 0; q < ns; q++)
-            v += L[q] * c[j * ns + q];
-        r->pk[j] = v;
-    }
-    r->pk[0] += r->la[p][k] * g->a0 + (double)g->dir * r->lf[p][k];
-    r->pk[1] += r->la[p][k] * g->s;
+    const size_t K = r->K;
+    stickslip_fseries_cols(r->ss, g, r->RT[p] + k * (K + 1) * r->ns, r->Rb[p] + k * (K + 1),
+                           r->Rf[p] + k * (K + 1), r->la[p][k], r->lf[p][k], r->pk);
     for (size_t j = 0; j < K; j++)
         r->dp[j] = (double)(j + 1) * r->pk[j + 1];
     double tau;
@@ -343,7 +347,7 @@ static int step_peaks(timehist_runner *r, int cont)
             if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
                 fabs(poly_hermite_extremum(o0[k], o1[k], d0, d1, g->len, &th)) >=
                     r->hflag * P[k]) {
-                int st = refine(r, i, g, k, d0, d1);
+                int st = refine(r, g, k, d0, d1);
                 if (st != RFBI_OK)
                     return st;
             }
