@@ -234,7 +234,7 @@ static void products_are_the_plain_sums(void)
 {
     /* every row count from 1 to 31 (the blocks of twelve, eight, six and
        four, and the rows left over) and column counts 1 to 15: linalg_gemv,
-       linalg_gemv_from (also in place, y = e) and linalg_gemv_div (with and
+       linalg_gemv_from (also in place, y = e) and linalg_gemv_scale (with and
        without e) against the naive loops, bit for bit; the entries span
        seven orders of magnitude and both signs, so a changed order of
        summation would show */
@@ -248,7 +248,7 @@ static void products_are_the_plain_sums(void)
         e[i] = sin(0.25 + 3.0 * i) * 1e2;
     for (size_t m = 1; m <= MX; m++)
         for (size_t k = 1; k <= KX; k++) {
-            const double d = (double)(m + k);
+            const double f = 1.0 / (double)(m + k);
             for (int variant = 0; variant < 5; variant++) {
                 if (variant == 0)
                     linalg_gemv(m, k, A, x, y);
@@ -258,15 +258,15 @@ static void products_are_the_plain_sums(void)
                     memcpy(y, e, m * sizeof *y);
                     linalg_gemv_from(m, k, A, x, y, y);
                 } else
-                    linalg_gemv_div(m, k, A, x, variant == 3 ? e : NULL, d, y);
+                    linalg_gemv_scale(m, k, A, x, variant == 3 ? e : NULL, f, y);
                 for (size_t r = 0; r < m; r++) {
                     double s = variant == 1 || variant == 2 ? e[r] : 0.0;
                     for (size_t j = 0; j < k; j++)
                         s += A[r + m * j] * x[j];
                     if (variant == 3)
-                        s = (s + e[r]) / d;
+                        s = (s + e[r]) * f;
                     else if (variant == 4)
-                        s = s / d;
+                        s = s * f;
                     z[r] = s;
                 }
                 assert_memory_equal(y, z, m * sizeof *y);

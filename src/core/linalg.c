@@ -69,8 +69,8 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
 #define GEMV_ZERO(i) 0.0
 #define GEMV_FROM_E(i) e[r + (i)]
 #define GEMV_PLAIN(i, v) (y[r + (i)] = (v))
-#define GEMV_ADD_DIV(i, v) (y[r + (i)] = ((v) + e[r + (i)]) / d)
-#define GEMV_DIV(i, v) (y[r + (i)] = (v) / d)
+#define GEMV_ADD_SCALE(i, v) (y[r + (i)] = ((v) + e[r + (i)]) * f)
+#define GEMV_SCALE(i, v) (y[r + (i)] = (v) * f)
 
 /* Each kernel of the family twice where the compiler can target x86-64's
    AVX2 (four doubles a vector, where the baseline has SSE2's two): the same
@@ -89,14 +89,14 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
     {                                                                          \
         GEMV_ROWS(GEMV_FROM_E, GEMV_PLAIN);                                    \
     }                                                                          \
-    ATTR static void gemv_div_##SFX(size_t m, size_t k, const double *A,      \
-                                    const double *x, const double *e,         \
-                                    double d, double *y)                       \
+    ATTR static void gemv_scale_##SFX(size_t m, size_t k, const double *A,    \
+                                      const double *x, const double *e,       \
+                                      double f, double *y)                     \
     {                                                                          \
         if (e)                                                                 \
-            GEMV_ROWS(GEMV_ZERO, GEMV_ADD_DIV);                                \
+            GEMV_ROWS(GEMV_ZERO, GEMV_ADD_SCALE);                              \
         else                                                                   \
-            GEMV_ROWS(GEMV_ZERO, GEMV_DIV);                                    \
+            GEMV_ROWS(GEMV_ZERO, GEMV_SCALE);                                  \
     }
 
 GEMV_KERNELS(base, )
@@ -158,16 +158,16 @@ void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, cons
     gemv_from_base(m, k, A, x, e, y);
 }
 
-void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const double *e,
-                     double d, double *y)
+void linalg_gemv_scale(size_t m, size_t k, const double *A, const double *x, const double *e,
+                       double f, double *y)
 {
 #if LINALG_HAVE_AVX2
     if (use_avx2) {
-        gemv_div_avx2(m, k, A, x, e, d, y);
+        gemv_scale_avx2(m, k, A, x, e, f, y);
         return;
     }
 #endif
-    gemv_div_base(m, k, A, x, e, d, y);
+    gemv_scale_base(m, k, A, x, e, f, y);
 }
 
 /* A dtrsyl or dtrsyl3 call's outcome: its info as a status, and C (count

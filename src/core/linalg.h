@@ -36,14 +36,15 @@ void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, cons
                       double *y);
 
 /*
- * y (m) = (A x + e) / d: each row's sum as linalg_gemv's, then e_i added
- * (e NULL: nothing), then divided by d, in one pass — the same bits as
- * linalg_gemv followed by the add and the division, without the second
+ * y (m) = (A x + e) f: each row's sum as linalg_gemv's, then e_i added (e
+ * NULL: nothing), then multiplied by f, in one pass — the same bits as
+ * linalg_gemv followed by the add and the product, without the second
  * pass's stores and loads.  For a Taylor series' next term,
- * c_k = (A c_{k-1} + forcing) / k.  y must not alias A, x or e.  Never fails.
+ * c_k = (A c_{k-1} + forcing) (1/k).  y must not alias A, x or e.  Never
+ * fails.
  */
-void linalg_gemv_div(size_t m, size_t k, const double *A, const double *x, const double *e,
-                     double d, double *y);
+void linalg_gemv_scale(size_t m, size_t k, const double *A, const double *x, const double *e,
+                       double f, double *y);
 
 /*
  * The linalg_gemv family's instruction set, chosen at start-up: AVX2 on an

@@ -36,6 +36,8 @@ struct stickslip {
     double *RvT, *RhT;             /* [(K + 1) x ns] the same rows as columns, for
                                       linalg_gemv (event_series) */
     double gp[K_MAX + 1], dgp[K_MAX + 1]; /* an event's series, its derivative */
+    double inv[K_MAX + 1], ifact[K_MAX + 1]; /* 1 / k and 1 / k! (the series' factors:
+                                      a product is cheaper than a division) */
     double *in, *in2;              /* [ns + 3] the product's input (in: segment 0's x0) */
     double eslope, eslope_s;       /* the event function's slope at the state (and the
                                       ground's slope in it), ... */
@@ -175,6 +177,13 @@ static int arrays_alloc(stickslip *w, size_t n)
     w->n = n;
     w->ns = ns;
     w->series_of = SIZE_MAX;
+    double fact = 1.0;
+    w->inv[0] = w->ifact[0] = 1.0;
+    for (size_t k = 1; k <= K_MAX; k++) {
+        fact *= (double)k;
+        w->inv[k] = 1.0 / (double)k;
+        w->ifact[k] = 1.0 / fact;
+    }
     int ok = (w->C = malloc(n * n * sizeof(double))) && (w->r = malloc(n * sizeof(double))) &&
              (w->hx = malloc(ns * sizeof(double))) &&
              (w->x = w->xbuf = calloc(ns, sizeof(double))) &&
@@ -387,8 +396,10 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
     const double ab = end ? g->a0 + g->s * g->len : g->a0;
     double *c = w->series;
     memcpy(c, end ? g->x1 : g->x0, ns * sizeof *c);
-    /* c_k = (A c_{k-1} + forcing) / k, the forcing b a + d f in the first
-       term and b s in the second.  The upper half of A c is c's velocity
+    /* c_k = (A c_{k-1} + forcing) (1/k), the forcing b a + d f in the first
+       term and b s in the second (1/k rounded: each term's relative error
+       is at most one unit in the last place more, on a series whose
+       truncation is below eps / 1024).    The upper half of A c is c's velocity
        half (zero in a held row), so only the lower half is a product: the
        upper rows' sum 0 + 0 c_0 + ... + 1 c_{n+i} + ... is 0 + c_{n+i},
        bit for bit, and that is what they get. */
@@ -397,7 +408,7 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
     for (size_t k = 1; k <= K; k++) {
         const double *prev = c + (k - 1) * ns;
         double *cur = c + k * ns;
-        const double dk = (double)k;
+        const double ik = w->inv[k];
         if (k == 1)
             for (size_t r = 0; r < ns; r++)
                 e[r] = w->b[p][r] * ab + (double)g->dir * w->f[p][r];
@@ -406,13 +417,13 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
                 e[r] = w->b[p][r] * g->s;
         if (k <= 2)
             for (size_t r = 0; r < n; r++)
-                cur[r] = ((0.0 + prev[n + r]) + e[r]) / dk;
+                cur[r] = ((0.0 + prev[n + r]) + e[r]) * ik;
         else
             for (size_t r = 0; r < n; r++)
-                cur[r] = (0.0 + prev[n + r]) / dk;
+                cur[r] = (0.0 + prev[n + r]) * ik;
         if (held)
-            cur[0] = (k <= 2 ? 0.0 + e[0] : 0.0) / dk;
-        linalg_gemv_div(n, ns, w->Ab[p], prev, k <= 2 ? e + n : NULL, dk, cur + n);
+            cur[0] = (k <= 2 ? 0.0 + e[0] : 0.0) * ik;
+        linalg_gemv_scale(n, ns, w->Ab[p], prev, k <= 2 ? e + n : NULL, ik, cur + n);
     }
     w->series_of = key;
     w->series_K = K;
@@ -489,7 +500,6 @@ static void fseries_finish(const stickslip *w, const stickslip_segment *g, const
 {
     const size_t K = w->K;
     const double d = (double)g->dir;
-    double fact = 1.0;
     for (size_t j = 0; j <= K; j++) {
         double v = p[j];
         if (j == 0) {
@@ -500,9 +510,8 @@ static void fseries_finish(const stickslip *w, const stickslip_segment *g, const
                 v += la * g->s;
             else
                 v += Rb[j - 2] * g->s;
-            fact *= (double)j;
         }
-        p[j] = v / fact;
+        p[j] = v * w->ifact[j];
     }
 }
 
