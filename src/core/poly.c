@@ -15,16 +15,35 @@ double poly_eval(const double *c, size_t K, double t)
     return v;
 }
 
-/* p(t) and p'(t) in one pass of Horner's rule */
+/* p(t) and p'(t) by Horner's rule in t^2 on the even and the odd
+   coefficients, p = E(t^2) + t O(t^2) and p' = E'(t^2) + t O'(t^2) (E' the
+   even coefficients of p', (k + 1) c[k + 1]): four sums of K / 2 terms that
+   do not wait on each other, where one pass of Horner's rule chains 2 K
+   products and sums (Knuth, TAOCP vol. 2, 4.6.4: the second-order rule).
+   The rounding is Horner's, of a polynomial in t^2. */
 static double eval_d(const double *c, size_t K, double t, double *d)
 {
-    double v = c[K], dv = 0.0;
-    for (size_t k = K; k-- > 0;) {
-        dv = dv * t + v;
-        v = v * t + c[k];
+    const double t2 = t * t;
+    /* p: even powers 0, 2, ..., odd 1, 3, ... */
+    size_t k = K;
+    double pe = 0.0, po = 0.0, de = 0.0, dd = 0.0;
+    /* from the top down, two coefficients of p (and of p') a pass */
+    if (k % 2 == 1) {
+        po = c[k];                  /* t^k, k odd: O's top */
+        de = (double)k * c[k];      /* p' term t^(k-1), k - 1 even: E' top */
+        k--;
     }
-    *d = dv;
-    return v;
+    for (;; k -= 2) {
+        /* k even here: c[k] joins E; k c[k] (t^(k-1), odd) joins O' */
+        pe = pe * t2 + c[k];
+        if (k == 0)
+            break;
+        dd = dd * t2 + (double)k * c[k];
+        po = po * t2 + c[k - 1];
+        de = de * t2 + (double)(k - 1) * c[k - 1];
+    }
+    *d = de + t * dd;
+    return pe + t * po;
 }
 
 int poly_root(const double *c, size_t K, double lo, double hi, double plo, double phi,
