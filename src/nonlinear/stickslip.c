@@ -446,12 +446,31 @@ static void series_eval_at(stickslip *w, size_t i, int end, double tau, double *
 {
     series_build_at(w, i, end, order_for(w, fabs(tau)));
     const size_t ns = w->ns, K = w->series_K;
-    const double *restrict c = w->series;
-    double *restrict y = x; /* (never the series) */
-    memcpy(y, c + K * ns, ns * sizeof *y);
-    for (size_t k = K; k-- > 0;)
-        for (size_t r = 0; r < ns; r++)
-            y[r] = y[r] * tau + c[k * ns + r];
+    const double *c = w->series;
+    /* Horner's rule for each component, four components at a time in
+       registers (not through x at every term) */
+    size_t r = 0;
+    for (; r + 4 <= ns; r += 4) {
+        const double *ck = c + K * ns + r;
+        double y0 = ck[0], y1 = ck[1], y2 = ck[2], y3 = ck[3];
+        for (size_t k = K; k-- > 0;) {
+            ck -= ns;
+            y0 = y0 * tau + ck[0];
+            y1 = y1 * tau + ck[1];
+            y2 = y2 * tau + ck[2];
+            y3 = y3 * tau + ck[3];
+        }
+        x[r] = y0;
+        x[r + 1] = y1;
+        x[r + 2] = y2;
+        x[r + 3] = y3;
+    }
+    for (; r < ns; r++) {
+        double y = c[K * ns + r];
+        for (size_t k = K; k-- > 0;)
+            y = y * tau + c[k * ns + r];
+        x[r] = y;
+    }
 }
 
 static void series_eval(stickslip *w, size_t i, double tau, double *x)
