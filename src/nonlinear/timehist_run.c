@@ -15,6 +15,23 @@
 
 enum { SERIES_MAX = 41 }; /* stickslip.c's K_MAX + 1 */
 
+/* The peaks' log (step_peaks, peaks_flush): a window of the MC's 2000
+   steps in one or two flushes, 120 KB of states for N = 5. */
+enum { TIMEHIST_LOG_SEGS = 640, TIMEHIST_LOG_CANDS = 8192 };
+
+/* a logged segment (its ends' states in xlog) */
+typedef struct {
+    double t0, len, a0, s;
+    int phase, dir;
+} timehist_seg;
+
+/* a candidate for the inside search: output k on logged segment seg, its
+   values at the segment's ends */
+typedef struct {
+    size_t seg, k;
+    double y0, y1;
+} timehist_cand;
+
 struct timehist_runner {
     const model *mdl;
     timehist_opts o;
@@ -38,8 +55,10 @@ struct timehist_runner {
                                       may raise P since), or 0 where the last step's end
                                       came to cflag P or past it: an end below has no work */
     size_t *work;                  /* [nq] step_peaks' list of the outputs with work */
-    double *dend;                  /* [nq] an output's slope at the last step's end ... */
-    size_t *dstep, nstep;          /* [nq] ... when dstep[k] is that step's number */
+    timehist_seg *seglog;          /* [TIMEHIST_LOG_SEGS] the candidates' segments ... */
+    double *xlog;                  /* [TIMEHIST_LOG_SEGS x 2 ns] ... and their ends' states */
+    timehist_cand *cand;           /* [TIMEHIST_LOG_CANDS] the candidates (peaks_flush) */
+    size_t nlog, ncand;
     double pk[SERIES_MAX], dp[SERIES_MAX];
 };
 
@@ -94,8 +113,9 @@ void timehist_runner_free(timehist_runner *r)
         free(r->RT[p]);
     }
     free(r->lrow);
-    free(r->dend);
-    free(r->dstep);
+    free(r->seglog);
+    free(r->xlog);
+    free(r->cand);
     free(r->o0);
     free(r->o1);
     free(r->orow);
@@ -188,8 +208,10 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->x = malloc(ns * sizeof(double))) &&
                  (r->qdd = malloc(r->n * sizeof(double))) &&
                  (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
-                 (r->dend = malloc(nq * sizeof(double))) &&
-                 (r->dstep = calloc(nq, sizeof(size_t))) && (r->gate = malloc(nq * sizeof(double))) &&
+                 (r->gate = malloc(nq * sizeof(double))) &&
+                 (r->seglog = malloc(TIMEHIST_LOG_SEGS * sizeof(timehist_seg))) &&
+                 (r->xlog = malloc(TIMEHIST_LOG_SEGS * 2 * ns * sizeof(double))) &&
+                 (r->cand = malloc(TIMEHIST_LOG_CANDS * sizeof(timehist_cand))) &&
                  (r->work = malloc(nq * sizeof(size_t)));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
@@ -281,18 +303,58 @@ static int refine(timehist_runner *r, const stickslip_segment *g, size_t k, doub
     return st;
 }
 
+/* The inside search of the logged candidates (step_peaks), in the order
+   they came: an output whose end still comes within cflag of its peak as
+   it is now (P only grows, so most no longer do), and whose slope changes
+   sign across the segment, is searched where the cubic Hermite of its ends
+   might reach hflag P (timehist.h).  Empties the log.  Errors: those of
+   poly_root. */
+static int peaks_flush(timehist_runner *r)
+{
+    const double cf = r->cflag, hf = r->hflag;
+    const size_t ns = r->ns;
+    int st = RFBI_OK;
+    for (size_t c = 0; c < r->ncand && st == RFBI_OK; c++) {
+        const timehist_cand *e = &r->cand[c];
+        const size_t k = e->k;
+        const double P = r->P[k];
+        if (!((fabs(e->y0) >= cf * P) | (fabs(e->y1) >= cf * P)))
+            continue;
+        const timehist_seg *sr = &r->seglog[e->seg];
+        double *x0 = r->xlog + 2 * ns * e->seg;
+        const stickslip_segment g = {sr->t0, sr->len, sr->a0,   sr->s,
+                                     sr->phase, sr->dir, x0, x0 + ns};
+        const double d0 = slope(r, &g, k, g.x0, g.a0);
+        const double d1 = slope(r, &g, k, g.x1, g.a0 + g.s * g.len);
+        double th;
+        if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
+            fabs(poly_hermite_extremum(e->y0, e->y1, d0, d1, g.len, &th)) >= hf * P)
+            st = refine(r, &g, k, d0, d1);
+    }
+    r->ncand = r->nlog = 0;
+    return st;
+}
+
 /* The peaks over the last step's segments; r->o0 holds the outputs at the
    step's start in the first segment's phase, r->o1 receives those at its
-   end in the last segment's.  An output is searched inside a segment when
-   an end comes within cflag of its running peak and its slope changes sign
-   (timehist.h). */
+   end in the last segment's.  The ends go into the running peaks here; an
+   output whose end comes within cflag of its running peak is a candidate
+   for the inside search, which waits in a log (the segment's ends and the
+   output's values there) until the log fills or the run ends
+   (peaks_flush): by then the peaks have grown, and most candidates have
+   nothing left to search.  Errors: those of peaks_flush. */
 static int step_peaks(timehist_runner *r, int cont)
 {
     const stickslip_segment *sg;
-    const size_t nseg = stickslip_segments(r->ss, &sg), nq = r->nq, step = ++r->nstep;
+    const size_t nseg = stickslip_segments(r->ss, &sg), nq = r->nq, ns = r->ns;
     double *const P = r->P, *const tP = r->tP;
     double *const gate = r->gate;
     size_t *const work = r->work;
+    if (r->nlog + nseg > TIMEHIST_LOG_SEGS || r->ncand + nseg * nq > TIMEHIST_LOG_CANDS) {
+        const int st = peaks_flush(r);
+        if (st != RFBI_OK)
+            return st;
+    }
     for (size_t i = 0; i < nseg; i++) {
         const stickslip_segment *g = &sg[i];
         const int p = g->phase == STICKSLIP_STICK;
@@ -301,9 +363,8 @@ static int step_peaks(timehist_runner *r, int cont)
             outputs(r, p, g->dir, g->x0, g->a0, r->o0);
         outputs(r, p, g->dir, g->x1, a1, r->o1);
         const double *const o0 = r->o0, *const o1 = r->o1;
-        /* the ends; then, only where an end is near its peak, the inside
-           (the running peak and its time without branches: which end, if
-           either, raises it is data) */
+        /* the ends (the running peak and its time without branches: which
+           end, if either, raises it is data); then the candidates */
         const double t0 = g->t0, t1 = g->t0 + g->len, cf = r->cflag;
         const int inside = g->len > 0.0;
         /* The outputs with work here, listed first in a loop of no calls.
@@ -323,6 +384,8 @@ static int step_peaks(timehist_runner *r, int cont)
                 work[k] = k;
             nw = nq;
         }
+        const size_t seg = r->nlog;
+        int logged = 0;
         for (size_t w = 0; w < nw; w++) {
             const size_t k = work[w];
             const double a = fabs(o0[k]), b = fabs(o1[k]), P0 = P[k];
@@ -333,24 +396,14 @@ static int step_peaks(timehist_runner *r, int cont)
             gate[k] = b >= cf * Pk ? 0.0 : cf * Pk;
             if (!((a >= cf * Pk) | (b >= cf * Pk)) || !inside)
                 continue;
-            /* the slope at the start is the last step's at its end when the
-               phase goes on (kept from there), else computed */
-            const double d0 = i == 0 && cont && r->dstep[k] + 1 == step
-                                  ? r->dend[k]
-                                  : slope(r, g, k, g->x0, g->a0);
-            const double d1 = slope(r, g, k, g->x1, a1);
-            if (i + 1 == nseg) {
-                r->dend[k] = d1;
-                r->dstep[k] = step;
+            if (!logged) {
+                r->seglog[seg] = (timehist_seg){t0, g->len, g->a0, g->s, g->phase, g->dir};
+                memcpy(r->xlog + 2 * ns * seg, g->x0, ns * sizeof *g->x0);
+                memcpy(r->xlog + 2 * ns * seg + ns, g->x1, ns * sizeof *g->x1);
+                r->nlog++;
+                logged = 1;
             }
-            double th;
-            if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
-                fabs(poly_hermite_extremum(o0[k], o1[k], d0, d1, g->len, &th)) >=
-                    r->hflag * P[k]) {
-                int st = refine(r, g, k, d0, d1);
-                if (st != RFBI_OK)
-                    return st;
-            }
+            r->cand[r->ncand++] = (timehist_cand){seg, k, o0[k], o1[k]};
         }
     }
     return RFBI_OK;
@@ -411,7 +464,7 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
     const size_t nq = r->nq, sub = r->sub;
     const double dt = r->dt, odt = r->o.output_dt;
     int st = stickslip_start(r->ss, NULL, NULL, ag[0], 0);
-    r->nstep += 2; /* no slope kept from an earlier run serves this one */
+    r->nlog = r->ncand = 0;
     size_t nrow = 0;
     double slip0 = 0.0;
     const double tend = (double)(npts - 1) * dt;
@@ -474,6 +527,8 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
             }
         }
     }
+    if (st == RFBI_OK)
+        st = peaks_flush(r);
     if (sum && st == RFBI_OK) {
         stickslip_state s;
         stickslip_get(r->ss, &s);
