@@ -15,9 +15,10 @@
 
 enum { SERIES_MAX = 41 }; /* stickslip.c's K_MAX + 1 */
 
-/* The peaks' log (step_peaks, peaks_flush): a window of the MC's 2000
-   steps in one or two flushes, 120 KB of states for N = 5. */
-enum { TIMEHIST_LOG_SEGS = 640, TIMEHIST_LOG_CANDS = 8192 };
+/* The peaks' log (step_peaks, peaks_flush): the Monte Carlo's window of
+   2000 steps logs about 700 segments and 3200 candidates, so it flushes
+   once or twice; 120 KB of states for N = 5, 128 KB of candidates. */
+enum { TIMEHIST_LOG_SEGS = 640, TIMEHIST_LOG_CANDS = 4096 };
 
 /* a logged segment (its ends' states in xlog) */
 typedef struct {
