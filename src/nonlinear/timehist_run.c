@@ -472,10 +472,10 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
     int have = 0; /* r->o0 holds the outputs of the current state */
     for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
         stickslip_state s;
-        stickslip_get(r->ss, &s);
         const double ti = (double)i * dt;
         const int on = i >= r->o.from;
         if (on) {
+            stickslip_get(r->ss, &s);
             if (!have)
                 state_outputs(r, ag[i], r->o0);
             have = 1;
