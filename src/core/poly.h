@@ -1,6 +1,8 @@
 /*
  * poly.h — real polynomials p(t) = sum_k c[k] t^k: the value by Horner's
- * rule, and a root on a bracket by Newton's method kept inside the bracket
+ * rule (for a root's iterations, p and p' by the second-order rule in t^2,
+ * whose four sums run side by side), and a root on a bracket by Newton's
+ * method kept inside the bracket
  * (a step that would leave it, or would not halve the step before,
  * bisects: Press et al., Numerical Recipes, 3rd ed., rtsafe), for the
  * events and peaks located inside a time step.

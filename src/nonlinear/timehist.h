@@ -18,8 +18,12 @@
  * the record's points or every output_dt seconds, and the peak of every
  * output over the continuous motion with its time: with the exact stepper,
  * each step whose ends come within the factor 1 - (omega_max h)^2 / 4 of
- * an output's running peak is searched inside, on the step's Taylor series
- * (stickslip_series), for the extrema of that output.  A sinusoid at
+ * an output's running peak is searched inside, on the output's own Taylor
+ * series (stickslip_fseries_cols), for its extrema.  The search waits in a
+ * log until the log fills or the run ends, and a logged step is searched
+ * only if its ends still come within that factor of the peak as it has
+ * grown by then (it can hold the peak only then), and where the cubic
+ * Hermite of its ends might reach the peak.  A sinusoid at
  * omega_max peaks at most 1 / cos(omega_max h / 2) ~ 1 + (omega_max h)^2 / 8
  * above the larger of its values at a step's ends, so the test has a factor
  * of two in hand; the peaks do not depend on the output sampling.  With
