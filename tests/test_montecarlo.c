@@ -235,43 +235,14 @@ static void test_the_95_percent_interval_covers_95_percent_of_the_time(void **st
     model_free(m);
 }
 
-static void test_the_numbers_do_not_depend_on_the_threads(void **state)
-{
-    (void)state;
-    config c;
-    make_config(&c, (const char *const[]){"mu", "0.05", NULL});
-    montecarlo_opts o;
-    montecarlo_opts_default(&o);
-    o.samples = 12;
-    o.duration = 5.0;
-    double *ms[2], *pk[2];
-    model *m[2];
-    montecarlo_plan plan;
-    for (int t = 0; t < 2; t++) {
-        o.threads = (size_t)(t + 1) * 2 - 1; /* 1, then 3 */
-        config cc = c;
-        ensemble(&cc, 0.05 * 6.0 * RFBI_G, &o, &m[t], &ms[t], &pk[t], &plan);
-    }
-    assert_memory_equal(ms[0], ms[1], o.samples * m[0]->nq * sizeof(double));
-    assert_memory_equal(pk[0], pk[1], o.samples * m[0]->nq * sizeof(double));
-    for (int t = 0; t < 2; t++) {
-        free(ms[t]);
-        free(pk[t]);
-        model_free(m[t]);
-    }
-}
+/* Two 12-sample ensembles of mu' = 0.05 that differ only in what: on one
+   thread and on three (VARY_THREADS), or on one thread with the small
+   products on AVX2 and on the baseline kernels (VARY_SIMD); they must
+   agree bit for bit. */
+enum { VARY_THREADS, VARY_SIMD };
 
-static void test_the_numbers_do_not_depend_on_the_instruction_set(void **state)
+static void two_ensembles_agree(int what)
 {
-    (void)state;
-    /* the whole ensemble, stick-slip and peaks, with the small products on
-       the baseline kernels and on AVX2 (where the processor has it): the
-       same bits */
-    const int had = linalg_simd();
-    if (had != LINALG_SIMD_AVX2) {
-        print_message("no AVX2 here: nothing to compare\n");
-        skip();
-    }
     config c;
     make_config(&c, (const char *const[]){"mu", "0.05", NULL});
     montecarlo_opts o;
@@ -279,11 +250,15 @@ static void test_the_numbers_do_not_depend_on_the_instruction_set(void **state)
     o.samples = 12;
     o.duration = 5.0;
     o.threads = 1;
+    const int had = linalg_simd();
     double *ms[2], *pk[2];
     model *m[2];
     montecarlo_plan plan;
     for (int t = 0; t < 2; t++) {
-        assert_int_equal(linalg_simd_set(t ? LINALG_SIMD_BASE : LINALG_SIMD_AVX2), RFBI_OK);
+        if (what == VARY_THREADS)
+            o.threads = t ? 3 : 1;
+        else
+            assert_int_equal(linalg_simd_set(t ? LINALG_SIMD_BASE : LINALG_SIMD_AVX2), RFBI_OK);
         config cc = c;
         ensemble(&cc, 0.05 * 6.0 * RFBI_G, &o, &m[t], &ms[t], &pk[t], &plan);
     }
@@ -295,6 +270,23 @@ static void test_the_numbers_do_not_depend_on_the_instruction_set(void **state)
         free(pk[t]);
         model_free(m[t]);
     }
+}
+
+static void test_the_numbers_do_not_depend_on_the_threads(void **state)
+{
+    (void)state;
+    two_ensembles_agree(VARY_THREADS);
+}
+
+static void test_the_numbers_do_not_depend_on_the_instruction_set(void **state)
+{
+    (void)state;
+    /* the whole ensemble, stick-slip and peaks */
+    if (linalg_simd() != LINALG_SIMD_AVX2) {
+        print_message("no AVX2 here: nothing to compare\n");
+        skip();
+    }
+    two_ensembles_agree(VARY_SIMD);
 }
 
 static void test_friction_makes_the_base_move_less(void **state)

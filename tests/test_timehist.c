@@ -268,6 +268,19 @@ static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
    its transitions are a fresh runner's, bit for bit.  (The second record is
    too weak to make the base slip, so every step goes on from the last, and
    a peak kept from the first run would hide every end of the second.) */
+/* a row callback that fails at the row it is given (the peaks' log then
+   holds the failed run's candidates) */
+static int fail_at_row(void *ctx, size_t i, double t, double ag, const double *x, int stuck,
+                       double F)
+{
+    (void)t;
+    (void)ag;
+    (void)x;
+    (void)stuck;
+    (void)F;
+    return i == *(const size_t *)ctx ? RFBI_EIO : RFBI_OK;
+}
+
 static void test_a_runner_run_again_forgets_the_last_runs_peaks(void **state)
 {
     (void)state;
@@ -288,6 +301,9 @@ static void test_a_runner_run_again_forgets_the_last_runs_peaks(void **state)
     assert_int_equal(timehist_runner_alloc(m, fmax, 0.01, &o, &r2), RFBI_OK);
     timehist_summary a = {pk, pk + nq, 0.0, 0, 0.0, 0}, b = {pk + 2 * nq, pk + 3 * nq, 0.0, 0, 0.0, 0};
     assert_int_equal(timehist_runner_run(r1, strong, NPTS, NULL, NULL, &a), RFBI_OK);
+    /* and a strong run stopped near its end, its peaks' log not flushed */
+    size_t stop = NPTS - 10;
+    assert_int_equal(timehist_runner_run(r1, strong, NPTS, fail_at_row, &stop, &a), RFBI_EIO);
     assert_int_equal(timehist_runner_run(r1, weak, NPTS, NULL, NULL, &a), RFBI_OK);
     assert_int_equal(timehist_runner_run(r2, weak, NPTS, NULL, NULL, &b), RFBI_OK);
     for (size_t k = 0; k < nq; k++) {
