@@ -130,7 +130,7 @@ $(addprefix build/obj/,$(NL_OBJ)) $(addprefix build/pic/obj/,$(NL_OBJ)): CFLAGS 
 # MPI build) takes their plain code as it is
 LTO_OBJ := $(NL_OBJ) core/linalg.o core/model.o core/poly.o
 LTO ?= -flto -ffat-lto-objects
-LTO_LINK ?= -flto=auto
+LTO_LINK ?= -flto=$(shell nproc 2>/dev/null || echo 1)
 $(addprefix build/obj/,$(LTO_OBJ)): CFLAGS += $(LTO)
 build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
