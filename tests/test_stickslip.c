@@ -28,6 +28,7 @@
  */
 #include "core/errors.h"
 #include "core/model.h"
+#include "core/poly.h"
 #include "nonlinear/record.h"
 #include "nonlinear/stickslip.h"
 #include "nonlinear/timehist.h"
@@ -387,6 +388,60 @@ static void test_a_short_stick_or_slip_inside_one_step_is_found(void **state)
     record_free(el);
 }
 
+static void test_a_functionals_series_from_its_rows_is_the_states_projected(void **state)
+{
+    (void)state;
+    /* two degrees of freedom, friction on the first, a step that starts
+       sliding; a functional y = l . x + la yg'' + d lf of the state: its
+       series from its rows (stickslip_fseries), from the rows as columns
+       (stickslip_fseries_cols: the same bits), and the state's own series
+       projected on l (a second route: K products with A, then the dot
+       products) agree to rounding at a quarter, half and all of the
+       segment */
+    double M[4] = {2.0, 0.0, 0.0, 1.0}, C[4] = {0.2, -0.05, -0.05, 0.1},
+           K[4] = {3.0, -1.0, -1.0, 1.0}, r[2] = {2.0, 1.0};
+    const stickslip_system s = {2, M, C, K, r, 0.4};
+    const double v0[2] = {0.5, -0.2}, a0 = 0.3, a1 = 0.9;
+    stickslip *w;
+    assert_int_equal(stickslip_alloc(&s, 0.25, &w), RFBI_OK);
+    assert_int_equal(stickslip_start(w, NULL, v0, a0, 0), RFBI_OK);
+    assert_int_equal(stickslip_step(w, a0, a1), RFBI_OK);
+    const stickslip_segment *sg;
+    assert_true(stickslip_segments(w, &sg) >= 1);
+    assert_int_equal(sg[0].phase, STICKSLIP_SLIP);
+    const size_t Kw = stickslip_order(w), ns = 4;
+    const double l[4] = {0.3, -1.1, 0.7, 0.2}, la = 0.4, lf = 0.25;
+    double R[41 * 4], RT[41 * 4], Rb[41], Rf[41], p1[41], p2[41];
+    assert_true(Kw + 1 <= 41);
+    stickslip_rows(w, sg[0].phase, l, Kw, R, Rb, Rf);
+    stickslip_rows_cols(w, R, RT);
+    stickslip_fseries(w, &sg[0], R, Rb, Rf, la, lf, p1);
+    stickslip_fseries_cols(w, &sg[0], RT, Rb, Rf, la, lf, p2);
+    assert_memory_equal(p1, p2, (Kw + 1) * sizeof *p1);
+    size_t Ks;
+    const double *c = stickslip_series(w, 0, &Ks);
+    assert_non_null(c);
+    for (int q = 1; q <= 4; q *= 2) {
+        const double tau = sg[0].len * (double)q / 4.0;
+        double x[4], scale = 0.0, ys = la * (sg[0].a0 + sg[0].s * tau) + sg[0].dir * lf;
+        for (size_t i = 0; i < ns; i++) {
+            x[i] = c[Ks * ns + i];
+            for (size_t k = Ks; k-- > 0;)
+                x[i] = x[i] * tau + c[k * ns + i];
+            ys += l[i] * x[i];
+            scale += fabs(l[i] * x[i]);
+        }
+        scale += fabs(la * (sg[0].a0 + sg[0].s * tau)) + fabs(lf);
+        const double yr = poly_eval(p1, Kw, tau);
+        print_message("tau = %.4f: rows %.17g, the state's %.17g (%.1e of the scale)\n", tau, yr,
+                      ys, fabs(yr - ys) / scale);
+        /* two sums of some twenty terms each rounded: a few units of the
+           scale's last place */
+        assert_true(fabs(yr - ys) <= 64.0 * DBL_EPSILON * scale);
+    }
+    stickslip_free(w);
+}
+
 static void test_bad_steps_are_refused(void **state)
 {
     (void)state;
@@ -416,6 +471,7 @@ int main(void)
         cmocka_unit_test(test_a_step_response_peaks_at_the_closed_form_whatever_the_sampling),
         cmocka_unit_test(test_peaks_do_not_depend_on_the_substeps_or_the_output_sampling),
         cmocka_unit_test(test_a_short_stick_or_slip_inside_one_step_is_found),
+        cmocka_unit_test(test_a_functionals_series_from_its_rows_is_the_states_projected),
         cmocka_unit_test(test_bad_steps_are_refused),
     };
     return cmocka_run_group_tests_name("stickslip", tests, NULL, NULL);
