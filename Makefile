@@ -124,10 +124,11 @@ NL_OPT ?= -fvect-cost-model=dynamic
 NL_OBJ := $(patsubst src/%.c,%.o,$(wildcard src/nonlinear/*.c))
 $(addprefix build/obj/,$(NL_OBJ)) $(addprefix build/pic/obj/,$(NL_OBJ)): CFLAGS += $(NL_OPT)
 # ... and the time domain with the kernels it calls in a loop (the products,
-# the outputs, the polynomials) optimized across files when build/rfbi and
-# the benchmark are linked (their calls inlined: the Monte Carlo 3 % faster,
-# the same bits); "fat" objects, so that every other link (the tests, the
-# MPI build) takes their plain code as it is
+# the outputs, the polynomials) optimized across files when they are linked
+# (their calls inlined: the Monte Carlo 4 % faster, the same bits).  GCC's
+# linker plugin does it in every link of these objects (rfbi, the tests, the
+# benchmark, the MPI and OpenBLAS builds); LTO_LINK gives it the processors.
+# "Fat" objects keep their plain code too, for a link with -fno-lto
 LTO_OBJ := $(NL_OBJ) core/linalg.o core/model.o core/poly.o
 LTO ?= -flto -ffat-lto-objects
 LTO_LINK ?= -flto=$(shell nproc 2>/dev/null || echo 1)
@@ -142,13 +143,13 @@ build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o: CFLAGS += -include build/ver
 build/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
 	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -o $@ $^ $(RFBI_LIBS)
 build/rfbi-fig1: build/obj/cli/fig1_main.o build/librfbi.a
-	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
+	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -o $@ $^ $(LDLIBS_ALL)
 build/bin/figdiff: build/obj/cli/figdiff_main.o build/librfbi.a | build/bin
-	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS_ALL)
+	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -o $@ $^ $(LDLIBS_ALL)
 build/bin/swapdirs: build/obj/cli/swapdirs_main.o | build/bin
 	$(CC) $(CFLAGS_ALL) -o $@ $^
 build/tests/%: tests/%.c tests/testutil.h tests/testengine.h build/librfbi.a build/rfbi build/rfbi-fig1 build/bin/figdiff | build/tests
-	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< build/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
+	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -Itests -o $@ $< build/librfbi.a $(LDLIBS_ALL) $(shell pkg-config --libs cmocka)
 
 # ---- sanitized build (same sources, separate objects) ----
 build/asan/obj/%.o: src/%.c $(HDRS)
@@ -332,7 +333,7 @@ build/mpi/obj/core/dist.o: src/core/dist.c src/core/dist.h src/core/errors.h
 build/rfbi-mpi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC) \
                   $(filter-out src/core/dist.c src/figures/schematic.c src/figures/figdiff.c,$(LIB_SRC))) \
                 build/mpi/obj/core/dist.o
-	$(CC) $(CFLAGS_ALL) -o $@ $^ $(RFBI_LIBS) $(shell pkg-config --libs ompi-c)
+	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -o $@ $^ $(RFBI_LIBS) $(shell pkg-config --libs ompi-c)
 # rfbi-mpi on 1, 2 and 3 processes against build/rfbi, byte for byte
 test-mpi: mpi
 	@$(MAKE) --no-print-directory build/rfbi
@@ -351,10 +352,10 @@ openblas: deps openblas-deps
 	@$(MAKE) --no-print-directory build/openblas/rfbi build/openblas/bench
 build/openblas/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_ALL) -o $@ $^ $(OPENBLAS_LIBS)
+	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -o $@ $^ $(OPENBLAS_LIBS)
 build/openblas/bench: bench/bench.c build/librfbi.a
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_ALL) -o $@ $< build/librfbi.a $(OPENBLAS_LIBS)
+	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -o $@ $< build/librfbi.a $(OPENBLAS_LIBS)
 # the benchmark's linear-engine lines on OpenBLAS, on one core as the default
 # build's are (OpenBLAS's own threads cost more than they give on two cores),
 # without the Monte Carlo, which makes no BLAS calls
