@@ -328,7 +328,7 @@ static int lyap_modes(covariance_workspace *w, const model_params *p, const char
         spectrum_table1(input, &sp);
     }
     spectrum_filter_init(&sp, &f);
-    model *m;
+    model *m = NULL;
     int st = model_alloc(p->n_stories, p->base, &m);
     if (st == RFBI_OK)
         st = model_build_modes(m, p);

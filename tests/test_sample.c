@@ -27,7 +27,7 @@ static sample_workspace *ws(void)
 {
     spectrum_params sp;
     spectrum_table1("M7.3", &sp);
-    sample_workspace *w;
+    sample_workspace *w = NULL;
     assert_int_equal(sample_workspace_alloc(&sp, M, DT, &w), RFBI_OK);
     return w;
 }
@@ -112,7 +112,7 @@ static void test_bad_arguments_are_refused(void **state)
     (void)state;
     spectrum_params sp;
     spectrum_table1("M7.3", &sp);
-    sample_workspace *w;
+    sample_workspace *w = NULL;
     assert_int_equal(sample_workspace_alloc(&sp, 15, 0.01, &w), RFBI_EINVAL);
     assert_int_equal(sample_workspace_alloc(&sp, 1024, 0.0, &w), RFBI_EINVAL);
     sample_workspace_free(NULL);

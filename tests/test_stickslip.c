@@ -418,7 +418,7 @@ static void test_a_functionals_series_from_its_rows_is_the_states_projected(void
     stickslip_fseries(w, &sg[0], R, Rb, Rf, la, lf, p1);
     stickslip_fseries_cols(w, &sg[0], RT, Rb, Rf, la, lf, p2);
     assert_memory_equal(p1, p2, (Kw + 1) * sizeof *p1);
-    size_t Ks;
+    size_t Ks = 0;
     const double *c = stickslip_series(w, 0, &Ks);
     assert_non_null(c);
     for (int q = 1; q <= 4; q *= 2) {
