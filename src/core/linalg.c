@@ -105,14 +105,15 @@ GEMV_KERNELS(base, )
 #define LINALG_HAVE_AVX2 1
 GEMV_KERNELS(avx2, __attribute__((target("avx2"))))
 
-/* AVX2 where the processor has it (and the system saves its registers),
-   asked once, before main; linalg_simd_set may change it. */
-static int use_avx2;
+/* Whether the processor has AVX2 (and the system saves its registers),
+   asked once, before main; the choice starts there, and linalg_simd_set
+   may change it. */
+static int have_avx2, use_avx2;
 
 __attribute__((constructor)) static void simd_detect(void)
 {
     __builtin_cpu_init();
-    use_avx2 = __builtin_cpu_supports("avx2") != 0;
+    use_avx2 = have_avx2 = __builtin_cpu_supports("avx2") != 0;
 }
 #else
 #define LINALG_HAVE_AVX2 0
@@ -126,7 +127,7 @@ int linalg_simd_set(int simd)
     if (simd != LINALG_SIMD_BASE && simd != LINALG_SIMD_AVX2)
         return RFBI_EINVAL;
 #if LINALG_HAVE_AVX2
-    if (simd == LINALG_SIMD_AVX2 && !__builtin_cpu_supports("avx2"))
+    if (simd == LINALG_SIMD_AVX2 && !have_avx2)
         return RFBI_EINVAL;
     use_avx2 = simd == LINALG_SIMD_AVX2;
     return RFBI_OK;

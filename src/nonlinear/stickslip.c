@@ -399,7 +399,7 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
     /* c_k = (A c_{k-1} + forcing) (1/k), the forcing b a + d f in the first
        term and b s in the second (1/k rounded: each term's relative error
        is at most one unit in the last place more, on a series whose
-       truncation is below eps / 1024).    The upper half of A c is c's velocity
+       truncation is below eps / 1024).  The upper half of A c is c's velocity
        half (zero in a held row), so only the lower half is a product: the
        upper rows' sum 0 + 0 c_0 + ... + 1 c_{n+i} + ... is 0 + c_{n+i},
        bit for bit, and that is what they get. */

@@ -20,12 +20,6 @@ enum { SERIES_MAX = 41 }; /* stickslip.c's K_MAX + 1 */
    once or twice; 120 KB of states for N = 5, 128 KB of candidates. */
 enum { TIMEHIST_LOG_SEGS = 640, TIMEHIST_LOG_CANDS = 4096 };
 
-/* a logged segment (its ends' states in xlog) */
-typedef struct {
-    double t0, len, a0, s;
-    int phase, dir;
-} timehist_seg;
-
 /* a candidate for the inside search: output k on logged segment seg, its
    values at the segment's ends */
 typedef struct {
@@ -56,8 +50,9 @@ struct timehist_runner {
                                       may raise P since), or 0 where the last step's end
                                       came to cflag P or past it: an end below has no work */
     size_t *work;                  /* [nq] step_peaks' list of the outputs with work */
-    timehist_seg *seglog;          /* [TIMEHIST_LOG_SEGS] the candidates' segments ... */
-    double *xlog;                  /* [TIMEHIST_LOG_SEGS x 2 ns] ... and their ends' states */
+    stickslip_segment *seglog;     /* [TIMEHIST_LOG_SEGS] the candidates' segments, their
+                                      ends' states copied into ... */
+    double *xlog;                  /* [TIMEHIST_LOG_SEGS x 2 ns] ... this */
     timehist_cand *cand;           /* [TIMEHIST_LOG_CANDS] the candidates (peaks_flush) */
     size_t nlog, ncand;
     double pk[SERIES_MAX], dp[SERIES_MAX];
@@ -208,12 +203,7 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
                  (r->orow = malloc(nq * sizeof(double))) &&
                  (r->x = malloc(ns * sizeof(double))) &&
                  (r->qdd = malloc(r->n * sizeof(double))) &&
-                 (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double))) &&
-                 (r->gate = malloc(nq * sizeof(double))) &&
-                 (r->seglog = malloc(TIMEHIST_LOG_SEGS * sizeof(timehist_seg))) &&
-                 (r->xlog = malloc(TIMEHIST_LOG_SEGS * 2 * ns * sizeof(double))) &&
-                 (r->cand = malloc(TIMEHIST_LOG_CANDS * sizeof(timehist_cand))) &&
-                 (r->work = malloc(nq * sizeof(size_t)));
+                 (r->P = malloc(nq * sizeof(double))) && (r->tP = malloc(nq * sizeof(double)));
         st = ok ? RFBI_OK : RFBI_ENOMEM;
     }
     if (st == RFBI_OK && o->method == TIMEHIST_EXACT) {
@@ -221,7 +211,13 @@ int timehist_runner_alloc(const model *mdl, double fmax, double dt, const timehi
         if (st == RFBI_OK) {
             const size_t n = r->n, ns = r->ns, nq = r->nq;
             r->K = stickslip_order(r->ss);
-            int ok = r->K + 1 <= SERIES_MAX && (r->lrow = malloc(ns * sizeof(double)));
+            /* (the peaks' screen and log: the exact route's only) */
+            int ok = r->K + 1 <= SERIES_MAX && (r->lrow = malloc(ns * sizeof(double))) &&
+                     (r->gate = malloc(nq * sizeof(double))) &&
+                     (r->work = malloc(nq * sizeof(size_t))) &&
+                     (r->seglog = malloc(TIMEHIST_LOG_SEGS * sizeof(stickslip_segment))) &&
+                     (r->xlog = malloc(TIMEHIST_LOG_SEGS * 2 * ns * sizeof(double))) &&
+                     (r->cand = malloc(TIMEHIST_LOG_CANDS * sizeof(timehist_cand)));
             for (int p = 0; p < 2 && ok; p++)
                 ok = (r->Aq[p] = malloc(n * ns * sizeof(double))) &&
                      (r->bq[p] = malloc(n * sizeof(double))) &&
@@ -313,7 +309,6 @@ static int refine(timehist_runner *r, const stickslip_segment *g, size_t k, doub
 static int peaks_flush(timehist_runner *r)
 {
     const double cf = r->cflag, hf = r->hflag;
-    const size_t ns = r->ns;
     int st = RFBI_OK;
     for (size_t c = 0; c < r->ncand && st == RFBI_OK; c++) {
         const timehist_cand *e = &r->cand[c];
@@ -321,16 +316,13 @@ static int peaks_flush(timehist_runner *r)
         const double P = r->P[k];
         if (!((fabs(e->y0) >= cf * P) | (fabs(e->y1) >= cf * P)))
             continue;
-        const timehist_seg *sr = &r->seglog[e->seg];
-        double *x0 = r->xlog + 2 * ns * e->seg;
-        const stickslip_segment g = {sr->t0, sr->len, sr->a0,   sr->s,
-                                     sr->phase, sr->dir, x0, x0 + ns};
-        const double d0 = slope(r, &g, k, g.x0, g.a0);
-        const double d1 = slope(r, &g, k, g.x1, g.a0 + g.s * g.len);
+        const stickslip_segment *g = &r->seglog[e->seg];
+        const double d0 = slope(r, g, k, g->x0, g->a0);
+        const double d1 = slope(r, g, k, g->x1, g->a0 + g->s * g->len);
         double th;
         if (((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) &&
-            fabs(poly_hermite_extremum(e->y0, e->y1, d0, d1, g.len, &th)) >= hf * P)
-            st = refine(r, &g, k, d0, d1);
+            fabs(poly_hermite_extremum(e->y0, e->y1, d0, d1, g->len, &th)) >= hf * P)
+            st = refine(r, g, k, d0, d1);
     }
     r->ncand = r->nlog = 0;
     return st;
@@ -398,9 +390,12 @@ static int step_peaks(timehist_runner *r, int cont)
             if (!((a >= cf * Pk) | (b >= cf * Pk)) || !inside)
                 continue;
             if (!logged) {
-                r->seglog[seg] = (timehist_seg){t0, g->len, g->a0, g->s, g->phase, g->dir};
-                memcpy(r->xlog + 2 * ns * seg, g->x0, ns * sizeof *g->x0);
-                memcpy(r->xlog + 2 * ns * seg + ns, g->x1, ns * sizeof *g->x1);
+                double *x = r->xlog + 2 * ns * seg;
+                memcpy(x, g->x0, ns * sizeof *x);
+                memcpy(x + ns, g->x1, ns * sizeof *x);
+                r->seglog[seg] = *g;
+                r->seglog[seg].x0 = x;
+                r->seglog[seg].x1 = x + ns;
                 r->nlog++;
                 logged = 1;
             }
