@@ -234,8 +234,9 @@ static void products_are_the_plain_sums(void)
 {
     /* every row count from 1 to 31 (the blocks of twelve, eight, six and
        four, and the rows left over) and column counts 1 to 15: linalg_gemv,
-       linalg_gemv_from (also in place, y = e) and linalg_gemv_scale (with and
-       without e) against the naive loops, bit for bit; the entries span
+       linalg_gemv_from (also in place, y = e), linalg_gemv_scale (with and
+       without e) and linalg_gemv_top (the top m rows of the 31-row matrix)
+       against the naive loops, bit for bit; the entries span
        seven orders of magnitude and both signs, so a changed order of
        summation would show */
     enum { MX = 31, KX = 15 };
@@ -249,7 +250,8 @@ static void products_are_the_plain_sums(void)
     for (size_t m = 1; m <= MX; m++)
         for (size_t k = 1; k <= KX; k++) {
             const double f = 1.0 / (double)(m + k);
-            for (int variant = 0; variant < 5; variant++) {
+            for (int variant = 0; variant < 6; variant++) {
+                const size_t ld = variant == 5 ? MX : m;
                 if (variant == 0)
                     linalg_gemv(m, k, A, x, y);
                 else if (variant == 1)
@@ -257,12 +259,14 @@ static void products_are_the_plain_sums(void)
                 else if (variant == 2) {
                     memcpy(y, e, m * sizeof *y);
                     linalg_gemv_from(m, k, A, x, y, y);
-                } else
+                } else if (variant < 5)
                     linalg_gemv_scale(m, k, A, x, variant == 3 ? e : NULL, f, y);
+                else
+                    linalg_gemv_top(m, k, MX, A, x, y);
                 for (size_t r = 0; r < m; r++) {
                     double s = variant == 1 || variant == 2 ? e[r] : 0.0;
                     for (size_t j = 0; j < k; j++)
-                        s += A[r + m * j] * x[j];
+                        s += A[r + ld * j] * x[j];
                     if (variant == 3)
                         s = (s + e[r]) * f;
                     else if (variant == 4)

@@ -24,7 +24,13 @@
  *    output sampling (output_dt 5 ms and 50 ms) beyond 1e-10 of their value;
  *  - a stick or a slip of a few ms that begins and ends inside one record
  *    step (both ends of the step on the same side) is found: the transitions
- *    and the slip time do not depend on the steps a record step.
+ *    and the slip time do not depend on the steps a record step;
+ *  - the in-step states on the series' map (the default for small systems)
+ *    are the recurrence's to rounding in every segment under El Centro
+ *    (within 256 units of a half's last place; measured 18), a whole run on
+ *    each gives the same transitions and end states 1e-14 apart, the map's
+ *    kept product is never served for another step's segment, and a system
+ *    too large for the map runs on the recurrence.
  */
 #include "core/errors.h"
 #include "core/model.h"
@@ -442,6 +448,224 @@ static void test_a_functionals_series_from_its_rows_is_the_states_projected(void
     stickslip_free(w);
 }
 
+/* The building's stepper (N = 5, set A, mu' = 0.05) at El Centro's step cut
+   into the substeps omega_max h needs; *sub receives their count. */
+static stickslip *building_stepper(const record *el, model **mdl, size_t *sub)
+{
+    model_params p;
+    model_params_default(&p);
+    model_damping_set('A', p.n_stories, p.xi);
+    double fcap;
+    assert_int_equal(timehist_model_alloc(&p, 1, 0.05, mdl, &fcap), RFBI_OK);
+    timehist_opts o;
+    timehist_opts_default(&o);
+    assert_int_equal(timehist_model_substeps(*mdl, fcap, el->dt, &o, sub), RFBI_OK);
+    const model *m = *mdl;
+    const stickslip_system s = {m->n, m->Ms, m->Cs, m->Ks, m->r, fcap};
+    stickslip *w = NULL;
+    assert_int_equal(stickslip_alloc(&s, el->dt / (double)*sub, &w), RFBI_OK);
+    return w;
+}
+
+/* The largest difference of x and y in each half (q, then q'), relative to
+   that half's largest |y|. */
+static double halves_differ(const double *x, const double *y, size_t n)
+{
+    double worst = 0.0;
+    for (size_t h = 0; h < 2; h++) {
+        double d = 0.0, big = 0.0;
+        for (size_t i = h * n; i < (h + 1) * n; i++) {
+            d = fmax(d, fabs(x[i] - y[i]));
+            big = fmax(big, fabs(y[i]));
+        }
+        if (big > 0.0)
+            worst = fmax(worst, d / big);
+    }
+    return worst;
+}
+
+static void test_the_series_map_and_the_recurrence_agree_inside_every_segment(void **state)
+{
+    (void)state;
+    /* the building under El Centro: every segment of every step (those of
+       the steps with transitions included) evaluated at its start, a third
+       and its end on the map and on the recurrence; the two sum the same
+       series in other orders (the map's coefficients from products made
+       once, the recurrence's from K products in a row): within rounding's
+       bound of each half's largest value */
+    record *el = read_rec("elcentro-1940-NS.AT2", 0);
+    model *m = NULL;
+    size_t sub;
+    stickslip *w = building_stepper(el, &m, &sub);
+    const size_t n = m->n, ns = 2 * n;
+    double xm[64], xr[64], worst = 0.0;
+    assert_true(ns <= 64);
+    size_t cut = 0;
+    assert_int_equal(stickslip_start(w, NULL, NULL, el->acc[0], 0), RFBI_OK);
+    for (size_t i = 0; i + 1 < el->n; i++)
+        for (size_t k = 0; k < sub; k++) {
+            const double d = el->acc[i + 1] - el->acc[i];
+            assert_int_equal(stickslip_step(w, el->acc[i] + d * (double)k / (double)sub,
+                                            el->acc[i] + d * (double)(k + 1) / (double)sub),
+                             RFBI_OK);
+            const stickslip_segment *sg;
+            const size_t nseg = stickslip_segments(w, &sg);
+            cut += nseg > 1;
+            for (size_t j = 0; j < nseg; j++)
+                for (int q = 0; q <= 3; q += 1 + (q == 1)) {
+                    const double tau = sg[j].len * (double)q / 3.0;
+                    stickslip_eval(w, j, tau, xm);
+                    assert_int_equal(stickslip_map_set(w, 0), RFBI_OK);
+                    stickslip_eval(w, j, tau, xr);
+                    assert_int_equal(stickslip_map_set(w, 1), RFBI_OK);
+                    worst = fmax(worst, halves_differ(xm, xr, n));
+                }
+        }
+    print_message("%zu steps with transitions; map against recurrence: %.1e of a half's "
+                  "largest |value|\n",
+                  cut, worst);
+    assert_true(cut > 100);
+    /* (each coefficient a sum of ns products after as many rounded terms
+       before it, by either route, and some fifteen terms summed: K ns = 160
+       units of the last place bound it; measured 18) */
+    assert_true(worst <= 256.0 * DBL_EPSILON);
+    stickslip_free(w);
+    model_free(m);
+    record_free(el);
+}
+
+static void test_a_run_on_the_map_is_the_run_on_the_recurrence_to_rounding(void **state)
+{
+    (void)state;
+    /* the same record through two steppers, one evaluating on the map (the
+       events' states and the steps after them) and one on the recurrence:
+       the same transitions, the end states within rounding's growth over
+       5000 steps (measured 1e-13) */
+    record *el = read_rec("elcentro-1940-NS.AT2", 0);
+    model *m = NULL, *m2 = NULL;
+    size_t sub, sub2;
+    stickslip *a = building_stepper(el, &m, &sub), *b = building_stepper(el, &m2, &sub2);
+    assert_int_equal(stickslip_map_set(b, 0), RFBI_OK);
+    stickslip *ws[2] = {a, b};
+    for (int r = 0; r < 2; r++) {
+        assert_int_equal(stickslip_start(ws[r], NULL, NULL, el->acc[0], 0), RFBI_OK);
+        for (size_t i = 0; i + 1 < el->n; i++)
+            for (size_t k = 0; k < sub; k++) {
+                const double d = el->acc[i + 1] - el->acc[i];
+                assert_int_equal(stickslip_step(ws[r], el->acc[i] + d * (double)k / (double)sub,
+                                                el->acc[i] + d * (double)(k + 1) / (double)sub),
+                                 RFBI_OK);
+            }
+    }
+    stickslip_state sa, sb;
+    stickslip_get(a, &sa);
+    stickslip_get(b, &sb);
+    const double dx = halves_differ(sa.x, sb.x, m->n);
+    print_message("%zu / %zu transitions, slip %.12f / %.12f s, end states %.1e apart\n",
+                  sa.transitions, sb.transitions, sa.slip_time, sb.slip_time, dx);
+    assert_true(sa.transitions > 100);
+    assert_int_equal(sa.transitions, sb.transitions);
+    assert_true(fabs(sa.slip_time - sb.slip_time) <= 1e-12);
+    assert_true(dx <= 1e-10);
+    stickslip_free(a);
+    stickslip_free(b);
+    model_free(m);
+    model_free(m2);
+    record_free(el);
+}
+
+static void test_an_evaluation_after_a_step_is_not_the_last_steps_kept_product(void **state)
+{
+    (void)state;
+    /* the map's product for a base is kept for the next evaluation on it:
+       after a step (and on another segment of the same step) it must be
+       made anew.  Each evaluation on the map, right after another on a
+       different base, is the recurrence's to rounding; a kept stale product
+       would give the other base's motion (off by the step's change) */
+    record *el = read_rec("elcentro-1940-NS.AT2", 0);
+    model *m = NULL;
+    size_t sub;
+    stickslip *w = building_stepper(el, &m, &sub);
+    const size_t n = m->n;
+    double xm[64], xr[64], worst = 0.0, moved = 0.0, last[64] = {0};
+    size_t checked = 0;
+    assert_int_equal(stickslip_start(w, NULL, NULL, el->acc[0], 0), RFBI_OK);
+    for (size_t i = 0; i + 1 < 1000 && i + 1 < el->n; i++) {
+        assert_int_equal(stickslip_step(w, el->acc[i], el->acc[i + 1]), RFBI_OK);
+        const stickslip_segment *sg;
+        const size_t nseg = stickslip_segments(w, &sg);
+        for (size_t j = 0; j < nseg; j++) {
+            /* the same tau every step: a stale product would answer with
+               the last step's state there */
+            const double tau = 0.5 * fmin(sg[j].len, el->dt / (double)sub);
+            stickslip_eval(w, j, tau, xm);
+            /* (switching routes keeps what the map kept: the next
+               evaluation on the map may find it) */
+            assert_int_equal(stickslip_map_set(w, 0), RFBI_OK);
+            stickslip_eval(w, j, tau, xr);
+            assert_int_equal(stickslip_map_set(w, 1), RFBI_OK);
+            worst = fmax(worst, halves_differ(xm, xr, n));
+            moved += checked > 0 && halves_differ(last, xr, n) > 1e-9;
+            memcpy(last, xr, 2 * n * sizeof *xr);
+            checked++;
+        }
+    }
+    print_message("%zu evaluations: map against recurrence %.1e; %.0f moved past 1e-9 from "
+                  "the one before\n",
+                  checked, worst, moved);
+    assert_true(worst <= 256.0 * DBL_EPSILON);
+    /* nearly every one moved far past the tolerance: a stale product could
+       not pass */
+    assert_true(moved >= 0.9 * (double)checked);
+    stickslip_free(w);
+    model_free(m);
+    record_free(el);
+}
+
+static void test_a_system_too_large_for_the_map_runs_on_the_recurrence(void **state)
+{
+    (void)state;
+    /* 60 masses in a chain: the map would take K 60 123 doubles a phase,
+       past its 64 KiB for any K >= 2, so none is kept: the stepper runs on
+       the recurrence and refuses the map */
+    enum { NB = 60 };
+    double *M = calloc(NB * NB, sizeof *M), *K = calloc(NB * NB, sizeof *K),
+           *C = calloc(NB * NB, sizeof *C), r[NB];
+    for (size_t i = 0; i < NB; i++) {
+        M[i + i * NB] = 1.0;
+        K[i + i * NB] = i + 1 < NB ? 2.0 : 1.0;
+        if (i + 1 < NB)
+            K[i + (i + 1) * NB] = K[i + 1 + i * NB] = -1.0;
+        r[i] = 1.0;
+    }
+    for (size_t i = 0; i < NB * NB; i++)
+        C[i] = 0.02 * K[i];
+    const stickslip_system s = {NB, M, C, K, r, 5.0};
+    double wmax;
+    assert_int_equal(stickslip_omega_max(&s, &wmax), RFBI_OK);
+    stickslip *w = NULL;
+    assert_int_equal(stickslip_alloc(&s, 0.5 / wmax, &w), RFBI_OK);
+    assert_int_equal(stickslip_map_set(w, 1), RFBI_EINVAL);
+    assert_int_equal(stickslip_map_set(w, 0), RFBI_OK);
+    assert_int_equal(stickslip_start(w, NULL, NULL, 0.0, 0), RFBI_OK);
+    size_t nseg = 0;
+    for (int i = 0; i < 50; i++) {
+        assert_int_equal(stickslip_step(w, 10.0 * sin(0.3 * i), 10.0 * sin(0.3 * (i + 1))),
+                         RFBI_OK);
+        const stickslip_segment *sg;
+        nseg += stickslip_segments(w, &sg);
+    }
+    stickslip_state st;
+    stickslip_get(w, &st);
+    assert_true(st.transitions > 0);
+    assert_true(isfinite(st.x[0]));
+    stickslip_free(w);
+    assert_int_equal(stickslip_map_set(NULL, 0), RFBI_EINVAL);
+    free(M);
+    free(K);
+    free(C);
+}
+
 static void test_bad_steps_are_refused(void **state)
 {
     (void)state;
@@ -472,6 +696,10 @@ int main(void)
         cmocka_unit_test(test_peaks_do_not_depend_on_the_substeps_or_the_output_sampling),
         cmocka_unit_test(test_a_short_stick_or_slip_inside_one_step_is_found),
         cmocka_unit_test(test_a_functionals_series_from_its_rows_is_the_states_projected),
+        cmocka_unit_test(test_the_series_map_and_the_recurrence_agree_inside_every_segment),
+        cmocka_unit_test(test_a_run_on_the_map_is_the_run_on_the_recurrence_to_rounding),
+        cmocka_unit_test(test_an_evaluation_after_a_step_is_not_the_last_steps_kept_product),
+        cmocka_unit_test(test_a_system_too_large_for_the_map_runs_on_the_recurrence),
         cmocka_unit_test(test_bad_steps_are_refused),
     };
     return cmocka_run_group_tests_name("stickslip", tests, NULL, NULL);

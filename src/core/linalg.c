@@ -27,7 +27,8 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
 }
 
 /* The rows of y = A x for the linalg_gemv family: row r + i's sum starts
-   from INIT(i) and adds A's columns left to right; OUT(i, sum) writes it.
+   from INIT(i) and adds A's columns left to right (column j at A + j ld:
+   the m rows may be the top of a taller matrix); OUT(i, sum) writes it.
    Many rows at a time: independent sums keep the adder busy where a few
    wait on each other's latency (the compiler pairs them into vector
    operations).  Blocks of twelve, eight, six and four rows, then one: so
@@ -41,7 +42,7 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
     for (; r + (B) <= m; r += (B)) {                                           \
         EACH(GEMV_S, INIT, OUT)                                                \
         const double *a = A + r;                                               \
-        for (size_t j = 0; j < k; j++, a += m) {                               \
+        for (size_t j = 0; j < k; j++, a += ld) {                              \
             const double v = x[j];                                             \
             EACH(GEMV_T, INIT, OUT)                                            \
         }                                                                      \
@@ -61,7 +62,7 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
         for (; r < m; r++) {                                                   \
             double s0 = INIT(0);                                               \
             for (size_t j = 0; j < k; j++)                                     \
-                s0 += A[r + j * m] * x[j];                                     \
+                s0 += A[r + j * ld] * x[j];                                    \
             OUT(0, s0);                                                        \
         }                                                                      \
     } while (0)
@@ -78,7 +79,7 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
    the same bits (AVX2 brings no fused multiply-add, and -std=c11 contracts
    none); only fewer instructions.  linalg_simd picks one at run time. */
 #define GEMV_KERNELS(SFX, ATTR)                                                \
-    ATTR static void gemv_##SFX(size_t m, size_t k, const double *A,          \
+    ATTR static void gemv_##SFX(size_t m, size_t k, size_t ld, const double *A, \
                                 const double *x, double *y)                    \
     {                                                                          \
         GEMV_ROWS(GEMV_ZERO, GEMV_PLAIN);                                      \
@@ -87,12 +88,14 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
                                      const double *x, const double *e,        \
                                      double *y)                                \
     {                                                                          \
+        const size_t ld = m;                                                   \
         GEMV_ROWS(GEMV_FROM_E, GEMV_PLAIN);                                    \
     }                                                                          \
     ATTR static void gemv_scale_##SFX(size_t m, size_t k, const double *A,    \
                                       const double *x, const double *e,       \
                                       double f, double *y)                     \
     {                                                                          \
+        const size_t ld = m;                                                   \
         if (e)                                                                 \
             GEMV_ROWS(GEMV_ZERO, GEMV_ADD_SCALE);                              \
         else                                                                   \
@@ -140,11 +143,22 @@ void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y
 {
 #if LINALG_HAVE_AVX2
     if (use_avx2) {
-        gemv_avx2(m, k, A, x, y);
+        gemv_avx2(m, k, m, A, x, y);
         return;
     }
 #endif
-    gemv_base(m, k, A, x, y);
+    gemv_base(m, k, m, A, x, y);
+}
+
+void linalg_gemv_top(size_t m, size_t k, size_t ld, const double *A, const double *x, double *y)
+{
+#if LINALG_HAVE_AVX2
+    if (use_avx2) {
+        gemv_avx2(m, k, ld, A, x, y);
+        return;
+    }
+#endif
+    gemv_base(m, k, ld, A, x, y);
 }
 
 void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, const double *e,

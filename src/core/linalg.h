@@ -27,6 +27,14 @@ void linalg_matmul(size_t m, size_t n, size_t k, const double *A, const double *
 void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y);
 
 /*
+ * linalg_gemv on the top m rows of a column-major matrix of leading
+ * dimension ld >= m (column j at A + j ld): the same sums, so the same bits
+ * as linalg_gemv on those rows copied out.  For the first terms of a
+ * series whose coefficients are stacked in A's rows.  Never fails.
+ */
+void linalg_gemv_top(size_t m, size_t k, size_t ld, const double *A, const double *x, double *y);
+
+/*
  * y (m) = e + A x, each row's sum starting from e_i and adding the columns
  * in order: y_i = ((e_i + A_i0 x_0) + A_i1 x_1) + ...  (the order of a loop
  * that starts from a known part and adds a row's products).  y may alias e,

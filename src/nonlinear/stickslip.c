@@ -14,6 +14,12 @@
 
 enum { SEG_MAX = 65, K_MAX = 40 };
 
+/* The largest series' map a phase keeps (series_map_build): 64 KiB, so that
+   its product streams from the first-level cache (N = 5: 6 KiB; up to
+   N = 14 at K = 12).  Past it the recurrence's K products are as fast: each
+   is long enough to keep the adder busy. */
+#define MAP_BYTES_MAX 65536.0
+
 struct stickslip {
     size_t n, ns, K;
     double h, fmax, omega_max;
@@ -22,6 +28,15 @@ struct stickslip {
     double *Ab[2];                 /* [n x ns] A's lower half, the accelerations (the
                                       upper half is q' itself, or zero where held) */
     double *S[2];                  /* [ns x (ns + 3)]: Phi, G_0, G_1, G_f side by side */
+    double *T[2];                  /* [K n x (ns + 3)] the series' map (NULL: none):
+                                      row (k - 1) n + i gives c_k's lower entry i from
+                                      u = (x, a, s, d) (series_map_build) */
+    double *tl;                    /* [K n] the map's last product, c_1..c_K's lower halves */
+    double *tu;                    /* [ns + 3] its u */
+    double *te;                    /* [n] q + tau q' (series_map_eval) */
+    double pw[K_MAX + 1], pu[K_MAX + 1]; /* tau^k, tau^k / k */
+    size_t map_of, map_K;          /* the product's base (SIZE_MAX: none) and order */
+    int use_map;                   /* evaluate on the map (stickslip_map_set) */
     double *hx, ha;                /* holding force F = hx . x + ha a */
     double *xbuf;                  /* the state at the start */
     double *x;                     /* the state: xbuf, or a segment's slot */
@@ -59,7 +74,11 @@ void stickslip_free(stickslip *w)
         free(w->b[p]);
         free(w->f[p]);
         free(w->S[p]);
+        free(w->T[p]);
     }
+    free(w->tl);
+    free(w->tu);
+    free(w->te);
     free(w->hx);
     free(w->Rv);
     free(w->Rh);
@@ -164,6 +183,7 @@ static int spectral_radius(size_t ns, const double *A, double *out)
 }
 
 static size_t order_for(const stickslip *w, double tau);
+static int series_map_build(stickslip *w);
 
 static int system_ok(const stickslip_system *s)
 {
@@ -176,7 +196,7 @@ static int arrays_alloc(stickslip *w, size_t n)
     const size_t ns = 2 * n;
     w->n = n;
     w->ns = ns;
-    w->series_of = SIZE_MAX;
+    w->series_of = w->map_of = SIZE_MAX;
     double fact = 1.0;
     w->inv[0] = w->ifact[0] = 1.0;
     for (size_t k = 1; k <= K_MAX; k++) {
@@ -294,6 +314,8 @@ int stickslip_alloc(const stickslip_system *s, double h, stickslip **out)
     }
     for (int p = 0; p < 2 && st == RFBI_OK; p++)
         st = phase_step(w, p);
+    if (st == RFBI_OK)
+        st = series_map_build(w);
     if (st != RFBI_OK) {
         stickslip_free(w);
         return st;
@@ -348,7 +370,7 @@ int stickslip_start(stickslip *w, const double *q0, const double *v0, double ag0
     w->eslope_ok = 0;
     w->energy = energy != 0;
     w->nseg = 0;
-    w->series_of = SIZE_MAX;
+    w->series_of = w->map_of = SIZE_MAX;
     const double F = holding(w, w->x, ag0);
     if (w->fmax > 0.0 && w->x[n] == 0.0 && fabs(F) <= w->fmax) {
         w->phase = STICKSLIP_STICK;
@@ -380,29 +402,18 @@ static size_t order_for(const stickslip *w, double tau)
     return K < 1 ? 1 : K;
 }
 
-/* The state's series about a base point of segment i to order K into
-   w->series: its start (end = 0: x0 at yg'' = a0) or its end (end = 1: x1
-   at a0 + s len, for going back from there); kept for the next request of
-   the same base and no higher order. */
-static void series_build_at(stickslip *w, size_t i, int end, size_t K)
+/* The series' recurrence in phase p to order K: c [(K + 1) x ns] holds
+   c_0 on entry, and receives c_1..c_K for yg'' = ab + s tau and direction
+   d.  c_k = (A c_{k-1} + forcing) (1/k), the forcing b ab + d f in the
+   first term and b s in the second (1/k rounded: each term's relative
+   error is at most one unit in the last place more, on a series whose
+   truncation is below eps / 1024).  The upper half of A c is c's velocity
+   half (zero in a held row), so only the lower half is a product: the
+   upper rows' sum 0 + 0 c_0 + ... + 1 c_{n+i} + ... is 0 + c_{n+i}, bit for
+   bit, and that is what they get. */
+static void series_recur(stickslip *w, int p, double ab, double s, int d, size_t K, double *c)
 {
-    const size_t key = 2 * i + (size_t)end;
-    if (w->series_of == key && w->series_K >= K)
-        return;
-    const stickslip_segment *g = &w->seg[i];
-    const size_t ns = w->ns;
-    const size_t n = w->n;
-    const int p = g->phase == STICKSLIP_STICK;
-    const double ab = end ? g->a0 + g->s * g->len : g->a0;
-    double *c = w->series;
-    memcpy(c, end ? g->x1 : g->x0, ns * sizeof *c);
-    /* c_k = (A c_{k-1} + forcing) (1/k), the forcing b a + d f in the first
-       term and b s in the second (1/k rounded: each term's relative error
-       is at most one unit in the last place more, on a series whose
-       truncation is below eps / 1024).  The upper half of A c is c's velocity
-       half (zero in a held row), so only the lower half is a product: the
-       upper rows' sum 0 + 0 c_0 + ... + 1 c_{n+i} + ... is 0 + c_{n+i},
-       bit for bit, and that is what they get. */
+    const size_t ns = w->ns, n = w->n;
     const int held = p == STICKSLIP_STICK;
     double *e = w->force;
     for (size_t k = 1; k <= K; k++) {
@@ -411,10 +422,10 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
         const double ik = w->inv[k];
         if (k == 1)
             for (size_t r = 0; r < ns; r++)
-                e[r] = w->b[p][r] * ab + (double)g->dir * w->f[p][r];
+                e[r] = w->b[p][r] * ab + (double)d * w->f[p][r];
         if (k == 2)
             for (size_t r = 0; r < ns; r++)
-                e[r] = w->b[p][r] * g->s;
+                e[r] = w->b[p][r] * s;
         if (k <= 2)
             for (size_t r = 0; r < n; r++)
                 cur[r] = ((0.0 + prev[n + r]) + e[r]) * ik;
@@ -425,11 +436,101 @@ static void series_build_at(stickslip *w, size_t i, int end, size_t K)
             cur[0] = (k <= 2 ? 0.0 + e[0] : 0.0) * ik;
         linalg_gemv_scale(n, ns, w->Ab[p], prev, k <= 2 ? e + n : NULL, ik, cur + n);
     }
+}
+
+/* The state's series about a base point of segment i to order K into
+   w->series: its start (end = 0: x0 at yg'' = a0) or its end (end = 1: x1
+   at a0 + s len, for going back from there); kept for the next request of
+   the same base and no higher order. */
+static void series_build_at(stickslip *w, size_t i, int end, size_t K)
+{
+    const size_t key = 2 * i + (size_t)end;
+    if (w->series_of == key && w->series_K >= K)
+        return;
+    const stickslip_segment *g = &w->seg[i];
+    memcpy(w->series, end ? g->x1 : g->x0, w->ns * sizeof *w->series);
+    series_recur(w, g->phase == STICKSLIP_STICK, end ? g->a0 + g->s * g->len : g->a0, g->s,
+                 g->dir, K, w->series);
     w->series_of = key;
     w->series_K = K;
 }
 
 static void series_build(stickslip *w, size_t i, size_t K) { series_build_at(w, i, 0, K); }
+
+/* The series' map of each phase, when it fits in MAP_BYTES_MAX: the
+   recurrence run once on each of u's ns + 3 unit inputs, each c_k's lower
+   half kept (the series is linear in u = (x, a, s, d)), so that a base's
+   K lower halves are one product T u, no term waiting on the one before.
+   Leaves w->T NULL when too large.  Errors: RFBI_ENOMEM. */
+static int series_map_build(stickslip *w)
+{
+    const size_t n = w->n, ns = w->ns, nu = ns + 3, K = w->K;
+    if (!((double)K * (double)n * (double)nu * sizeof(double) <= MAP_BYTES_MAX))
+        return RFBI_OK;
+    int ok = (w->tl = malloc(K * n * sizeof(double))) && (w->tu = malloc(nu * sizeof(double))) &&
+             (w->te = malloc(n * sizeof(double)));
+    for (int p = 0; p < 2 && ok; p++)
+        ok = (w->T[p] = malloc(K * n * nu * sizeof(double))) != NULL;
+    if (!ok)
+        return RFBI_ENOMEM;
+    double *c = w->series; /* (scratch) */
+    for (int p = 0; p < 2; p++)
+        for (size_t j = 0; j < nu; j++) {
+            memset(c, 0, ns * sizeof *c);
+            if (j < ns)
+                c[j] = 1.0;
+            series_recur(w, p, j == ns ? 1.0 : 0.0, j == ns + 1 ? 1.0 : 0.0, j == ns + 2, K, c);
+            for (size_t k = 1; k <= K; k++)
+                memcpy(w->T[p] + (k - 1) * n + j * K * n, c + k * ns + n, n * sizeof *c);
+        }
+    w->use_map = 1;
+    return RFBI_OK;
+}
+
+/* series_eval_at on the map: the lower halves c_1..c_K = T u (kept for the
+   next request of the same base and no higher order), then
+       q'(tau) = q'_0 + sum_k c_k,low tau^k,
+       q(tau)  = q_0 + tau q'_0 + sum_{k >= 2} c_{k-1},low tau^k / k
+   (the upper half of c_k is c_{k-1}'s lower over k, or zero where held),
+   each sum one product with the powers of tau, from the lowest term up. */
+static void series_map_eval(stickslip *w, size_t i, int end, size_t K, double tau, double *x)
+{
+    const size_t key = 2 * i + (size_t)end, n = w->n, ns = w->ns;
+    const stickslip_segment *g = &w->seg[i];
+    const int p = g->phase == STICKSLIP_STICK;
+    double *u = w->tu;
+    if (!(w->map_of == key && w->map_K >= K)) {
+        memcpy(u, end ? g->x1 : g->x0, ns * sizeof *u);
+        u[ns] = end ? g->a0 + g->s * g->len : g->a0;
+        u[ns + 1] = g->s;
+        u[ns + 2] = (double)g->dir;
+        linalg_gemv_top(K * n, ns + 3, w->K * n, w->T[p], u, w->tl);
+        w->map_of = key;
+        w->map_K = K;
+    }
+    const size_t Km = w->map_K;
+    double t = tau;
+    for (size_t k = 1; k <= Km; k++) {
+        w->pw[k - 1] = t;
+        if (k >= 2)
+            w->pu[k - 2] = t * w->inv[k];
+        t *= tau;
+    }
+    for (size_t r = 0; r < n; r++)
+        w->te[r] = u[r] + tau * u[n + r];
+    linalg_gemv_from(n, Km, w->tl, w->pw, u + n, x + n);
+    linalg_gemv_from(n, Km - 1, w->tl, w->pu, w->te, x);
+    if (p)
+        x[0] = u[0];
+}
+
+int stickslip_map_set(stickslip *w, int on)
+{
+    if (!w || (on && !w->T[0]))
+        return RFBI_EINVAL;
+    w->use_map = on != 0; /* (what the map keeps stays valid) */
+    return RFBI_OK;
+}
 
 const double *stickslip_series(stickslip *w, size_t i, size_t *K)
 {
@@ -444,7 +545,12 @@ const double *stickslip_series(stickslip *w, size_t i, size_t *K)
    its end, tau <= 0) on the series of the order |tau| needs. */
 static void series_eval_at(stickslip *w, size_t i, int end, double tau, double *x)
 {
-    series_build_at(w, i, end, order_for(w, fabs(tau)));
+    const size_t Kt = order_for(w, fabs(tau));
+    if (w->use_map && Kt <= w->K) {
+        series_map_eval(w, i, end, Kt, tau, x);
+        return;
+    }
+    series_build_at(w, i, end, Kt);
     const size_t ns = w->ns, K = w->series_K;
     const double *c = w->series;
     /* Horner's rule for each component, four components at a time in
@@ -638,7 +744,7 @@ int stickslip_step(stickslip *w, double a0, double a1)
     const double h = w->h, s = (a1 - a0) / h;
     double done = 0.0; /* of the step */
     w->nseg = 0;
-    w->series_of = SIZE_MAX;
+    w->series_of = w->map_of = SIZE_MAX;
     for (;;) {
         if (w->nseg + 1 >= SEG_MAX)
             return RFBI_ENOCONV; /* more transitions in one step than can be real */

@@ -31,7 +31,14 @@
  * omega_max h <= STICKSLIP_OMEGA_H (omega_max the largest |eigenvalue| of
  * either phase) and the series keeps the K + 1 terms, K the least with
  * (omega_max tau)^(K+1) / (K+1)! <= DBL_EPSILON / 1024 (the margin for the
- * different scales of q and q').  A transition (q_0' through zero while
+ * different scales of q and q').  The series is linear in the base state
+ * and the forcing, u = (x, a, s, d): for a small system the stepper keeps
+ * its map, each c_k's lower half (the accelerations' part) as rows of u
+ * made once by the recurrence, so that a base's K terms are one product
+ * whose sums do not wait on each other, where the recurrence chains K
+ * products; the upper half of c_k is c_{k-1}'s lower over k (q' is the
+ * velocity), and x(tau) is summed as products with the powers of tau
+ * (stickslip_map_set).  A transition (q_0' through zero while
  * slipping; |F| reaching fmax while stuck) is a root of its functional's
  * series in tau, found by bracketed Newton (poly.h) to 64 DBL_EPSILON of
  * the step; the state there is the series at the root (from the nearer end
@@ -145,6 +152,16 @@ const double *stickslip_series(stickslip *w, size_t i, size_t *K);
 
 /* x at t0 + tau of segment i (0 <= tau <= len) into x [ns]. */
 void stickslip_eval(stickslip *w, size_t i, double tau, double *x);
+
+/*
+ * Which route the evaluations inside a step take (stickslip_eval, and the
+ * stepper's own at events): on = 1, the series' map — kept by
+ * stickslip_alloc when each phase's takes at most 64 KiB (N = 5: 6 KiB),
+ * and then the default; on = 0, the recurrence of the coefficients
+ * (stickslip_series).  The two agree to rounding, not bit for bit.
+ * Errors: RFBI_EINVAL (on where no map was kept).
+ */
+int stickslip_map_set(stickslip *w, int on);
 
 /* The degree K of the in-step series over a whole step. */
 size_t stickslip_order(const stickslip *w);
