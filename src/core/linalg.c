@@ -139,17 +139,6 @@ int linalg_simd_set(int simd)
 #endif
 }
 
-void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y)
-{
-#if LINALG_HAVE_AVX2
-    if (use_avx2) {
-        gemv_avx2(m, k, m, A, x, y);
-        return;
-    }
-#endif
-    gemv_base(m, k, m, A, x, y);
-}
-
 void linalg_gemv_top(size_t m, size_t k, size_t ld, const double *A, const double *x, double *y)
 {
 #if LINALG_HAVE_AVX2
@@ -159,6 +148,11 @@ void linalg_gemv_top(size_t m, size_t k, size_t ld, const double *A, const doubl
     }
 #endif
     gemv_base(m, k, ld, A, x, y);
+}
+
+void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y)
+{
+    linalg_gemv_top(m, k, m, A, x, y);
 }
 
 void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, const double *e,
