@@ -28,9 +28,10 @@
  *  - the in-step states on the series' map (the default for small systems)
  *    are the recurrence's to rounding in every segment under El Centro
  *    (within 256 units of a half's last place; measured 18), a whole run on
- *    each gives the same transitions and end states 1e-14 apart, the map's
+ *    each gives the same transitions and end states 7e-15 apart, the map's
  *    kept product is never served for another step's segment, and a system
- *    too large for the map runs on the recurrence.
+ *    too large for the map runs on the recurrence, its energy balance
+ *    closed to 1e-11 (measured 1.8e-13).
  */
 #include "core/errors.h"
 #include "core/model.h"
@@ -525,9 +526,10 @@ static void test_the_series_map_and_the_recurrence_agree_inside_every_segment(vo
                   "largest |value|\n",
                   cut, worst);
     assert_true(cut > 100);
-    /* (each coefficient a sum of ns products after as many rounded terms
-       before it, by either route, and some fifteen terms summed: K ns = 160
-       units of the last place bound it; measured 18) */
+    /* (a coefficient takes about K ns = 19 x 12 = 228 rounded operations by
+       either route, and the series some twelve terms at an event: 256 units
+       of a half's last place, an empirical margin, the differences scaling
+       with the base rather than with the result; measured 18) */
     assert_true(worst <= 256.0 * DBL_EPSILON);
     stickslip_free(w);
     model_free(m);
@@ -540,7 +542,8 @@ static void test_a_run_on_the_map_is_the_run_on_the_recurrence_to_rounding(void 
     /* the same record through two steppers, one evaluating on the map (the
        events' states and the steps after them) and one on the recurrence:
        the same transitions, the end states within rounding's growth over
-       5000 steps (measured 1e-13) */
+       5000 steps (measured 7e-15; each event's state back from its
+       segment's end, the map's other base, is in it) */
     record *el = read_rec("elcentro-1940-NS.AT2", 0);
     model *m = NULL, *m2 = NULL;
     size_t sub, sub2;
@@ -566,7 +569,7 @@ static void test_a_run_on_the_map_is_the_run_on_the_recurrence_to_rounding(void 
     assert_true(sa.transitions > 100);
     assert_int_equal(sa.transitions, sb.transitions);
     assert_true(fabs(sa.slip_time - sb.slip_time) <= 1e-12);
-    assert_true(dx <= 1e-10);
+    assert_true(dx <= 1e-12);
     stickslip_free(a);
     stickslip_free(b);
     model_free(m);
@@ -595,8 +598,8 @@ static void test_an_evaluation_after_a_step_is_not_the_last_steps_kept_product(v
         const stickslip_segment *sg;
         const size_t nseg = stickslip_segments(w, &sg);
         for (size_t j = 0; j < nseg; j++) {
-            /* the same tau every step: a stale product would answer with
-               the last step's state there */
+            /* half the segment, or of the step when it runs whole: a
+               stale product would answer with the last step's motion */
             const double tau = 0.5 * fmin(sg[j].len, el->dt / (double)sub);
             stickslip_eval(w, j, tau, xm);
             /* (switching routes keeps what the map kept: the next
@@ -626,8 +629,8 @@ static void test_a_system_too_large_for_the_map_runs_on_the_recurrence(void **st
 {
     (void)state;
     /* 60 masses in a chain: the map would take K 60 123 doubles a phase,
-       past its 64 KiB for any K >= 2, so none is kept: the stepper runs on
-       the recurrence and refuses the map */
+       past its 64 KiB for any K >= 2, so none is kept: the stepper refuses
+       the map, and runs on the recurrence with its energy balance closed */
     enum { NB = 60 };
     double *M = calloc(NB * NB, sizeof *M), *K = calloc(NB * NB, sizeof *K),
            *C = calloc(NB * NB, sizeof *C), r[NB];
@@ -647,18 +650,33 @@ static void test_a_system_too_large_for_the_map_runs_on_the_recurrence(void **st
     assert_int_equal(stickslip_alloc(&s, 0.5 / wmax, &w), RFBI_OK);
     assert_int_equal(stickslip_map_set(w, 1), RFBI_EINVAL);
     assert_int_equal(stickslip_map_set(w, 0), RFBI_OK);
-    assert_int_equal(stickslip_start(w, NULL, NULL, 0.0, 0), RFBI_OK);
-    size_t nseg = 0;
-    for (int i = 0; i < 50; i++) {
+    /* (energies tracked: their Gauss sums evaluate every segment inside, on
+       the recurrence here, and the balance closes only if those states are
+       the motion's) */
+    assert_int_equal(stickslip_start(w, NULL, NULL, 0.0, 1), RFBI_OK);
+    size_t cut = 0;
+    for (int i = 0; i < 200; i++) {
         assert_int_equal(stickslip_step(w, 10.0 * sin(0.3 * i), 10.0 * sin(0.3 * (i + 1))),
                          RFBI_OK);
         const stickslip_segment *sg;
-        nseg += stickslip_segments(w, &sg);
+        cut += stickslip_segments(w, &sg) > 1;
     }
     stickslip_state st;
     stickslip_get(w, &st);
-    assert_true(st.transitions > 0);
-    assert_true(isfinite(st.x[0]));
+    double kin = 0.0, strain = 0.0;
+    for (size_t i = 0; i < NB; i++) {
+        kin += 0.5 * st.x[NB + i] * st.x[NB + i];
+        for (size_t j = 0; j < NB; j++)
+            strain += 0.5 * st.x[i] * K[i + j * NB] * st.x[j];
+    }
+    const double stored = kin + strain + st.e_visc + st.e_fric;
+    print_message("%zu steps with transitions (%zu in all); E_in %.6e, stored and spent %.6e "
+                  "(%.1e apart)\n",
+                  cut, st.transitions, st.e_in, stored, fabs(st.e_in - stored) / st.e_in);
+    assert_true(cut > 10);
+    /* (the balance closes to 1.2e-14 for N = 5; sixty masses sum more
+       terms: measured 1.8e-13, tolerance 1e-11) */
+    assert_true(fabs(st.e_in - stored) <= 1e-11 * st.e_in);
     stickslip_free(w);
     assert_int_equal(stickslip_map_set(NULL, 0), RFBI_EINVAL);
     free(M);

@@ -15,10 +15,10 @@
 enum { SEG_MAX = 65, K_MAX = 40 };
 
 /* The largest series' map a phase keeps (series_map_build): 64 KiB, so that
-   its product streams from the first-level cache (N = 5: 6 KiB; up to
-   N = 16 at K = 12).  Past it the recurrence's K products are each long
-   enough to keep the adder busy, so the map has less to gain (a judgment,
-   not measured size by size). */
+   its product streams from the first- or second-level cache (the building
+   of N = 5 at h = 0.01 s, K = 19: 13 KiB; at that K up to N = 12).  Past it
+   the recurrence's K products are each long enough to keep the adder busy,
+   so the map has less to gain (a judgment, not measured size by size). */
 #define MAP_BYTES_MAX 65536.0
 
 struct stickslip {

@@ -37,7 +37,7 @@
  * made once by the recurrence, so that a base's K terms are one product
  * whose sums do not wait on each other, where the recurrence chains K
  * products; the upper half of c_k is c_{k-1}'s lower over k (q' is the
- * velocity), and x(tau) is summed as products with the powers of tau
+ * velocity; zero in the held row), and x(tau) is summed as products with the powers of tau
  * (stickslip_map_set).  A transition (q_0' through zero while
  * slipping; |F| reaching fmax while stuck) is a root of its functional's
  * series in tau, found by bracketed Newton (poly.h) to 64 DBL_EPSILON of
@@ -156,7 +156,7 @@ void stickslip_eval(stickslip *w, size_t i, double tau, double *x);
 /*
  * Which route the evaluations inside a step take (stickslip_eval, and the
  * stepper's own at events): on = 1, the series' map — kept by
- * stickslip_alloc when each phase's takes at most 64 KiB (N = 5: 6 KiB),
+ * stickslip_alloc when each phase's takes at most 64 KiB (N = 5: 13 KiB),
  * and then the default; on = 0, the recurrence of the coefficients
  * (stickslip_series).  The two agree to rounding, not bit for bit.
  * Errors: RFBI_EINVAL (on where no map was kept).
