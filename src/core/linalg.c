@@ -121,6 +121,10 @@ __attribute__((constructor)) static void simd_detect(void)
 #else
 #define LINALG_HAVE_AVX2 0
 static const int use_avx2 = 0;
+/* (the names the dispatch below calls, never reached here) */
+#define gemv_avx2 gemv_base
+#define gemv_from_avx2 gemv_from_base
+#define gemv_scale_avx2 gemv_scale_base
 #endif
 
 int linalg_simd(void) { return use_avx2 ? LINALG_SIMD_AVX2 : LINALG_SIMD_BASE; }
@@ -139,15 +143,13 @@ int linalg_simd_set(int simd)
 #endif
 }
 
+/* Each entry point: the kernel of the instruction set in use. */
 void linalg_gemv_top(size_t m, size_t k, size_t ld, const double *A, const double *x, double *y)
 {
-#if LINALG_HAVE_AVX2
-    if (use_avx2) {
+    if (use_avx2)
         gemv_avx2(m, k, ld, A, x, y);
-        return;
-    }
-#endif
-    gemv_base(m, k, ld, A, x, y);
+    else
+        gemv_base(m, k, ld, A, x, y);
 }
 
 void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y)
@@ -158,25 +160,19 @@ void linalg_gemv(size_t m, size_t k, const double *A, const double *x, double *y
 void linalg_gemv_from(size_t m, size_t k, const double *A, const double *x, const double *e,
                       double *y)
 {
-#if LINALG_HAVE_AVX2
-    if (use_avx2) {
+    if (use_avx2)
         gemv_from_avx2(m, k, A, x, e, y);
-        return;
-    }
-#endif
-    gemv_from_base(m, k, A, x, e, y);
+    else
+        gemv_from_base(m, k, A, x, e, y);
 }
 
 void linalg_gemv_scale(size_t m, size_t k, const double *A, const double *x, const double *e,
                        double f, double *y)
 {
-#if LINALG_HAVE_AVX2
-    if (use_avx2) {
+    if (use_avx2)
         gemv_scale_avx2(m, k, A, x, e, f, y);
-        return;
-    }
-#endif
-    gemv_scale_base(m, k, A, x, e, f, y);
+    else
+        gemv_scale_base(m, k, A, x, e, f, y);
 }
 
 /* A dtrsyl or dtrsyl3 call's outcome: its info as a status, and C (count
