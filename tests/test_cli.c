@@ -97,11 +97,24 @@ static void test_csv_sigma_has_the_documented_header_and_rows(void **state)
     assert_true(strncmp(r.out, "quantity,sigma\ny1,", 18) == 0);
     assert_non_null(strstr(r.out, "\nyb,"));
     assert_non_null(strstr(r.out, "\nab,"));
-    assert_int_equal(count_lines(r.out), 1 + 26);
+    /* the 26 outputs, then the 5 drift ratios r_i = d_i / h */
+    assert_int_equal(count_lines(r.out), 1 + 26 + 5);
+    assert_non_null(strstr(r.out, "\nr5,"));
     run_free(&r);
     r = run_rfbi((const char *[]){"sigma", "base=fixed", "--format", "csv", NULL});
     assert_null(strstr(r.out, "yb"));
-    assert_int_equal(count_lines(r.out), 1 + 22);
+    assert_int_equal(count_lines(r.out), 1 + 22 + 5);
+    run_free(&r);
+    /* r1 is d1 / h: h = 2 doubles it against h = 4 */
+    double d1 = 0.0, r2 = 0.0, r4 = 0.0;
+    r = run_rfbi((const char *[]){"sigma", "h=2", "--format", "csv", NULL});
+    sscanf(strstr(r.out, "\nd1,") + 4, "%lf", &d1);
+    sscanf(strstr(r.out, "\nr1,") + 4, "%lf", &r2);
+    run_free(&r);
+    r = run_rfbi((const char *[]){"sigma", "h=4", "--format", "csv", NULL});
+    sscanf(strstr(r.out, "\nr1,") + 4, "%lf", &r4);
+    assert_rel(r2, d1 / 2.0, 1e-10, "r1 = d1 / h");
+    assert_rel(r2, 2.0 * r4, 1e-10, "r1 at h = 2 and 4");
     run_free(&r);
     r = run_rfbi((const char *[]){"sigma", "mu=0.03", "--format", "csv", NULL});
     assert_non_null(strstr(r.out, "\nxi_e,"));
@@ -300,9 +313,11 @@ static void test_montecarlo_csv_has_the_documented_header_and_the_el_sigma(void 
                                              "--format", "csv", NULL});
     if (r.status != 0)
         fail_msg("status %d: %s", r.status, r.err);
-    const char *head = "quantity,sigma_mc,ci_low,ci_high,sigma_el,rel_diff\n";
+    const char *head = "quantity,sigma_mc,ci_low,ci_high,sigma_el,rel_diff,peak_mean,"
+                       "peak_mean_lo,peak_mean_hi,peak_p50,peak_p50_lo,peak_p50_hi,peak_p84,"
+                       "peak_p84_lo,peak_p84_hi,peak_p90,peak_p90_lo,peak_p90_hi\n";
     assert_true(strncmp(r.out, head, strlen(head)) == 0);
-    assert_int_equal(count_lines(r.out), 1 + 26);
+    assert_int_equal(count_lines(r.out), 1 + 26 + 5); /* the outputs, the drift ratios */
     run_result s = run_rfbi((const char *[]){"sigma", "mu=0.05", "--format", "csv", NULL});
     assert_int_equal(s.status, 0);
     /* every row: the interval holds sigma_mc, sigma_el is rfbi sigma's */
@@ -488,7 +503,7 @@ static void test_a_key_the_command_does_not_use_exits_2_naming_it(void **state)
     (void)state;
     expect_input_error((const char *[]){"sigma", "record=foo", NULL}, "'record'", "sigma");
     expect_input_error((const char *[]){"sigma", "samples=20", NULL}, "'samples'", NULL);
-    expect_input_error((const char *[]){"sigma", "h=3", NULL}, "'h'", NULL);
+    expect_input_error((const char *[]){"psd", "h=3", NULL}, "'h'", NULL);
     expect_input_error((const char *[]){"psd", "threads=2", NULL}, "'threads'", "psd");
     expect_input_error((const char *[]){"timehist", "record=sample", "xi_e=0.1", NULL}, "'xi_e'",
                        "timehist");

@@ -140,6 +140,91 @@ static void test_an_ini_file_sets_keys_and_reports_bad_lines(void **state)
     assert_int_equal(config_load_ini(&c, "/tmp", &line, errbuf, sizeof errbuf), RFBI_EIO);
 }
 
+/* a finished configuration from KEY=VALUE pairs, or the message of its error */
+static int config_of(config *c, const char *const *kv)
+{
+    config_default(c);
+    for (size_t i = 0; kv[i]; i += 2) {
+        const int st = config_set(c, kv[i], kv[i + 1], "command line", errbuf, sizeof errbuf);
+        if (st != RFBI_OK)
+            return st;
+    }
+    return config_finish(c, errbuf, sizeof errbuf);
+}
+
+static double rms_of(const config *c)
+{
+    spectrum_filter f;
+    assert_int_equal(spectrum_filter_init(&c->prob.spectrum, &f), RFBI_OK);
+    return sqrt(f.var_g);
+}
+
+static void test_the_intensity_keys_set_the_level_and_keep_the_shape(void **state)
+{
+    (void)state;
+    config c0, c;
+    assert_int_equal(config_of(&c0, (const char *const[]){NULL}), RFBI_OK);
+    const double s0 = rms_of(&c0);
+    /* scale 2: the PSD times 4, exactly (S0 is scaled; a power of two) */
+    assert_int_equal(config_of(&c, (const char *const[]){"scale", "2", NULL}), RFBI_OK);
+    assert_true(c.prob.spectrum.S0 == 4.0 * c0.prob.spectrum.S0);
+    assert_true(c.prob.spectrum.fg == c0.prob.spectrum.fg && c.prob.spectrum.xi_m == c0.prob.spectrum.xi_m);
+    assert_rel(rms_of(&c), 2.0 * s0, 1e-14, "twice the RMS");
+    /* rms_ag: the RMS asked for */
+    assert_int_equal(config_of(&c, (const char *const[]){"rms_ag", "1.5", NULL}), RFBI_OK);
+    assert_rel(rms_of(&c), 1.5, 1e-12, "rms_ag");
+    /* pga_g: Der Kiureghian's expected peak over duration, in g */
+    assert_int_equal(config_of(&c, (const char *const[]){"pga_g", "0.35", "duration", "20", NULL}),
+                     RFBI_OK);
+    double lam[3], pf;
+    assert_int_equal(spectrum_moments(&c.prob.spectrum, 16384, 0.01, lam), RFBI_OK);
+    assert_int_equal(montecarlo_peak_factor(lam[0], lam[1], lam[2], 20.0, 1, &pf), RFBI_OK);
+    assert_rel(pf * rms_of(&c), 0.35 * RFBI_G, 1e-12, "the expected peak");
+    assert_true(pf > 2.5 && pf < 4.0);
+    /* mu_norm: mu' = mu_norm sigma_ag / g, of the scaled input */
+    assert_int_equal(config_of(&c, (const char *const[]){"scale", "2", "mu_norm", "0.9", NULL}),
+                     RFBI_OK);
+    assert_true(c.prob.have_mu);
+    assert_rel(c.prob.mu, 0.9 * 2.0 * s0 / RFBI_G, 1e-14, "mu from mu_norm");
+    assert_rel(problem_get(&c.prob, PROBLEM_MU_NORM), 0.9, 1e-14, "mu_norm read back");
+}
+
+static void test_the_intensity_keys_refuse_what_they_cannot_mean(void **state)
+{
+    (void)state;
+    config c;
+    assert_int_equal(config_of(&c, (const char *const[]){"scale", "2", "rms_ag", "1", NULL}),
+                     RFBI_EINVAL);
+    assert_non_null(strstr(errbuf, "exclusive"));
+    assert_int_equal(config_of(&c, (const char *const[]){"mu_norm", "1", "mu", "0.05", NULL}),
+                     RFBI_EINVAL);
+    assert_non_null(strstr(errbuf, "mu_norm"));
+    assert_int_equal(config_of(&c, (const char *const[]){"input", "white", "G0", "1e-3",
+                                                         "rms_ag", "1", NULL}),
+                     RFBI_EINVAL);
+    assert_non_null(strstr(errbuf, "white noise"));
+    assert_int_equal(config_of(&c, (const char *const[]){"input", "white", "G0", "1e-3",
+                                                         "mu_norm", "1", NULL}),
+                     RFBI_EINVAL);
+    /* a sweep of the spectrum would undo the level */
+    assert_int_equal(config_of(&c, (const char *const[]){"input", "cp", "rms_ag", "1", NULL}),
+                     RFBI_OK);
+    assert_int_equal(config_check_sweep(&c, PROBLEM_FG, errbuf, sizeof errbuf), RFBI_EINVAL);
+    assert_int_equal(config_check_sweep(&c, PROBLEM_MU_NORM, errbuf, sizeof errbuf), RFBI_OK);
+    assert_int_equal(config_of(&c, (const char *const[]){"mu", "0.05", NULL}), RFBI_OK);
+    assert_int_equal(config_check_sweep(&c, PROBLEM_MU_NORM, errbuf, sizeof errbuf), RFBI_EINVAL);
+    /* psd and psd_window come together, and name outputs of the building */
+    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb", NULL}), RFBI_EINVAL);
+    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb,y9", "psd_window", "20",
+                                                         NULL}),
+                     RFBI_EINVAL);
+    assert_non_null(strstr(errbuf, "y9"));
+    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb,a5", "psd_window", "20",
+                                                         NULL}),
+                     RFBI_OK);
+    assert_int_equal((int)c.npsd, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -149,6 +234,8 @@ int main(void)
         cmocka_unit_test(test_whole_configuration_checks_name_where_each_key_was_set),
         cmocka_unit_test(test_custom_clough_penzien_keys_default_to_M73),
         cmocka_unit_test(test_an_ini_file_sets_keys_and_reports_bad_lines),
+        cmocka_unit_test(test_the_intensity_keys_set_the_level_and_keep_the_shape),
+        cmocka_unit_test(test_the_intensity_keys_refuse_what_they_cannot_mean),
     };
     return cmocka_run_group_tests_name("config", tests, NULL, NULL);
 }

@@ -56,7 +56,7 @@ static void test_record_peaks_are_the_history_s_and_a_second_request_is_cached(v
     double fcap;
     assert_int_equal(timehist_model_alloc(&p.model, 1, 0.05, &m, &fcap), RFBI_OK);
     double *x = malloc(rec->n * m->nq * sizeof *x), *peak = malloc(m->nq * sizeof *peak);
-    timehist_summary sum = {peak, NULL, 0.0, 0, 0.0, 0};
+    timehist_summary sum = {.peak = peak};
     assert_int_equal(timehist_model_run(m, fcap, rec->acc, rec->n, rec->dt, &to, x, NULL, NULL,
                                         &sum),
                      RFBI_OK);

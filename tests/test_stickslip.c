@@ -283,7 +283,7 @@ static void test_a_step_response_peaks_at_the_closed_form_whatever_the_sampling(
         timehist_opts_default(&o);
         o.output_dt = odt[c];
         double pk[8], tp[8];
-        timehist_summary sum = {pk, tp, 0.0, 0, 0.0, 0};
+        timehist_summary sum = {.peak = pk, .tpeak = tp};
         rows_seen seen = {0, 0.0};
         assert_int_equal(
             timehist_model_stream(m, fcap, ag, NPTS, 0.1, &o, count_row, &seen, &sum), RFBI_OK);
@@ -322,7 +322,7 @@ static void test_peaks_do_not_depend_on_the_substeps_or_the_output_sampling(void
         timehist_opts_default(&o);
         o.substeps = sub[c];
         o.output_dt = odt[c];
-        timehist_summary sum = {c ? pk : ref, c ? tp : tref, 0.0, 0, 0.0, 0};
+        timehist_summary sum = {.peak = c ? pk : ref, .tpeak = c ? tp : tref};
         assert_int_equal(timehist_model_stream(m, fcap, el->acc, el->n, el->dt, &o, NULL, NULL,
                                                &sum),
                          RFBI_OK);
@@ -358,7 +358,7 @@ static void el_centro_run(const record *el, double mu, int undamped, size_t sub,
     timehist_opts o;
     timehist_opts_default(&o);
     o.substeps = sub;
-    timehist_summary sum = {NULL, NULL, 0.0, 0, 0.0, 0};
+    timehist_summary sum = {.peak = NULL};
     assert_int_equal(timehist_model_run(m, fcap, el->acc, el->n, el->dt, &o, x, NULL, NULL, &sum),
                      RFBI_OK);
     *transitions = sum.transitions;

@@ -299,7 +299,7 @@ static void test_a_runner_run_again_forgets_the_last_runs_peaks(void **state)
     timehist_runner *r1 = NULL, *r2 = NULL;
     assert_int_equal(timehist_runner_alloc(m, fmax, 0.01, &o, &r1), RFBI_OK);
     assert_int_equal(timehist_runner_alloc(m, fmax, 0.01, &o, &r2), RFBI_OK);
-    timehist_summary a = {pk, pk + nq, 0.0, 0, 0.0, 0}, b = {pk + 2 * nq, pk + 3 * nq, 0.0, 0, 0.0, 0};
+    timehist_summary a = {.peak = pk, .tpeak = pk + nq}, b = {.peak = pk + 2 * nq, .tpeak = pk + 3 * nq};
     assert_int_equal(timehist_runner_run(r1, strong, NPTS, NULL, NULL, &a), RFBI_OK);
     /* and a strong run stopped near its end, its peaks' log not flushed */
     size_t stop = NPTS - 10;

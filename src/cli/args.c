@@ -392,7 +392,9 @@ int cli_emit_part(sbuf *sb)
 
 void cli_num(sbuf *sb, double x)
 {
-    if (isinf(x))
+    if (isnan(x))
+        sbuf_puts(sb, "n/a"); /* a quantity not defined here (an interval n cannot bound) */
+    else if (isinf(x))
         sbuf_puts(sb, x > 0 ? "inf" : "-inf");
     else
         sbuf_sci(sb, x, 10); /* the bytes of "%.10e", faster (sbuf.h) */

@@ -6,9 +6,11 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "core/errors.h"
+#include "nonlinear/mcstats.h"
 #include "nonlinear/montecarlo.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -33,7 +35,7 @@ static const cli_command command = {
     CLI_OPT_CONFIG | CLI_OPT_FORMAT,
     1u << CLI_TABLE | 1u << CLI_CSV | 1u << CLI_JSON,
     CLI_TABLE,
-    CLI_KEYS_BUILDING " mu " CLI_KEYS_INPUT " method samples seed duration transient dt "
+    CLI_KEYS_BUILDING " mu mu_norm " CLI_KEYS_INPUT " h method samples seed duration transient dt taper psd psd_window "
     "substeps integrator threads",
     0,
 };
@@ -65,6 +67,257 @@ static void progress_draw(size_t done, size_t total, void *ctx)
     if (done == total)
         fputc('\n', stderr);
     fflush(stderr);
+}
+
+/* The header lines (table) of a run: the configuration, the plan, the
+   linearization and the normalized friction. */
+static void header(const config *c, const montecarlo_result *res, sbuf *out)
+{
+    const montecarlo_opts *o = &res->opts;
+    const montecarlo_plan *plan = &res->plan;
+    const engine_result *r = &res->el;
+    const int iso = c->prob.model.base == MODEL_BASE_ISOLATED;
+    sbuf_printf(out,
+                "# rfbi montecarlo: %s base, N = %zu, mu' = %g, input %s; %zu samples "
+                "(seed %zu) of %g s after a %g s transient; dt = %g s, h = %g s, "
+                "sample period %g s\n",
+                iso ? "isolated" : "fixed", c->prob.model.n_stories, iso ? c->prob.mu : 0.0,
+                c->input, o->samples, c->seed, plan->window, plan->transient, o->dt, plan->h,
+                plan->period);
+    if (iso && isfinite(r->sigma_g))
+        sbuf_printf(out, "# normalized friction mu' g / sigma_ag = %.6g (sigma_ag = %.6g m/s^2)\n",
+                    c->prob.mu * RFBI_G / r->sigma_g, r->sigma_g);
+    if (iso) {
+        if (r->locked)
+            sbuf_printf(out, "# equivalent linearization: locked (mu' >= mu_lock = %.6g)\n",
+                        r->mu_lock);
+        else
+            sbuf_printf(out, "# equivalent linearization: xi_e = %.6g (mu_lock = %.6g)\n",
+                        r->xi_e, r->mu_lock);
+    }
+}
+
+/* Every output's statistics (and the drift ratios'), then the base's. */
+static int write_stats(const config *c, const montecarlo_result *res, cli_format fmt,
+                       sbuf *out)
+{
+    const montecarlo_opts *o = &res->opts;
+    const montecarlo_plan *plan = &res->plan;
+    const engine_result *r = &res->el;
+    const size_t nq = res->nq, N = c->prob.model.n_stories, n = o->samples;
+    const model_base base = c->prob.model.base;
+    const int iso = base == MODEL_BASE_ISOLATED;
+    const double h = c->story_h, T = plan->window;
+    size_t fd = 0;
+    model_output_index(N, base, "d1", &fd);
+    double *work = malloc(2 * n * sizeof *work), *col = malloc(n * sizeof *col);
+    if (!work || !col) {
+        free(work);
+        free(col);
+        return RFBI_ENOMEM;
+    }
+    char name[32];
+    const char *unit;
+    if (fmt == CLI_CSV) {
+        sbuf_puts(out, "quantity,sigma_mc,ci_low,ci_high,sigma_el,rel_diff,peak_mean,"
+                       "peak_mean_lo,peak_mean_hi,peak_p50,peak_p50_lo,peak_p50_hi,peak_p84,"
+                       "peak_p84_lo,peak_p84_hi,peak_p90,peak_p90_lo,peak_p90_hi\n");
+    } else if (fmt == CLI_JSON) {
+        sbuf_printf(out, "{\"base\": \"%s\", \"N\": %zu, \"mu\": ", iso ? "isolated" : "fixed",
+                    N);
+        cli_json_num(out, iso ? c->prob.mu : 0.0);
+        sbuf_printf(out, ", \"samples\": %zu, \"seed\": %zu", o->samples, c->seed);
+        const char *keys[] = {"duration", "transient", "dt", "step", "period", "confidence",
+                              "xi_e", "story_height", "mu_norm", "sigma_ag"};
+        const int norm = iso && isfinite(r->sigma_g);
+        const double v[] = {T, plan->transient, o->dt, plan->h, plan->period, o->confidence,
+                            r->have_mu ? r->xi_e : c->prob.model.xi_e, h,
+                            norm ? c->prob.mu * RFBI_G / r->sigma_g : NAN, r->sigma_g};
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+            sbuf_printf(out, ", \"%s\": ", keys[j]);
+            cli_json_num(out, v[j]);
+        }
+        sbuf_printf(out, ", \"locked\": %s, \"quantities\": [\n", r->locked ? "true" : "false");
+    } else {
+        header(c, res, out);
+        sbuf_printf(out, "# ci: %g%% interval of sigma_mc; peaks: max |x| over the %g s window "
+                         "(the event), their mean and fractiles over the samples; peak_el = "
+                         "Davenport factor x sigma_el, peak_el_dk = with Der Kiureghian's "
+                         "bandwidth correction; r1..r%zu: drift ratios d_i / h, h = %g m\n",
+                    100.0 * o->confidence, T, N, h);
+        sbuf_printf(out, "%-8s %16s %16s %16s %16s %10s %16s %16s %16s %16s %16s %16s %16s  %s\n",
+                    "quantity", "sigma_mc", "ci_low", "ci_high", "sigma_el", "rel_diff",
+                    "sigma_el_sampled", "peak_mc", "peak_p50", "peak_p84", "peak_p90", "peak_el",
+                    "peak_el_dk", "unit");
+    }
+    int st = RFBI_OK;
+    for (size_t k = 0; k < nq + N && st == RFBI_OK; k++) {
+        const size_t kk = k < nq ? k : fd + k - nq; /* the output a drift ratio scales */
+        const double sc = k < nq ? 1.0 : 1.0 / h;
+        montecarlo_stat s;
+        double pel, peld;
+        if ((st = montecarlo_result_stat(res, kk, 0, &s, &pel)) != RFBI_OK ||
+            (st = montecarlo_result_stat(res, kk, 1, &s, &peld)) != RFBI_OK)
+            break;
+        for (size_t i = 0; i < n; i++)
+            col[i] = res->peak[i * nq + kk] * sc;
+        mcstats_summary ps;
+        if ((st = mcstats_summary_of(n, col, 1, 0, o->confidence, work, &ps)) != RFBI_OK)
+            break;
+        if (k < nq) {
+            model_output_label(N, base, k, name, sizeof name, &unit);
+        } else {
+            snprintf(name, sizeof name, "r%zu", k - nq + 1);
+            unit = "1";
+        }
+        const double sel = res->el_sigma[kk] * sc, l0 = res->lambda[3 * kk];
+        const double smc = s.sigma * sc;
+        const double rel = sel > 0.0 ? smc / sel - 1.0 : (smc > 0.0 ? INFINITY : 0.0);
+        if (fmt == CLI_CSV) {
+            sbuf_printf(out, "%s", name);
+            const double v[] = {smc, s.sigma_lo * sc, s.sigma_hi * sc, sel, rel,
+                                ps.mean.v, ps.mean.lo, ps.mean.hi,
+                                ps.frac[0].v, ps.frac[0].lo, ps.frac[0].hi,
+                                ps.frac[1].v, ps.frac[1].lo, ps.frac[1].hi,
+                                ps.frac[2].v, ps.frac[2].lo, ps.frac[2].hi};
+            for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+                sbuf_puts(out, ",");
+                cli_num(out, v[j]);
+            }
+            sbuf_puts(out, "\n");
+        } else if (fmt == CLI_JSON) {
+            sbuf_printf(out, "  {\"quantity\": \"%s\", \"unit\": \"%s\"", name, unit);
+            const char *keys[] = {"sigma_mc", "ci_low", "ci_high", "sigma_el", "rel_diff",
+                                  "sigma_el_sampled", "peak_mc", "peak_ci_low", "peak_ci_high",
+                                  "peak_p50", "peak_p50_lo", "peak_p50_hi", "peak_p84",
+                                  "peak_p84_lo", "peak_p84_hi", "peak_p90", "peak_p90_lo",
+                                  "peak_p90_hi", "peak_el", "peak_el_dk"};
+            const double v[] = {smc, s.sigma_lo * sc, s.sigma_hi * sc, sel, rel, sqrt(l0) * sc,
+                                ps.mean.v, ps.mean.lo, ps.mean.hi,
+                                ps.frac[0].v, ps.frac[0].lo, ps.frac[0].hi,
+                                ps.frac[1].v, ps.frac[1].lo, ps.frac[1].hi,
+                                ps.frac[2].v, ps.frac[2].lo, ps.frac[2].hi, pel * sc, peld * sc};
+            for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+                sbuf_printf(out, ", \"%s\": ", keys[j]);
+                cli_json_num(out, v[j]);
+            }
+            sbuf_puts(out, k + 1 < nq + N ? "},\n" : "}\n");
+        } else {
+            sbuf_printf(out, "%-8s", name);
+            const double v[3] = {smc, s.sigma_lo * sc, s.sigma_hi * sc};
+            for (size_t j = 0; j < 3; j++)
+                sbuf_printf(out, " %16.9e", v[j]);
+            sbuf_printf(out, " %16.9e %+10.4f %16.9e %16.9e %16.9e %16.9e %16.9e %16.9e %16.9e  %s\n",
+                        sel, rel, sqrt(l0) * sc, ps.mean.v, ps.frac[0].v, ps.frac[1].v,
+                        ps.frac[2].v, pel * sc, peld * sc, unit);
+        }
+    }
+    montecarlo_base_stat bs;
+    if (st == RFBI_OK && iso)
+        st = montecarlo_result_base(res, work, &bs);
+    if (st == RFBI_OK && iso && fmt == CLI_JSON) {
+        sbuf_puts(out, "], \"isolator\": {");
+        const struct {
+            const char *k;
+            const mcstats_ci *c;
+        } t[] = {{"slip_fraction", &bs.slip}, {"episodes_per_s", &bs.episodes},
+                 {"offset_rms", &bs.offset_rms}, {"offset_abs_mean", &bs.offset.mean},
+                 {"offset_abs_p84", &bs.offset.frac[1]}, {"residual_abs_mean", &bs.residual.mean},
+                 {"residual_abs_p50", &bs.residual.frac[0]},
+                 {"residual_abs_p84", &bs.residual.frac[1]},
+                 {"residual_abs_p90", &bs.residual.frac[2]}};
+        for (size_t j = 0; j < sizeof t / sizeof t[0]; j++) {
+            sbuf_printf(out, "%s\"%s\": [", j ? ", " : "", t[j].k);
+            cli_json_num(out, t[j].c->v);
+            sbuf_puts(out, ", ");
+            cli_json_num(out, t[j].c->lo);
+            sbuf_puts(out, ", ");
+            cli_json_num(out, t[j].c->hi);
+            sbuf_puts(out, "]");
+        }
+        sbuf_puts(out, "}}\n");
+    } else if (fmt == CLI_JSON) {
+        sbuf_puts(out, "]}\n");
+    } else if (st == RFBI_OK && iso && fmt == CLI_TABLE) {
+        sbuf_printf(out, "# isolator over the window (mean over the samples [%g%% interval]):\n",
+                    100.0 * o->confidence);
+        sbuf_printf(out, "#   slides %.4f of the time [%.4f, %.4f]; %.4g slip episodes a second "
+                         "[%.4g, %.4g]\n",
+                    bs.slip.v, bs.slip.lo, bs.slip.hi, bs.episodes.v, bs.episodes.lo,
+                    bs.episodes.hi);
+        sbuf_printf(out, "#   offset (window mean of yb): RMS %.4g m [%.4g, %.4g], |offset| 84%% "
+                         "%.4g m\n",
+                    bs.offset_rms.v, bs.offset_rms.lo, bs.offset_rms.hi, bs.offset.frac[1].v);
+        sbuf_printf(out, "#   residual displacement (at rest after a %g s taper): |residual| "
+                         "mean %.4g m [%.4g, %.4g], 84%% %.4g m [%.4g, %.4g]\n",
+                    o->taper, bs.residual.mean.v, bs.residual.mean.lo, bs.residual.mean.hi,
+                    bs.residual.frac[1].v, bs.residual.frac[1].lo, bs.residual.frac[1].hi);
+    }
+    free(work);
+    free(col);
+    return st;
+}
+
+/* The ensemble PSD of the psd= outputs beside the linearization's. */
+static int write_psd(const config *c, engine *e, const montecarlo_result *res, cli_format fmt,
+                     sbuf *out)
+{
+    const montecarlo_opts *o = &res->opts;
+    const size_t B = res->psd_bins, n = o->samples, np = o->npsd;
+    const size_t N = c->prob.model.n_stories;
+    const model_base base = c->prob.model.base;
+    engine_result rp;
+    double *row = malloc((res->nq + 1) * sizeof *row), *S = calloc(np * B, sizeof *S);
+    int st = row && S ? engine_psd_prepare(e, &c->prob, &rp) : RFBI_ENOMEM;
+    for (size_t i = 0; i < n && st == RFBI_OK; i++)
+        for (size_t j = 0; j < np * B; j++)
+            S[j] += res->psd[i * np * B + j] / (double)n;
+    char name[32];
+    const char *unit;
+    const size_t L = res->plan.psd_L;
+    if (st == RFBI_OK && fmt != CLI_CSV) {
+        header(c, res, out);
+        sbuf_printf(out, "# ensemble PSD (Welch: Hann segments of %zu points = %g s, half "
+                         "overlapping, %zu a sample, the mean not removed), resolution %g Hz; "
+                         "S_el: the equivalent linearization's PSD\n",
+                    L, (double)L * o->dt, (res->plan.n_window - L) / (L / 2) + 1, res->psd_df);
+        for (size_t q = 0; q < np; q++) {
+            double all = 0.0, low = 0.0;
+            for (size_t b = 0; b < B; b++) {
+                all += S[q * B + b];
+                if ((double)b * res->psd_df < 0.05)
+                    low += S[q * B + b];
+            }
+            model_output_label(N, base, o->psd_q[q], name, sizeof name, &unit);
+            sbuf_printf(out, "# %s: share of the mean square below 0.05 Hz %.4f\n", name,
+                        all > 0.0 ? low / all : 0.0);
+        }
+        sbuf_puts(out, "# f");
+    } else if (st == RFBI_OK) {
+        sbuf_puts(out, "f");
+    }
+    for (size_t q = 0; q < np && st == RFBI_OK; q++) {
+        model_output_label(N, base, o->psd_q[q], name, sizeof name, &unit);
+        sbuf_printf(out, "%sS_mc_%s%sS_el_%s", fmt == CLI_CSV ? "," : " ", name,
+                    fmt == CLI_CSV ? "," : " ", name);
+    }
+    if (st == RFBI_OK)
+        sbuf_puts(out, "\n");
+    for (size_t b = 0; b < B && st == RFBI_OK; b++) {
+        const double f = (double)b * res->psd_df;
+        st = engine_psd_row(e, f, row);
+        cli_num(out, f);
+        for (size_t q = 0; q < np && st == RFBI_OK; q++) {
+            sbuf_puts(out, fmt == CLI_CSV ? "," : " ");
+            cli_num(out, S[q * B + b]);
+            sbuf_puts(out, fmt == CLI_CSV ? "," : " ");
+            cli_num(out, row[1 + o->psd_q[q]]);
+        }
+        sbuf_puts(out, "\n");
+    }
+    free(row);
+    free(S);
+    return st;
 }
 
 /* rfbi montecarlo: the ensemble sigma of the nonlinear model beside the
@@ -111,93 +364,23 @@ int cmd_montecarlo(int argc, char **argv)
         return CLI_EXIT_NUMERIC;
     }
     const montecarlo_opts *o = &res.opts;
-    const montecarlo_plan *plan = &res.plan;
-    const engine_result *r = &res.el;
-    const size_t nq = res.nq, N = c->prob.model.n_stories;
-    const double T = plan->window;
-
     sbuf out;
     sbuf_init(&out);
-    char name[32];
-    const char *unit;
-    if (fmt == CLI_CSV)
-        sbuf_puts(&out, "quantity,sigma_mc,ci_low,ci_high,sigma_el,rel_diff\n");
-    else if (fmt == CLI_JSON) {
-        sbuf_printf(&out, "{\"base\": \"%s\", \"N\": %zu, \"mu\": ", iso ? "isolated" : "fixed",
-                    N);
-        cli_json_num(&out, iso ? c->prob.mu : 0.0);
-        sbuf_printf(&out, ", \"samples\": %zu, \"seed\": %zu", o->samples, c->seed);
-        const char *keys[] = {"duration", "transient", "dt", "h", "period", "confidence", "xi_e"};
-        const double v[] = {T, plan->transient, o->dt, plan->h, plan->period, o->confidence,
-                            r->have_mu ? r->xi_e : c->prob.model.xi_e};
-        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
-            sbuf_printf(&out, ", \"%s\": ", keys[j]);
-            cli_json_num(&out, v[j]);
-        }
-        sbuf_printf(&out, ", \"locked\": %s, \"quantities\": [\n", r->locked ? "true" : "false");
-    } else {
-        sbuf_printf(&out,
-                    "# rfbi montecarlo: %s base, N = %zu, mu' = %g, input %s; %zu samples "
-                    "(seed %zu) of %g s after a %g s transient; dt = %g s, h = %g s, "
-                    "sample period %g s\n",
-                    iso ? "isolated" : "fixed", N, iso ? c->prob.mu : 0.0, c->input, o->samples,
-                    c->seed, T, plan->transient, o->dt, plan->h, plan->period);
-        if (iso) {
-            if (r->locked)
-                sbuf_printf(&out, "# equivalent linearization: locked (mu' >= mu_lock = %.6g)\n",
-                            r->mu_lock);
-            else
-                sbuf_printf(&out, "# equivalent linearization: xi_e = %.6g (mu_lock = %.6g)\n",
-                            r->xi_e, r->mu_lock);
-        }
-        sbuf_printf(&out, "# ci: %g%% interval of sigma_mc; peaks: mean of max |x| over the "
-                          "window; peak_el = Davenport factor x sigma_el, peak_el_dk = with Der "
-                          "Kiureghian's bandwidth correction\n",
-                    100.0 * o->confidence);
-        sbuf_printf(&out, "%-8s %16s %16s %16s %16s %10s %16s %16s %16s %16s  %s\n", "quantity",
-                    "sigma_mc", "ci_low", "ci_high", "sigma_el", "rel_diff", "sigma_el_sampled",
-                    "peak_mc", "peak_el", "peak_el_dk", "unit");
+    if (o->npsd)
+        st = write_psd(c, e, &res, fmt, &out);
+    else
+        st = write_stats(c, &res, fmt, &out);
+    if (st == RFBI_EINVAL)
+        cli_die("command line: duration=%g s is too short for a peak factor (nu T < 2)",
+                res.plan.window);
+    if (st != RFBI_OK) {
+        cli_fail("montecarlo: %s", rfbi_strerror(st));
+        sbuf_free(&out);
+        montecarlo_result_free(&res);
+        engine_free(e);
+        free(c);
+        return CLI_EXIT_NUMERIC;
     }
-    for (size_t k = 0; k < nq; k++) {
-        montecarlo_stat s;
-        double pel, peld;
-        if (montecarlo_result_stat(&res, k, 0, &s, &pel) != RFBI_OK ||
-            montecarlo_result_stat(&res, k, 1, &s, &peld) != RFBI_OK)
-            cli_die("command line: duration=%g s is too short for a peak factor (nu T < 2)", T);
-        model_output_label(N, c->prob.model.base, k, name, sizeof name, &unit);
-        const double sel = res.el_sigma[k], l0 = res.lambda[3 * k];
-        const double rel = sel > 0.0 ? s.sigma / sel - 1.0 : (s.sigma > 0.0 ? INFINITY : 0.0);
-        if (fmt == CLI_CSV) {
-            sbuf_printf(&out, "%s", name);
-            const double v[5] = {s.sigma, s.sigma_lo, s.sigma_hi, sel, rel};
-            for (size_t j = 0; j < 5; j++) {
-                sbuf_puts(&out, ",");
-                cli_num(&out, v[j]);
-            }
-            sbuf_puts(&out, "\n");
-        } else if (fmt == CLI_JSON) {
-            sbuf_printf(&out, "  {\"quantity\": \"%s\", \"unit\": \"%s\"", name, unit);
-            const char *keys[] = {"sigma_mc", "ci_low",  "ci_high",     "sigma_el",
-                                  "rel_diff", "sigma_el_sampled", "peak_mc", "peak_ci_low",
-                                  "peak_ci_high", "peak_el", "peak_el_dk"};
-            const double v[] = {s.sigma, s.sigma_lo, s.sigma_hi, sel,       rel, sqrt(l0),
-                                s.peak,  s.peak_lo,  s.peak_hi,  pel, peld};
-            for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
-                sbuf_printf(&out, ", \"%s\": ", keys[j]);
-                cli_json_num(&out, v[j]);
-            }
-            sbuf_puts(&out, k + 1 < nq ? "},\n" : "}\n");
-        } else {
-            sbuf_printf(&out, "%-8s", name);
-            const double v[3] = {s.sigma, s.sigma_lo, s.sigma_hi};
-            for (size_t j = 0; j < 3; j++)
-                sbuf_printf(&out, " %16.9e", v[j]);
-            sbuf_printf(&out, " %16.9e %+10.4f %16.9e %16.9e %16.9e %16.9e  %s\n", sel, rel,
-                        sqrt(l0), s.peak, pel, peld, unit);
-        }
-    }
-    if (fmt == CLI_JSON)
-        sbuf_puts(&out, "]}\n");
     fprintf(stderr,
             "rfbi: montecarlo: %zu samples in %.2f s on %zu threads (%.3g steps/s); "
             "equivalent linearization %.3g s\n",

@@ -17,7 +17,7 @@ static const cli_command command = {
     CLI_OPT_CONFIG | CLI_OPT_FORMAT,
     1u << CLI_TABLE | 1u << CLI_CSV,
     CLI_TABLE,
-    CLI_KEYS_BUILDING " xi_e mu " CLI_KEYS_INPUT " method fmin fmax points",
+    CLI_KEYS_BUILDING " xi_e mu mu_norm " CLI_KEYS_INPUT " duration method fmin fmax points",
     0,
 };
 

@@ -9,6 +9,8 @@
 #include "core/errors.h"
 #include "core/sweep.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 static const cli_command command = {
@@ -17,16 +19,32 @@ static const cli_command command = {
     "Prints the standard deviation (SI units) of y1..yN, yb (m), v1..vN, vb (m/s),\n"
     "a1..aN, ab (absolute, m/s^2), the drifts d1..dN (m), the base shear V and the\n"
     "isolator shear Vb (N, per unit floor mass) and the roof yt (m); fixed base has\n"
-    "no yb, vb, ab, Vb.  With mu given, also xi_e and the iterations of its solve,\n"
-    "or the locked outcome.  A real-valued key given as KEY=start:stop:step (one or\n"
+    "no yb, vb, ab, Vb; then the drift ratios r1..rN = d_i / h (h the story height,\n"
+    "key h).  With mu (or mu_norm) given, also xi_e and the iterations of its solve,\n"
+    "or the locked outcome, and the normalized friction mu_norm = mu' g / sigma_ag.\n"
+    "The input's level: scale= (a factor on the ground acceleration), rms_ag= (its\n"
+    "RMS, m/s^2) or pga_g= (its expected peak over duration= seconds, in g).\n"
+    "A real-valued key given as KEY=start:stop:step (one or\n"
     "two such keys: a grid) prints one row per point, computed on threads= threads\n"
     "(0: one per processor); the numbers do not depend on the count.\n",
     CLI_OPT_CONFIG | CLI_OPT_FORMAT,
     1u << CLI_TABLE | 1u << CLI_CSV | 1u << CLI_JSON,
     CLI_TABLE,
-    CLI_KEYS_BUILDING " xi_e mu " CLI_KEYS_INPUT " method threads",
+    CLI_KEYS_BUILDING " xi_e mu mu_norm " CLI_KEYS_INPUT " duration h method threads",
     1,
 };
+
+/* The label of row k of the outputs then the drift ratios r1..rN (d_i / h). */
+static void label_of(size_t N, model_base base, size_t nq, size_t k, char *name, size_t size,
+                     const char **unit)
+{
+    if (k < nq) {
+        model_output_label(N, base, k, name, size, unit);
+        return;
+    }
+    snprintf(name, size, "r%zu", k - nq + 1);
+    *unit = "1";
+}
 
 /* One configuration: a row per output. */
 static void write_one(const config *c, const engine_result *r, const double *sigma,
@@ -36,38 +54,49 @@ static void write_one(const config *c, const engine_result *r, const double *sig
     const model_base base = c->prob.model.base;
     char name[32];
     const char *unit;
+    const size_t nd = r->nq + N; /* the outputs, then the drift ratios */
+    size_t fd = 0;
+    model_output_index(N, base, "d1", &fd);
     if (fmt == CLI_CSV)
         sbuf_puts(sb, "quantity,sigma\n");
     else if (fmt == CLI_JSON)
         sbuf_puts(sb, "{\n  \"sigma\": {");
     else
         sbuf_printf(sb, "%-10s %17s  %s\n", "quantity", "sigma", "unit");
-    for (size_t k = 0; k < r->nq; k++) {
-        model_output_label(N, base, k, name, sizeof name, &unit);
+    for (size_t k = 0; k < nd; k++) {
+        const double v = k < r->nq ? sigma[k] : sigma[fd + k - r->nq] / c->story_h;
+        label_of(N, base, r->nq, k, name, sizeof name, &unit);
         if (fmt == CLI_CSV) {
             sbuf_printf(sb, "%s,", name);
-            cli_num(sb, sigma[k]);
+            cli_num(sb, v);
             sbuf_puts(sb, "\n");
         } else if (fmt == CLI_JSON) {
             sbuf_printf(sb, "%s\n    \"%s\": ", k ? "," : "", name);
-            cli_json_num(sb, sigma[k]);
+            cli_json_num(sb, v);
         } else {
-            sbuf_printf(sb, "%-10s %17.10e  %s\n", name, sigma[k], unit);
+            sbuf_printf(sb, "%-10s %17.10e  %s\n", name, v, unit);
         }
     }
+    const int norm = r->have_mu && isfinite(r->sigma_g);
+    const double mu_norm = norm ? c->prob.mu * RFBI_G / r->sigma_g : 0.0;
     if (fmt == CLI_JSON) {
         sbuf_puts(sb, "\n  },\n  \"units\": {");
-        for (size_t k = 0; k < r->nq; k++) {
-            model_output_label(N, base, k, name, sizeof name, &unit);
+        for (size_t k = 0; k < nd; k++) {
+            label_of(N, base, r->nq, k, name, sizeof name, &unit);
             sbuf_printf(sb, "%s\"%s\": \"%s\"", k ? ", " : "", name, unit);
         }
-        sbuf_puts(sb, "}");
+        sbuf_puts(sb, "},\n  \"h\": ");
+        cli_json_num(sb, c->story_h);
         if (r->have_mu) {
             sbuf_puts(sb, ",\n  \"xi_e\": ");
             cli_json_num(sb, r->xi_e);
             sbuf_printf(sb, ",\n  \"iterations\": %u,\n  \"locked\": %s,\n  \"mu_lock\": ",
                         r->iterations, r->locked ? "true" : "false");
             cli_json_num(sb, r->mu_lock);
+        }
+        if (norm) {
+            sbuf_puts(sb, ",\n  \"mu_norm\": ");
+            cli_json_num(sb, mu_norm);
         }
         sbuf_puts(sb, "\n}\n");
     } else if (r->have_mu) {
@@ -77,12 +106,25 @@ static void write_one(const config *c, const engine_result *r, const double *sig
             sbuf_printf(sb, "\niterations,%u\nlocked,%d\nmu_lock,", r->iterations, r->locked);
             cli_num(sb, r->mu_lock);
             sbuf_puts(sb, "\n");
+            if (norm) {
+                sbuf_puts(sb, "mu_norm,");
+                cli_num(sb, mu_norm);
+                sbuf_puts(sb, "\n");
+            }
         } else {
             sbuf_printf(sb, "%-10s %17.10e\n%-10s %17u\n%-10s %17s\n%-10s %17.10e\n", "xi_e",
                         r->xi_e, "iterations", r->iterations, "locked",
                         r->locked ? "yes" : "no", "mu_lock", r->mu_lock);
+            if (norm)
+                sbuf_printf(sb, "%-10s %17.10e\n", "mu_norm", mu_norm);
         }
     }
+}
+
+/* mu' g / sigma_ag at sweep point k (mu' and sigma_ag the point's own). */
+static double mu_norm_of(const engine_result *info, size_t k)
+{
+    return info[k].mu * RFBI_G / info[k].sigma_g;
 }
 
 /* A sweep: a row (json: an object) per point, sent on in parts
@@ -93,8 +135,10 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
 {
     const size_t N = c->prob.model.n_stories;
     const model_base base = c->prob.model.base;
-    const size_t nq = model_nq(N, base);
-    const int have_mu = info[0].have_mu;
+    const size_t nq = model_nq(N, base), nd = nq + N; /* the outputs, the drift ratios */
+    size_t fd = 0;
+    model_output_index(N, base, "d1", &fd);
+    const int have_mu = info[0].have_mu, norm = have_mu && isfinite(info[0].sigma_g);
     char name[32];
     const char *unit;
     double x[SWEEP_AXES_MAX];
@@ -119,11 +163,16 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
                 cli_json_num(sb, info[k].mu_lock);
                 sbuf_puts(sb, ", ");
             }
+            if (norm) {
+                sbuf_puts(sb, "\"mu_norm\": ");
+                cli_json_num(sb, mu_norm_of(info, k));
+                sbuf_puts(sb, ", ");
+            }
             sbuf_puts(sb, "\"sigma\": {");
-            for (size_t q = 0; q < nq; q++) {
-                model_output_label(N, base, q, name, sizeof name, &unit);
+            for (size_t q = 0; q < nd; q++) {
+                label_of(N, base, nq, q, name, sizeof name, &unit);
                 sbuf_printf(sb, "%s\"%s\": ", q ? ", " : "", name);
-                cli_json_num(sb, sigma[k * nq + q]);
+                cli_json_num(sb, q < nq ? sigma[k * nq + q] : sigma[k * nq + fd + q - nq] / c->story_h);
             }
             sbuf_puts(sb, "}}");
             const int rc = cli_emit_part(sb);
@@ -141,8 +190,10 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
     if (have_mu)
         sbuf_puts(sb, fmt == CLI_CSV ? ",xi_e,iterations,locked,mu_lock"
                                      : " xi_e iterations locked mu_lock");
-    for (size_t q = 0; q < nq; q++) {
-        model_output_label(N, base, q, name, sizeof name, &unit);
+    if (norm)
+        sbuf_printf(sb, "%smu_norm", sep);
+    for (size_t q = 0; q < nd; q++) {
+        label_of(N, base, nq, q, name, sizeof name, &unit);
         sbuf_printf(sb, "%s%s", sep, name);
     }
     sbuf_puts(sb, "\n");
@@ -156,9 +207,13 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
             sbuf_printf(sb, "%s%u%s%d%s", sep, info[k].iterations, sep, info[k].locked, sep);
             cli_num(sb, info[k].mu_lock);
         }
-        for (size_t q = 0; q < nq; q++) {
+        if (norm) {
             sbuf_puts(sb, sep);
-            cli_num(sb, sigma[k * nq + q]);
+            cli_num(sb, mu_norm_of(info, k));
+        }
+        for (size_t q = 0; q < nd; q++) {
+            sbuf_puts(sb, sep);
+            cli_num(sb, q < nq ? sigma[k * nq + q] : sigma[k * nq + fd + q - nq] / c->story_h);
         }
         sbuf_puts(sb, "\n");
         const int rc = cli_emit_part(sb);

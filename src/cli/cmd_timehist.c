@@ -32,7 +32,7 @@ static const cli_command command = {
     CLI_OPT_CONFIG | CLI_OPT_FORMAT,
     1u << CLI_CSV,
     CLI_CSV,
-    CLI_KEYS_BUILDING " mu " CLI_KEYS_INPUT " record records column units seed duration dt "
+    CLI_KEYS_BUILDING " mu mu_norm " CLI_KEYS_INPUT " record records column units seed duration dt "
     "substeps integrator output_dt",
     0,
 };
@@ -187,7 +187,7 @@ int cmd_timehist(int argc, char **argv)
     const double spacing = to.output_dt > 0.0 ? to.output_dt : dt;
     if (rc == 0 && spacing > 0.0 && spacing < 1e-4)
         r.tdigits = (int)fmin(17.0, ceil(-log10(spacing)) + 2.0);
-    timehist_summary sum = {NULL, NULL, 0.0, 0, 0.0, 0};
+    timehist_summary sum = {.peak = NULL};
     if (rc == 0) {
         r.blk = r.iso ? mdl->N + 1 : mdl->N;
         r.ncol = 1 + 3 * r.blk + (r.iso ? 2 : 0); /* ag, y, v, a, stuck, F */

@@ -153,6 +153,7 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     /* the header fields only: sigma[] is written by the caller's route */
     r->nq = 0;
     r->have_mu = r->locked = 0;
+    r->mu = 0.0;
     r->iterations = 0;
     const model_params *p = &c->model;
     const int full = !var || c->method == PROBLEM_QUADRATURE;
@@ -187,6 +188,7 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     if (st != RFBI_OK)
         return st;
     r->have_mu = 1;
+    r->mu = c->mu;
     r->xi_e = lr.xi_e;
     r->iterations = lr.iterations;
     r->locked = lr.locked;

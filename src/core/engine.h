@@ -26,6 +26,7 @@ typedef struct {
     int locked;                /* the linearized isolator locks (mu >= mu_lock) */
     double mu_lock;            /* locking threshold (INFINITY: never) */
     double sigma_g;            /* RMS ground acceleration, m/s^2 (INFINITY: white) */
+    double mu;                 /* the friction coefficient mu' when have_mu (else 0) */
 } engine_result;
 
 /* Errors: RFBI_ENOMEM. */

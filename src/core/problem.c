@@ -23,6 +23,7 @@ static const struct {
     [PROBLEM_FC] = {"fc", POS},       [PROBLEM_XI_C] = {"xi_c", POS},
     [PROBLEM_FG] = {"fg", POS},       [PROBLEM_XI_G] = {"xi_g", NONNEG},
     [PROBLEM_FM] = {"fm", POS},       [PROBLEM_XI_M] = {"xi_m", POS},
+    [PROBLEM_MU_NORM] = {"mu_norm", NONNEG},
 };
 
 const char *problem_param_name(problem_param param)
@@ -63,8 +64,33 @@ static double *field(problem *p, problem_param param)
     }
 }
 
+/* sigma of the ground acceleration of p's input: finite only for a
+   Clough-Penzien input (white noise has none). */
+static int sigma_ag(const problem *p, double *out)
+{
+    spectrum_filter f;
+    const int st = spectrum_filter_init(&p->spectrum, &f);
+    if (st != RFBI_OK)
+        return st;
+    if (!isfinite(f.var_g) || !(f.var_g > 0.0))
+        return RFBI_EINVAL;
+    *out = sqrt(f.var_g);
+    return RFBI_OK;
+}
+
 int problem_set(problem *p, problem_param param, double value)
 {
+    if (p && param == PROBLEM_MU_NORM) {
+        double sg;
+        if (!isfinite(value) || !(value >= 0.0))
+            return RFBI_EINVAL;
+        const int st = sigma_ag(p, &sg);
+        if (st != RFBI_OK)
+            return st;
+        p->mu = value * sg / RFBI_G;
+        p->have_mu = 1;
+        return RFBI_OK;
+    }
     double *f = p ? field(p, param) : NULL;
     if (!f || !isfinite(value))
         return RFBI_EINVAL;
@@ -78,6 +104,9 @@ int problem_set(problem *p, problem_param param, double value)
 
 double problem_get(const problem *p, problem_param param)
 {
+    double sg;
+    if (p && param == PROBLEM_MU_NORM)
+        return p->have_mu && sigma_ag(p, &sg) == RFBI_OK ? p->mu * RFBI_G / sg : NAN;
     double *f = p ? field((problem *)p, param) : NULL;
     if (!f)
         return NAN;

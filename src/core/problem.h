@@ -35,7 +35,7 @@ typedef struct {
 typedef enum {
     PROBLEM_TS = 0, PROBLEM_TB, PROBLEM_XI_B, PROBLEM_XI_E, PROBLEM_MU, PROBLEM_ALPHA,
     PROBLEM_G0, PROBLEM_S0, PROBLEM_FC, PROBLEM_XI_C, PROBLEM_FG, PROBLEM_XI_G, PROBLEM_FM,
-    PROBLEM_XI_M, PROBLEM_NPARAMS
+    PROBLEM_XI_M, PROBLEM_MU_NORM, PROBLEM_NPARAMS
 } problem_param;
 
 /* The configuration key of param ("Ts", "S0", ...); NULL when out of range. */
@@ -46,13 +46,19 @@ int problem_param_find(const char *name, problem_param *out);
 
 /*
  * Set param to value (units of its key, above): Ts, Tb, alpha, G0, S0, fc,
- * xi_c, fm, xi_m must be > 0; xi_b, xi_e, mu, xi_g >= 0.  Setting mu sets
- * have_mu.  Errors: RFBI_EINVAL (value not finite or out of its domain;
- * p is then unchanged).
+ * xi_c, fm, xi_m must be > 0; xi_b, xi_e, mu, xi_g, mu_norm >= 0.  Setting
+ * mu sets have_mu.  mu_norm is the normalized friction mu' g / sigma_ag
+ * (MODEL.md, "Intensity"): it sets mu = mu_norm sigma_ag / g with sigma_ag
+ * the RMS ground acceleration of p's spectrum as it stands (so set the
+ * spectrum first), and reads back as mu g / sigma_ag.  Errors: RFBI_EINVAL
+ * (value not finite or out of its domain, or mu_norm on a white input,
+ * whose sigma_ag is infinite; p is then unchanged), and those of
+ * spectrum_filter_init (mu_norm).
  */
 int problem_set(problem *p, problem_param param, double value);
 
-/* The value of param in the units of its key; NAN when out of range. */
+/* The value of param in the units of its key; NAN when out of range (and
+   mu_norm without mu, or on a white input). */
 double problem_get(const problem *p, problem_param param);
 
 /*

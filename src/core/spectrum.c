@@ -69,6 +69,21 @@ double spectrum_phi(const spectrum_params *p, double f)
     return p->S0 * kt * hp * lp;
 }
 
+int spectrum_moments(const spectrum_params *p, size_t m, double dt, double lambda[3])
+{
+    if (!lambda || m < 4 || !(dt > 0.0) || !isfinite(dt) || spectrum_check(p) != RFBI_OK)
+        return RFBI_EINVAL;
+    const double P = (double)m * dt;
+    lambda[0] = lambda[1] = lambda[2] = 0.0;
+    for (size_t j = 1; j < m / 2; j++) {
+        const double f = (double)j / P, w = 2.0 * M_PI * f, s = spectrum_phi(p, f) / P;
+        lambda[0] += s;
+        lambda[1] += w * s;
+        lambda[2] += w * w * s;
+    }
+    return RFBI_OK;
+}
+
 int spectrum_filter_init(const spectrum_params *p, spectrum_filter *out)
 {
     if (!out || spectrum_check(p) != RFBI_OK)

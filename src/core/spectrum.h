@@ -68,6 +68,15 @@ int spectrum_check(const spectrum_params *p);
 double spectrum_phi(const spectrum_params *p, double f);
 
 /*
+ * The spectral moments of Phi_g as samples of m points at step dt carry it
+ * (sample.h): lambda[i] = sum over f_j = j / P, 0 < j < m / 2, P = m dt, of
+ * (2 pi f_j)^i Phi_g(f_j) / P, i = 0, 1, 2 (lambda_0 the variance, lambda_2
+ * that of the derivative: the inputs of a peak factor).  Errors:
+ * RFBI_EINVAL (m < 4, dt not positive, or p not valid).
+ */
+int spectrum_moments(const spectrum_params *p, size_t m, double dt, double lambda[3]);
+
+/*
  * Build the shaping filter of p, its Schur form (LAPACKE_dgees) and the
  * stationary filter covariance (LAPACKE_dtrsyl): A P + P A' + q bf bf' = 0.
  * Errors: RFBI_EINVAL, RFBI_ELAPACK, RFBI_ESING.

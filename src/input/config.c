@@ -19,7 +19,8 @@ enum {
     K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
     K_INPUT, K_G0, K_S0, K_FC, K_XI_C, K_FG, K_XI_G, K_FM, K_XI_M, K_METHOD, K_FMIN,
     K_FMAX, K_POINTS, K_RECORD, K_RECORDS, K_COLUMN, K_UNITS, K_SEED, K_DURATION, K_DT,
-    K_SUBSTEPS, K_INTEGRATOR, K_OUTPUT_DT, K_SAMPLES, K_TRANSIENT, K_THREADS, K_H, K_COUNT
+    K_SUBSTEPS, K_INTEGRATOR, K_OUTPUT_DT, K_SAMPLES, K_TRANSIENT, K_THREADS, K_H, K_SCALE,
+    K_RMS_AG, K_PGA_G, K_MU_NORM, K_TAPER, K_PSD, K_PSD_WINDOW, K_COUNT
 };
 
 _Static_assert(K_COUNT <= CONFIG_KEYS_MAX, "config.h: raise CONFIG_KEYS_MAX");
@@ -77,6 +78,21 @@ static const struct {
     [K_THREADS] = {"threads", 0, "montecarlo: threads, 0 = one per processor (default 0)"},
     [K_H] = {"h", 1, "story height, m, for drift ratios d_i / h (default 3.0; no other "
                      "output depends on it)"},
+    [K_SCALE] = {"scale", 0, "intensity: the ground acceleration times this factor (its PSD "
+                             "times its square; default 1)"},
+    [K_RMS_AG] = {"rms_ag", 0, "intensity: the RMS ground acceleration, m/s^2 (the spectrum's "
+                               "shape kept, its level solved)"},
+    [K_PGA_G] = {"pga_g", 0, "intensity: the expected peak ground acceleration over 'duration' "
+                             "seconds, in g (Der Kiureghian's peak factor x RMS)"},
+    [K_MU_NORM] = {"mu_norm", 1, "normalized friction mu' g / sigma_ag (sets mu from the RMS "
+                                 "ground acceleration; exclusive with mu and xi_e)"},
+    [K_TAPER] = {"taper", 0, "montecarlo: after the window the ground motion tapers to zero over "
+                             "this many seconds, and the base comes to rest: the residual "
+                             "displacement (default 5)"},
+    [K_PSD] = {"psd", 0, "montecarlo: the ensemble PSD (Welch) of these outputs, a comma list "
+                         "of up to 4 (yb,a5); needs psd_window"},
+    [K_PSD_WINDOW] = {"psd_window", 0, "montecarlo: the Welch segment, s (rounded up to a power "
+                                       "of two steps; resolution 1 / segment)"},
 };
 
 static int key_index(const char *key)
@@ -141,6 +157,8 @@ void config_default(config *c)
     c->seed = 1;
     c->duration = 20.0;
     c->story_h = 3.0;
+    c->scale = 1.0;
+    c->taper = 5.0;
     c->dt = 0.01;
     c->substeps = 1;
     c->samples = 200;
@@ -354,6 +372,18 @@ int config_set(config *c, const char *key, const char *value, const char *where,
         break;
     case K_THREADS: st = integer(key, value, 0, 64, &c->threads, err, errlen); break;
     case K_H: st = num(key, value, POS, &c->story_h, err, errlen); break;
+    case K_SCALE: st = num(key, value, POS, &c->scale, err, errlen); break;
+    case K_RMS_AG: st = num(key, value, POS, &c->rms_ag, err, errlen); break;
+    case K_PGA_G: st = num(key, value, POS, &c->pga_g, err, errlen); break;
+    case K_MU_NORM: st = num(key, value, NONNEG, &c->mu_norm, err, errlen); break;
+    case K_TAPER: st = num(key, value, NONNEG, &c->taper, err, errlen); break;
+    case K_PSD:
+        if (!*value || strlen(value) >= sizeof c->psd)
+            st = fail(err, errlen, "key 'psd': value '%s' is empty or too long", value);
+        else
+            snprintf(c->psd, sizeof c->psd, "%s", value);
+        break;
+    case K_PSD_WINDOW: st = num(key, value, POS, &c->psd_window, err, errlen); break;
     default: st = fail(err, errlen, "unknown key '%s'", key); break;
     }
     if (st == RFBI_OK)
@@ -471,6 +501,106 @@ static const char *loc(const config *c, int k)
     return c->where[k][0] ? c->where[k] : "default";
 }
 
+/* The ground motion's level (MODEL.md, "Intensity"): one of scale, rms_ag
+   and pga_g gives the factor s on the acceleration (S0 or G0 times s^2, so
+   that s = 2 doubles every sample exactly); then mu_norm sets mu from the
+   scaled RMS ground acceleration. */
+static int intensity(config *c, char *err, size_t errlen)
+{
+    spectrum_params *sp = &c->prob.spectrum;
+    const int white = sp->kind == SPECTRUM_WHITE;
+    const int k1 = c->where[K_SCALE][0] ? K_SCALE : c->where[K_RMS_AG][0] ? K_RMS_AG
+                 : c->where[K_PGA_G][0] ? K_PGA_G : -1;
+    for (int k = K_SCALE; k <= K_PGA_G; k++)
+        if (k != k1 && k1 >= 0 && c->where[k][0])
+            return fail(err, errlen, "%s: key '%s' and key '%s' (set at %s) are exclusive",
+                        loc(c, k), keys[k].name, keys[k1].name, loc(c, k1));
+    double s = c->scale;
+    if (k1 == K_RMS_AG || k1 == K_PGA_G || c->where[K_MU_NORM][0]) {
+        if (white)
+            return fail(err, errlen, "%s: key '%s' needs a Clough-Penzien input (white noise "
+                                     "has no finite RMS acceleration)",
+                        loc(c, k1 >= 0 ? k1 : K_MU_NORM), keys[k1 >= 0 ? k1 : K_MU_NORM].name);
+        if (spectrum_check(sp) != RFBI_OK)
+            return fail(err, errlen, "%s: key 'input': the spectrum's parameters are not valid",
+                        loc(c, K_INPUT));
+    }
+    if (k1 == K_RMS_AG || k1 == K_PGA_G) {
+        spectrum_filter f;
+        if (spectrum_filter_init(sp, &f) != RFBI_OK || !(f.var_g > 0.0))
+            return fail(err, errlen, "%s: key '%s': the input has no RMS acceleration to scale",
+                        loc(c, k1), keys[k1].name);
+        const double sg = sqrt(f.var_g);
+        if (k1 == K_RMS_AG) {
+            s = c->rms_ag / sg;
+        } else {
+            /* the expected peak over the event: Der Kiureghian's factor on the
+               moments the samples carry (16384 points at 0.01 s) */
+            double lam[3], pf;
+            if (spectrum_moments(sp, 16384, 0.01, lam) != RFBI_OK ||
+                montecarlo_peak_factor(lam[0], lam[1], lam[2], c->duration, 1, &pf) != RFBI_OK)
+                return fail(err, errlen, "%s: key 'pga_g': duration = %g s is too short for a "
+                                         "peak factor",
+                            loc(c, K_PGA_G), c->duration);
+            s = c->pga_g * RFBI_G / (pf * sg);
+        }
+    }
+    double *level = white ? &sp->G0 : &sp->S0;
+    const double scaled = *level * s * s;
+    if (!(scaled > 0.0) || !isfinite(scaled))
+        return fail(err, errlen, "%s: key '%s': the scaled input overflows or vanishes",
+                    loc(c, k1 >= 0 ? k1 : K_SCALE), keys[k1 >= 0 ? k1 : K_SCALE].name);
+    *level = scaled;
+    if (c->where[K_MU_NORM][0]) {
+        if (c->where[K_MU][0] || c->where[K_XI_E][0]) {
+            const int o = c->where[K_MU][0] ? K_MU : K_XI_E;
+            return fail(err, errlen, "%s: key 'mu_norm' and key '%s' (set at %s) are exclusive",
+                        loc(c, K_MU_NORM), keys[o].name, loc(c, o));
+        }
+        if (problem_set(&c->prob, PROBLEM_MU_NORM, c->mu_norm) != RFBI_OK)
+            return fail(err, errlen, "%s: key 'mu_norm': no RMS ground acceleration to scale by",
+                        loc(c, K_MU_NORM));
+    }
+    return RFBI_OK;
+}
+
+/* The outputs of psd= (names of the model's outputs for N and base) into
+   psd_q; psd and psd_window come together. */
+static int psd_outputs(config *c, char *err, size_t errlen)
+{
+    c->npsd = 0;
+    if (!c->where[K_PSD][0] && !c->where[K_PSD_WINDOW][0])
+        return RFBI_OK;
+    if (!c->where[K_PSD][0] || !c->where[K_PSD_WINDOW][0]) {
+        const int k = c->where[K_PSD][0] ? K_PSD : K_PSD_WINDOW;
+        return fail(err, errlen, "%s: key '%s' needs key '%s'", loc(c, k), keys[k].name,
+                    keys[k == K_PSD ? K_PSD_WINDOW : K_PSD].name);
+    }
+    const char *p = c->psd;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        const size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char name[16];
+        size_t k;
+        if (len == 0 || len >= sizeof name)
+            return fail(err, errlen, "%s: key 'psd': '%s' is not a comma list of outputs",
+                        loc(c, K_PSD), c->psd);
+        memcpy(name, p, len);
+        name[len] = '\0';
+        if (model_output_index(c->prob.model.n_stories, c->prob.model.base, name, &k) != RFBI_OK)
+            return fail(err, errlen, "%s: key 'psd': no output '%s' for these keys",
+                        loc(c, K_PSD), name);
+        if (c->npsd >= MONTECARLO_PSD_MAX)
+            return fail(err, errlen, "%s: key 'psd': more than %d outputs", loc(c, K_PSD),
+                        MONTECARLO_PSD_MAX);
+        c->psd_q[c->npsd++] = k;
+        if (!comma)
+            break;
+        p = comma + 1;
+    }
+    return RFBI_OK;
+}
+
 int config_finish(config *c, char *err, size_t errlen)
 {
     if (!c)
@@ -517,6 +647,11 @@ int config_finish(config *c, char *err, size_t errlen)
     } else {
         spectrum_table1(c->input, &c->prob.spectrum);
     }
+    int st = intensity(c, err, errlen);
+    if (st == RFBI_OK)
+        st = psd_outputs(c, err, errlen);
+    if (st != RFBI_OK)
+        return st;
     if (!(c->fmax > c->fmin))
         return fail(err, errlen, "%s: key 'fmax': %g must exceed fmin = %g", loc(c, K_FMAX),
                     c->fmax, c->fmin);
@@ -528,10 +663,11 @@ int config_canonical(const config *c, sbuf *out)
     problem_canonical(&c->prob, out);
     sbuf_printf(out, " record=%s records=%s column=%zu units=%.17g seed=%zu duration=%.17g "
                      "dt=%.17g substeps=%zu integrator=%s output_dt=%.17g samples=%zu "
-                     "transient=%.17g",
+                     "transient=%.17g taper=%.17g psd=%s psd_window=%.17g scale=%.17g",
                 c->record, c->records, c->column, c->units, c->seed, c->duration, c->dt,
                 c->substeps, c->integrator == TIMEHIST_RK4 ? "rk4" : "exact", c->output_dt,
-                c->samples, c->transient);
+                c->samples, c->transient, c->taper, c->npsd ? c->psd : "", c->psd_window,
+                c->scale);
     return sbuf_status(out);
 }
 
@@ -546,6 +682,11 @@ void config_montecarlo_opts(const config *c, montecarlo_opts *o)
     o->substeps = c->substeps;
     o->method = c->integrator;
     o->threads = c->threads;
+    o->taper = c->taper;
+    o->npsd = c->npsd;
+    o->psd_window = c->npsd ? c->psd_window : 0.0;
+    for (size_t j = 0; j < c->npsd; j++)
+        o->psd_q[j] = c->psd_q[j];
 }
 
 void config_timehist_opts(const config *c, timehist_opts *o)
@@ -566,8 +707,13 @@ int config_record_read(const config *c, record **out, char *key, size_t keysize,
     int line = 0;
     if (record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
         return fail(err, errlen, "record %s: the path is too long", c->record);
-    if (record_read(path, RECORD_AUTO, c->column, c->units, out, &line, why, sizeof why) !=
-        RFBI_OK)
+    for (int k = K_RMS_AG; k <= K_MU_NORM; k++)
+        if (c->where[k][0])
+            return fail(err, errlen, "%s: key '%s' is defined by the input spectrum, not by a "
+                                     "record (a record is scaled by scale=)",
+                        loc(c, k), keys[k].name);
+    if (record_read(path, RECORD_AUTO, c->column, c->units * c->scale, out, &line, why,
+                    sizeof why) != RFBI_OK)
         return fail(err, errlen, "record %s%s%.0d: %s", path, line ? ":" : "", line, why);
     return config_record_key(c, key, keysize);
 }
@@ -616,7 +762,8 @@ int config_record_key(const config *c, char *key, size_t keysize)
     char path[1100];
     if (!c->record[0] || record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
         return RFBI_EINVAL;
-    const int w = snprintf(key, keysize, "%s column=%zu units=%.17g", path, c->column, c->units);
+    const int w = snprintf(key, keysize, "%s column=%zu units=%.17g", path, c->column,
+                           c->units * c->scale);
     return w >= 0 && (size_t)w < keysize ? RFBI_OK : RFBI_EINVAL;
 }
 
@@ -634,5 +781,24 @@ int config_check_sweep(const config *c, problem_param param, char *err, size_t e
         return fail(err, errlen, "key 'xi_e' is exclusive with mu (set at %s)", loc(c, K_MU));
     if (k == K_MU && c->where[K_XI_E][0])
         return fail(err, errlen, "key 'mu' is exclusive with xi_e (set at %s)", loc(c, K_XI_E));
+    if ((k == K_MU || k == K_XI_E) && c->where[K_MU_NORM][0])
+        return fail(err, errlen, "key '%s' is exclusive with mu_norm (set at %s)", name,
+                    loc(c, K_MU_NORM));
+    if (param == PROBLEM_MU_NORM) {
+        const int o = c->where[K_MU][0] ? K_MU : c->where[K_XI_E][0] ? K_XI_E : -1;
+        if (o >= 0)
+            return fail(err, errlen, "key 'mu_norm' is exclusive with %s (set at %s)",
+                        keys[o].name, loc(c, o));
+        if (strcmp(c->input, "white") == 0)
+            return fail(err, errlen, "key 'mu_norm' needs a Clough-Penzien input (white noise "
+                                     "has no finite RMS acceleration)");
+    }
+    /* a sweep of the input's level or shape would undo a level set by scale,
+       rms_ag or pga_g */
+    for (int j = K_SCALE; j <= K_PGA_G; j++)
+        if (c->where[j][0] && ((k >= K_S0 && k <= K_XI_M) || k == K_G0))
+            return fail(err, errlen, "key '%s' cannot be swept with %s (set at %s): the "
+                                     "sweep would undo the level it sets",
+                        name, keys[j].name, loc(c, j));
     return RFBI_OK;
 }

@@ -51,6 +51,12 @@ typedef struct {
     double transient;          /* montecarlo: discarded start, s (< 0: automatic) */
     size_t threads;            /* montecarlo: 0 = one per processor */
     double story_h;            /* story height, m: drift ratios d_i / h (key h, default 3) */
+    double scale, rms_ag, pga_g; /* intensity: one of them sets the level (config_finish) */
+    double mu_norm;            /* mu' g / sigma_ag: sets prob.mu at config_finish */
+    double taper;              /* montecarlo: s, the ground motion's taper to the residual */
+    char psd[64];              /* montecarlo: psd= as given */
+    size_t npsd, psd_q[MONTECARLO_PSD_MAX]; /* its outputs (config_finish) */
+    double psd_window;         /* montecarlo: the Welch segment, s */
     /* where each key was last set ("" = default), for cross-key messages */
     char where[CONFIG_KEYS_MAX][CONFIG_WHERE_MAX];
 } config;

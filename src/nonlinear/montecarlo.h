@@ -54,17 +54,19 @@
 #include "core/problem.h"
 #include "core/model.h"
 #include "core/spectrum.h"
+#include "nonlinear/mcstats.h"
 #include "nonlinear/timehist.h"
 
 #include <stddef.h>
 #include <stdint.h>
 
 #define MONTECARLO_SAMPLES_MIN 10  /* the t quantile below is accurate from 9 dof */
+#define MONTECARLO_PSD_MAX 4       /* outputs of one ensemble PSD */
 
 typedef struct {
     size_t samples;      /* ensemble size, >= MONTECARLO_SAMPLES_MIN */
     uint64_t seed;       /* sample i is sample_draw(seed, i) */
-    double duration;     /* the window, s (> 0) */
+    double duration;     /* the window, s (> 0): the event the peaks are for */
     double transient;    /* discarded start, s; < 0: automatic (above) */
     double dt;           /* sample step, s */
     size_t substeps;     /* at least this many integration steps per dt */
@@ -73,6 +75,15 @@ typedef struct {
     double decay;        /* automatic transient and period (default 1e-6) */
     double confidence;   /* of the intervals (default 0.95) */
     size_t threads;      /* 0: one per online processor */
+    double taper;        /* s: after the window the ground motion goes to zero over this
+                            cosine taper (default 5), on to the residual (above) */
+    double rest;         /* at rest (residual): every velocity within rest x its RMS over
+                            the window, the holding force 10 rest inside the capacity
+                            (default 1e-3) */
+    double psd_window;   /* s: Welch segments of the ensemble PSD, rounded up to a power
+                            of two points; 0: no PSD (default) */
+    size_t npsd;         /* outputs of the PSD (model.h indices in psd_q) */
+    size_t psd_q[MONTECARLO_PSD_MAX];
 } montecarlo_opts;
 
 /* The threads a run of o uses: o->threads, or one per online processor
@@ -80,7 +91,8 @@ typedef struct {
 size_t montecarlo_threads(const montecarlo_opts *o);
 
 /* samples 200, seed 1, duration 20 s, transient automatic, dt 0.01 s,
-   substeps 1, exact, omega_h 0.25, decay 1e-6, confidence 0.95, threads 0. */
+   substeps 1, exact, omega_h 0.25, decay 1e-6, confidence 0.95, threads 0,
+   taper 5 s, rest 1e-3, no PSD. */
 void montecarlo_opts_default(montecarlo_opts *o);
 
 /* What a run will do, from montecarlo_plan_init. */
@@ -93,37 +105,102 @@ typedef struct {
     double window;       /* averaged seconds: n_window dt */
     size_t n_transient;  /* points discarded */
     size_t n_window;     /* points averaged */
+    size_t n_taper;      /* points of the taper after the window */
+    size_t n_free;       /* at most this many points after the taper, to rest */
+    size_t psd_L;        /* Welch segment, points (0: no PSD) */
     double omega_max;    /* rad/s */
     double rho;          /* slowest decay rate, 1/s */
 } montecarlo_plan;
 
 /*
  * The plan for the nonlinear system mdl (built with c_e = 0: the friction
- * itself replaces the damper) and, when it has friction, the fixed-base
- * model `stuck` of the same building (NULL: none).  Allocates only LAPACK
- * work it frees.  Errors: RFBI_EINVAL (options out of range, or more than
- * 2^26 points a sample), RFBI_EUNSTABLE (an undamped mode: no stationary
- * state to converge to), RFBI_ENOMEM, RFBI_ELAPACK.
+ * itself replaces the damper) and `other`, the same building on the other
+ * base (for an isolated mdl its fixed-base, stuck building; for a fixed
+ * mdl the isolated one without friction; NULL: none): the transient and
+ * the period take the slower decay of the two, so that the fixed-base and
+ * the isolated ensembles of the same seed get the same plan and so the
+ * same ground motions, sample by sample (common random numbers: their
+ * difference has its own interval); an `other` without damping (no
+ * stationary state of its own) is left out.  Allocates only LAPACK work it
+ * frees.  Errors: RFBI_EINVAL (options out of range, more than 2^26
+ * points a sample, a PSD segment longer than the window), RFBI_EUNSTABLE
+ * (an undamped mode of mdl: no stationary state to converge to),
+ * RFBI_ENOMEM, RFBI_ELAPACK.
  */
-int montecarlo_plan_init(const model *mdl, const model *stuck, const montecarlo_opts *o,
+int montecarlo_plan_init(const model *mdl, const model *other, const montecarlo_opts *o,
                          montecarlo_plan *out);
 
 /* Called after each finished sample with the number done so far; from any
    thread, serialized by the run (one call at a time). */
 typedef void (*montecarlo_progress)(size_t done, size_t total, void *ctx);
 
+/* What each sample of a run gives, in the caller's arrays, row i for
+   sample i (row-major by sample). */
+enum {
+    MONTECARLO_OFFSET = 0, /* the window mean of y_b, m */
+    MONTECARLO_SLIP,       /* the share of the window the base slides */
+    MONTECARLO_EPISODES,   /* slip episodes begun (stick -> slip) per second */
+    MONTECARLO_RESIDUAL,   /* y_b where the base comes to rest after the taper, m
+                              (0 without friction: the linear base returns to centre) */
+    MONTECARLO_BASE_PER
+};
+typedef struct {
+    double *ms, *peak;     /* [samples x nq]: mean square and peak |x| over the window */
+    double *base;          /* [samples x MONTECARLO_BASE_PER] (isolated base; NULL: not
+                              wanted) */
+    double *psd;           /* [samples x npsd x psd_L / 2 + 1] each sample's Welch PSD
+                              (NULL: not wanted; needs o->npsd and a plan with psd_L) */
+} montecarlo_rows;
+
+/*
+ * One history of the ensemble (what each sample runs), from rest under the
+ * ground acceleration ag: the window's mean squares and peaks, the base's
+ * offset, slip share, episodes and residual, each PSD output's Welch
+ * periodogram (montecarlo_run below says what each is).  The workspace
+ * holds the runner (timehist.h), the Welch estimator and the sums, for
+ * model mdl with friction fmax under options o and plan, so that a history
+ * never allocates; mdl must outlive it.  Allocate from one thread (FFTW's
+ * planner).  Errors: RFBI_EINVAL, RFBI_ENOMEM, and those of
+ * timehist_runner_alloc.
+ */
+typedef struct montecarlo_history_ws montecarlo_history_ws;
+int montecarlo_history_ws_alloc(const model *mdl, double fmax, const montecarlo_opts *o,
+                                const montecarlo_plan *plan, montecarlo_history_ws **out);
+/* NULL-safe; takes a half-built workspace. */
+void montecarlo_history_ws_free(montecarlo_history_ws *w);
+
+/* The points a history runs: the transient and the window, and with
+   friction the taper and at most n_free more to rest (ag's length). */
+size_t montecarlo_history_points(const montecarlo_history_ws *w);
+
+/*
+ * The history under ag [montecarlo_history_points], which it changes: with
+ * friction, the points after the window are tapered and then zeroed.  ms,
+ * peak: [nq]; base: [MONTECARLO_BASE_PER] (NULL: not wanted; isolated
+ * only); psd: [npsd x (psd_L / 2 + 1)] (NULL: not wanted).  Never
+ * allocates.  Errors: RFBI_EINVAL, RFBI_ENOCONV (a transition not located,
+ * or the building not at rest after n_free points), those of the steppers.
+ */
+int montecarlo_history(montecarlo_history_ws *w, double *ag, double *ms, double *peak,
+                       double *base, double *psd);
+
 /*
  * Run the ensemble: samples i = 0..o->samples-1 on o->threads threads (the
  * FFT plans are made before the threads start), friction capacity fmax (N;
- * 0: none) on DOF 0.  ms and peak are the caller's [samples x nq] arrays,
- * row i (row-major by sample: ms[i * nq + k]) for sample i.  progress may
- * be NULL.  On failure *bad (may be NULL) receives the lowest failing
- * sample.  Errors: RFBI_EINVAL, RFBI_ENOMEM, RFBI_ESING, RFBI_ENOCONV (a
- * stick-slip transition could not be located).
+ * 0: none) on DOF 0.  Each sample starts at rest; over the window its
+ * outputs give their mean squares and peaks (the continuous motion's),
+ * the base its offset, slip share and episodes, and each PSD output its
+ * Welch periodogram.  With friction the ground motion then tapers to zero
+ * over o->taper (a cosine) and the run goes on until the building is at
+ * rest (o->rest), where y_b is the residual displacement.  progress may be
+ * NULL.  On failure *bad (may be NULL) receives the lowest failing sample.
+ * Errors: RFBI_EINVAL, RFBI_ENOMEM, RFBI_ESING, RFBI_ENOCONV (a stick-slip
+ * transition could not be located, or the building did not come to rest
+ * within plan->n_free points).
  */
 int montecarlo_run(const model *mdl, double fmax, const spectrum_params *sp,
                    const montecarlo_opts *o, const montecarlo_plan *plan,
-                   montecarlo_progress progress, void *ctx, double *ms, double *peak,
+                   montecarlo_progress progress, void *ctx, const montecarlo_rows *rows,
                    size_t *bad);
 
 /* The ensemble statistics of one output. */
@@ -135,20 +212,11 @@ typedef struct {
 
 /*
  * Statistics of output k over the n rows of ms and peak (stride nq), at the
- * given two-sided confidence.  Errors: RFBI_EINVAL (n < 2, k >= nq,
- * confidence outside (0, 1)).
+ * given two-sided confidence (the t quantile of mcstats.h).  Errors:
+ * RFBI_EINVAL (n < 2, k >= nq, confidence outside (0, 1)).
  */
 int montecarlo_summarize(size_t n, size_t nq, size_t k, const double *ms, const double *peak,
                          double confidence, montecarlo_stat *out);
-
-/*
- * The (1 + confidence) / 2 quantile of Student's t on dof degrees of
- * freedom: the normal quantile by Newton on erfc, then the Cornish-Fisher
- * expansion of Abramowitz & Stegun 26.7.5 to the fourth order in 1 / dof
- * (relative error < 1e-5 for dof >= 9 at 95 %).  Errors: RFBI_EINVAL
- * (dof < 1, confidence outside (0, 1)).
- */
-int montecarlo_t_quantile(double confidence, double dof, double *out);
 
 /*
  * The spectral moments of the sampled spectrum of every output of the
@@ -178,6 +246,10 @@ typedef struct {
     engine_result el;          /* the equivalent linearization of the same mu */
     double *el_sigma;          /* [nq] its sigmas, owned */
     double *ms, *peak;         /* [samples x nq], owned */
+    double *base;              /* [samples x MONTECARLO_BASE_PER], owned (isolated only) */
+    double *psd;               /* [samples x npsd x psd_bins], owned (o->npsd only) */
+    size_t psd_bins;           /* psd_L / 2 + 1 */
+    double psd_df;             /* their spacing, Hz */
     double *lambda;            /* [3 nq] sampled-spectrum moments of the EL outputs */
     double seconds_el, seconds_mc; /* wall time of each */
     double steps;              /* integration steps of the whole ensemble */
@@ -199,6 +271,29 @@ int montecarlo_problem_run(engine *e, const problem *p, const montecarlo_opts *o
 
 /* NULL-safe; frees what montecarlo_problem_run allocated. */
 void montecarlo_result_free(montecarlo_result *r);
+
+/* The base's statistics over the samples of an isolated result. */
+typedef struct {
+    mcstats_ci slip;            /* mean share of the window the base slides */
+    mcstats_ci episodes;        /* mean slip episodes per second */
+    mcstats_ci offset_rms;      /* sqrt of the mean squared offset (t interval through the
+                                   root): the offsets' spread, their mean being 0 */
+    mcstats_summary offset;     /* of |offset| */
+    mcstats_summary residual;   /* of |residual| */
+} montecarlo_base_stat;
+
+/*
+ * The base statistics of r (isolated) at r's confidence.  work: scratch of
+ * 2 samples doubles.  Errors: RFBI_EINVAL (a fixed-base result, NULL).
+ */
+int montecarlo_result_base(const montecarlo_result *r, double *work, montecarlo_base_stat *out);
+
+/*
+ * The peaks of output k summarized (mcstats_summary_of) at r's confidence.
+ * work: scratch of 2 samples doubles.  Errors: RFBI_EINVAL.
+ */
+int montecarlo_result_peaks(const montecarlo_result *r, size_t k, double *work,
+                            mcstats_summary *out);
 
 /*
  * The statistics of output k of a result, and the predicted peak over the

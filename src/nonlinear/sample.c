@@ -69,8 +69,7 @@ double sample_amplitude(const sample_workspace *w, size_t k)
     return (!w || k > w->m / 2) ? 0.0 : w->amp[k];
 }
 
-/* splitmix64 (Steele, Lea & Flood, OOPSLA 2014). */
-static uint64_t splitmix64(uint64_t *s)
+uint64_t sample_splitmix64(uint64_t *s)
 {
     uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -84,7 +83,7 @@ int sample_draw(sample_workspace *w, uint64_t seed, uint64_t index, double *a)
         return RFBI_EINVAL;
     /* a stream per (seed, index): mix both into the state */
     uint64_t s = seed;
-    s = splitmix64(&s) ^ (index * 0xD1B54A32D192ED03ull);
+    s = sample_splitmix64(&s) ^ (index * 0xD1B54A32D192ED03ull);
     const size_t m = w->m;
     for (size_t k = 0; k <= m / 2; k++) {
         /* e^{i phi}, phi uniform, without trigonometry (von Neumann 1951):
@@ -93,8 +92,8 @@ int sample_draw(sample_workspace *w, uint64_t seed, uint64_t index, double *a)
            only + - x /, so the same on every machine */
         double x, y, r2;
         do {
-            x = (double)(splitmix64(&s) >> 11) * 0x1.0p-52 - 1.0; /* [-1, 1) */
-            y = (double)(splitmix64(&s) >> 11) * 0x1.0p-52 - 1.0;
+            x = (double)(sample_splitmix64(&s) >> 11) * 0x1.0p-52 - 1.0; /* [-1, 1) */
+            y = (double)(sample_splitmix64(&s) >> 11) * 0x1.0p-52 - 1.0;
             r2 = x * x + y * y;
         } while (!(r2 > 0.0 && r2 <= 1.0));
         /* c2r computes x_j = X_0 + 2 Re sum X_k e^{2 pi i jk/m} + X_{m/2}(-1)^j */

@@ -47,4 +47,9 @@ double sample_amplitude(const sample_workspace *w, size_t k);
  */
 int sample_draw(sample_workspace *w, uint64_t seed, uint64_t index, double *a);
 
+/* The next value of the splitmix64 stream whose state is *s (Steele, Lea &
+   Flood, OOPSLA 2014): the generator of the phases here and of the
+   bootstrap (mcstats.h), the same on every machine. */
+uint64_t sample_splitmix64(uint64_t *s);
+
 #endif

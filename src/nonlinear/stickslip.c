@@ -61,6 +61,7 @@ struct stickslip {
     double t, F, e_in, e_visc, e_fric, slip_time, t_event, q0_event;
     int phase, dir, energy;
     size_t transitions, steps;     /* t = steps h at a step's end */
+    size_t slips;                  /* stick -> slip changes */
 };
 
 void stickslip_free(stickslip *w)
@@ -367,7 +368,7 @@ int stickslip_start(stickslip *w, const double *q0, const double *v0, double ag0
         memcpy(w->x + n, v0, n * sizeof *w->x);
     w->t = w->e_in = w->e_visc = w->e_fric = w->slip_time = 0.0;
     w->t_event = w->q0_event = 0.0;
-    w->transitions = w->steps = 0;
+    w->transitions = w->steps = w->slips = 0;
     w->eslope_ok = 0;
     w->energy = energy != 0;
     w->nseg = 0;
@@ -913,6 +914,7 @@ int stickslip_step(stickslip *w, double a0, double a1)
             w->phase = STICKSLIP_SLIP;
             w->dir = (int)sg;
             w->F = w->fmax * sg;
+            w->slips++;
         }
         if (!(done < h)) { /* the event at the step's end */
             w->t = (double)++w->steps * h;
@@ -939,6 +941,7 @@ void stickslip_get(const stickslip *w, stickslip_state *out)
     out->e_fric = w->e_fric;
     out->slip_time = w->slip_time;
     out->transitions = w->transitions;
+    out->slips = w->slips;
     out->t_event = w->t_event;
     out->q0_event = w->q0_event;
 }

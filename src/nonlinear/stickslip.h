@@ -215,6 +215,7 @@ typedef struct {
     double e_in, e_visc, e_fric; /* energies since the start (e_in, e_visc: tracked only) */
     double slip_time;         /* seconds slipping since the start */
     size_t transitions;       /* stick/slip changes and reversals */
+    size_t slips;             /* stick -> slip changes: the slip episodes begun */
     double t_event, q0_event; /* time and q_0 of the last of them */
 } stickslip_state;
 

@@ -20,6 +20,7 @@ struct timehist_workspace {
     int mode, dir;      /* STICK, or SLIP in direction dir */
     double F;
     size_t transitions;
+    size_t slips;       /* stick -> slip changes */
     double t_event, q0_event; /* the last located transition */
 };
 
@@ -159,7 +160,7 @@ int timehist_start(timehist_workspace *w, const timehist_system *s, const double
     if (v0)
         memcpy(w->y + n, v0, n * sizeof(double));
     w->t = 0.0;
-    w->transitions = 0;
+    w->transitions = w->slips = 0;
     w->t_event = w->q0_event = 0.0;
     const double F = holding_force(w, s, ag0, w->y);
     if (s->fmax > 0.0 && w->y[n] == 0.0 && fabs(F) <= s->fmax) {
@@ -304,6 +305,7 @@ int timehist_step(timehist_workspace *w, const timehist_system *s, double h, dou
         rk4(w, s, STICK, 0, th * rem, a0, at, w->y0, w->y);
         const double F = holding_force(w, s, at, w->y);
         at_transition(w, th * rem, &rem, &a0, at);
+        w->slips++;
         w->mode = SLIP;
         w->dir = F > 0.0 ? 1 : -1;
         w->F = s->fmax * (double)w->dir;
@@ -323,6 +325,7 @@ void timehist_get(const timehist_workspace *w, timehist_state *out)
     out->e_visc = w->y[2 * n + 1];
     out->e_fric = w->y[2 * n + 2];
     out->transitions = w->transitions;
+    out->slips = w->slips;
     out->t_event = w->t_event;
     out->q0_event = w->q0_event;
 }

@@ -77,6 +77,7 @@ typedef struct {
     double F;             /* the friction force now */
     double e_in, e_visc, e_fric;  /* energies since the start */
     size_t transitions;   /* stick/slip changes and reversals located */
+    size_t slips;         /* stick -> slip changes: the slip episodes begun */
     double t_event, q0_event; /* time and q_0 of the last of them */
 } timehist_state;
 
@@ -118,9 +119,11 @@ typedef struct {
     double omega_h;    /* RK4's bound (TIMEHIST_OMEGA_H) */
     double output_dt;  /* a row every output_dt s (exact only); 0: at every record point */
     size_t from;       /* rows and peaks from record point `from` on (t >= from dt) */
+    size_t until;      /* peaks, slip time and slips over points from..until only (the
+                          rows go on to the end); 0: to the end */
 } timehist_opts;
 
-/* exact, substeps 1, omega_h TIMEHIST_OMEGA_H, output_dt 0, from 0. */
+/* exact, substeps 1, omega_h TIMEHIST_OMEGA_H, output_dt 0, from 0, until 0. */
 void timehist_opts_default(timehist_opts *o);
 
 /*
@@ -133,8 +136,10 @@ int timehist_model_substeps(const model *mdl, double fmax, double dt, const time
 
 /* Called with each row: its index, time (s from the record's start) and
    ground acceleration, the nq outputs (valid for the call only), the stick
-   state and the friction force; a status other than RFBI_OK stops the run
-   with it. */
+   state and the friction force; TIMEHIST_STOP ends the run there without
+   error (its summary as of that row), any other status but RFBI_OK stops
+   it with that status. */
+#define TIMEHIST_STOP (-1)
 typedef int (*timehist_row_fn)(void *ctx, size_t i, double t, double ag, const double *x,
                                int stuck, double F);
 
@@ -142,9 +147,10 @@ typedef int (*timehist_row_fn)(void *ctx, size_t i, double t, double ag, const d
 typedef struct {
     double *peak, *tpeak; /* [nq], the caller's (NULL: not wanted): max |x| from
                              `from` on and its time */
-    double slip_time;     /* seconds the base slid, from `from` on */
+    double slip_time;     /* seconds the base slid, from `from` to `until` */
+    size_t slips;         /* slip episodes begun (stick -> slip), from `from` to `until` */
     size_t transitions;   /* stick/slip changes and reversals, the whole run */
-    double steps;         /* integration steps, the whole run */
+    double steps;         /* integration steps, the whole run (to a TIMEHIST_STOP) */
     size_t rows;          /* rows given */
 } timehist_summary;
 

@@ -60,14 +60,15 @@ struct timehist_runner {
 
 void timehist_opts_default(timehist_opts *o)
 {
-    *o = (timehist_opts){TIMEHIST_EXACT, 1, TIMEHIST_OMEGA_H, 0.0, 0};
+    *o = (timehist_opts){TIMEHIST_EXACT, 1, TIMEHIST_OMEGA_H, 0.0, 0, 0};
 }
 
 static int opts_ok(const timehist_opts *o)
 {
     return o && o->substeps >= 1 && (o->method == TIMEHIST_EXACT || o->method == TIMEHIST_RK4) &&
            o->omega_h > 0.0 && o->output_dt >= 0.0 && isfinite(o->output_dt) &&
-           (o->output_dt == 0.0 || o->method == TIMEHIST_EXACT);
+           (o->output_dt == 0.0 || o->method == TIMEHIST_EXACT) &&
+           (o->until == 0 || o->until > o->from);
 }
 
 int timehist_model_substeps(const model *mdl, double fmax, double dt, const timehist_opts *o,
@@ -413,13 +414,45 @@ static void state_outputs(timehist_runner *r, double a, double *o)
     outputs(r, s.phase == STICKSLIP_STICK, s.dir, s.x, a, o);
 }
 
-/* A run's summary (either route): its counts, and the peaks it kept. */
-static void summary_fill(const timehist_runner *r, size_t npts, size_t nrow, double slip,
+/* The slip time and slips of the window from..until: what the counters
+   read at `from` and at `until` (the run's end when it stopped before). */
+typedef struct {
+    double slip0, slip1;
+    size_t slips0, slips1;
+    int closed;   /* until reached: slip1, slips1 hold */
+} window_counts;
+
+/* At point i with the counters (slip, slips): open or close the window. */
+static void window_mark(const timehist_runner *r, window_counts *wc, size_t i, double slip,
+                        size_t slips)
+{
+    if (i == r->o.from) {
+        wc->slip0 = slip;
+        wc->slips0 = slips;
+    }
+    if (r->o.until && i == r->o.until) {
+        wc->slip1 = slip;
+        wc->slips1 = slips;
+        wc->closed = 1;
+    }
+}
+
+/* Peaks and counters run over the step from point i to i + 1. */
+static int window_on(const timehist_runner *r, size_t i)
+{
+    return i >= r->o.from && (r->o.until == 0 || i < r->o.until);
+}
+
+/* A run's summary (either route): its counts over `last + 1` points, and
+   the peaks it kept. */
+static void summary_fill(const timehist_runner *r, size_t last, size_t nrow,
+                         const window_counts *wc, double slip, size_t slips,
                          size_t transitions, timehist_summary *sum)
 {
-    sum->slip_time = slip;
+    sum->slip_time = (wc->closed ? wc->slip1 : slip) - wc->slip0;
+    sum->slips = (wc->closed ? wc->slips1 : slips) - wc->slips0;
     sum->transitions = transitions;
-    sum->steps = (double)(npts - 1) * (double)r->sub;
+    sum->steps = (double)last * (double)r->sub;
     sum->rows = nrow;
     if (sum->peak)
         memcpy(sum->peak, r->P, r->nq * sizeof *r->P);
@@ -461,21 +494,22 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
     const double dt = r->dt, odt = r->o.output_dt;
     int st = stickslip_start(r->ss, NULL, NULL, ag[0], 0);
     r->nlog = r->ncand = 0;
-    size_t nrow = 0;
-    double slip0 = 0.0;
+    size_t nrow = 0, last = 0;
+    window_counts wc = {0.0, 0.0, 0, 0, 0};
     const double tend = (double)(npts - 1) * dt;
     int have = 0; /* r->o0 holds the outputs of the current state */
     for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
         stickslip_state s;
         const double ti = (double)i * dt;
-        const int on = i >= r->o.from;
+        const int on = i >= r->o.from, pk = window_on(r, i);
+        last = i;
         if (on) {
             stickslip_get(r->ss, &s);
+            window_mark(r, &wc, i, s.slip_time, s.slips);
             if (!have)
                 state_outputs(r, ag[i], r->o0);
             have = 1;
             if (i == r->o.from) {
-                slip0 = s.slip_time;
                 for (size_t k = 0; k < nq; k++) {
                     r->P[k] = fabs(r->o0[k]);
                     r->tP[k] = ti;
@@ -499,16 +533,18 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
             have = 0;
             if (st != RFBI_OK || !on)
                 continue;
-            st = step_peaks(r, cont);
-            /* the last segment's end is the new state's, in the same phase */
-            const stickslip_segment *sg;
-            const size_t nseg = stickslip_segments(r->ss, &sg);
-            stickslip_get(r->ss, &s);
-            if (sg[nseg - 1].phase == s.phase && sg[nseg - 1].dir == s.dir) {
-                double *t = r->o0;
-                r->o0 = r->o1;
-                r->o1 = t;
-                have = 1;
+            if (pk) {
+                st = step_peaks(r, cont);
+                /* the last segment's end is the new state's, in the same phase */
+                const stickslip_segment *sg;
+                const size_t nseg = stickslip_segments(r->ss, &sg);
+                stickslip_get(r->ss, &s);
+                if (sg[nseg - 1].phase == s.phase && sg[nseg - 1].dir == s.dir) {
+                    double *t = r->o0;
+                    r->o0 = r->o1;
+                    r->o1 = t;
+                    have = 1;
+                }
             }
             /* the rows between points, on the step's series */
             const double t1 = row && odt > 0.0
@@ -523,12 +559,14 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
             }
         }
     }
+    if (st == TIMEHIST_STOP)
+        st = RFBI_OK;
     if (st == RFBI_OK)
         st = peaks_flush(r);
     if (sum && st == RFBI_OK) {
         stickslip_state s;
         stickslip_get(r->ss, &s);
-        summary_fill(r, npts, nrow, s.slip_time - slip0, s.transitions, sum);
+        summary_fill(r, last, nrow, &wc, s.slip_time, s.slips, s.transitions, sum);
     }
     return st;
 }
@@ -549,18 +587,22 @@ static int run_rk4(timehist_runner *r, const double *ag, size_t npts, timehist_r
     const double dt = r->dt;
     int st = timehist_start(r->tw, &r->sys, NULL, NULL, ag[0]);
     double slip = 0.0;
-    size_t nrow = 0;
+    size_t nrow = 0, last = 0;
+    window_counts wc = {0.0, 0.0, 0, 0, 0};
     for (size_t i = 0; i < npts && st == RFBI_OK; i++) {
         const double ti = (double)i * dt;
         timehist_state s;
         timehist_get(r->tw, &s);
+        last = i;
+        window_mark(r, &wc, i, slip, s.slips);
         if (i >= r->o.from) {
             rk4_outputs(r, ag[i], r->orow);
-            for (size_t k = 0; k < nq; k++)
-                if (i == r->o.from || fabs(r->orow[k]) > r->P[k]) {
-                    r->P[k] = fabs(r->orow[k]);
-                    r->tP[k] = ti;
-                }
+            if (i == r->o.from || !r->o.until || i <= r->o.until)
+                for (size_t k = 0; k < nq; k++)
+                    if (i == r->o.from || fabs(r->orow[k]) > r->P[k]) {
+                        r->P[k] = fabs(r->orow[k]);
+                        r->tP[k] = ti;
+                    }
             if (row)
                 st = row(ctx, nrow++, ti, ag[i], r->orow, s.stuck, s.F);
         }
@@ -571,10 +613,10 @@ static int run_rk4(timehist_runner *r, const double *ag, size_t npts, timehist_r
             const double a0 = ag[i] + d * (double)k / (double)sub;
             const double a1 = k + 1 == sub ? ag[i + 1] : ag[i] + d * (double)(k + 1) / (double)sub;
             timehist_get(r->tw, &s);
-            if (i >= r->o.from && r->fmax > 0.0 && !s.stuck)
+            if (r->fmax > 0.0 && !s.stuck)
                 slip += r->h;
             st = timehist_step(r->tw, &r->sys, r->h, a0, a1);
-            if (st == RFBI_OK && i >= r->o.from && k + 1 < sub) {
+            if (st == RFBI_OK && window_on(r, i) && k + 1 < sub) {
                 rk4_outputs(r, a1, r->o1);
                 const double t = ((double)i + (double)(k + 1) / (double)sub) * dt;
                 for (size_t q = 0; q < nq; q++)
@@ -582,10 +624,12 @@ static int run_rk4(timehist_runner *r, const double *ag, size_t npts, timehist_r
             }
         }
     }
+    if (st == TIMEHIST_STOP)
+        st = RFBI_OK;
     if (sum && st == RFBI_OK) {
         timehist_state s;
         timehist_get(r->tw, &s);
-        summary_fill(r, npts, nrow, slip, s.transitions, sum);
+        summary_fill(r, last, nrow, &wc, slip, s.slips, s.transitions, sum);
     }
     return st;
 }

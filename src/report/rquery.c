@@ -35,7 +35,11 @@ static const rquery_function functions[] = {
     {"cp", 1, 1, 0, "cp PARAM KEYS: a parameter of the input (S0 in cm^2/s^3, fc fg fm in Hz, xi_c xi_g xi_m)"},
     {"psd_fpeak", 1, 1, 0, "psd_fpeak QUANTITY KEYS: where the PSD (input: Phi_g) peaks on 0.01-10 Hz"},
     {"psd_peak", 1, 1, 0, "psd_peak QUANTITY KEYS: its peak value (SI per Hz)"},
-    {"mc", 2, 1, 0, "mc STAT QUANTITY KEYS: Monte Carlo (sigma lo hi el rel peak pred pred_dav)"},
+    {"mc", 2, 1, 0, "mc STAT QUANTITY KEYS: Monte Carlo (sigma lo hi el rel elerr peak peak_lo peak_hi p50 p84 p90 (each _lo _hi) pred pred_dav)"},
+    {"mcbase", 1, 1, 0, "mcbase STAT KEYS: the isolator in the Monte Carlo (slip episodes offset_rms offset residual, each _lo _hi; offset and residual also _p50 _p84 _p90)"},
+    {"mcred", 2, 1, 0, "mcred STAT QUANTITY KEYS: 1 - isolated / fixed from paired ensembles (sigma peak p84, each _lo _hi)"},
+    {"mcshare", 2, 1, 0, "mcshare QUANTITY F KEYS: the share of the mean square below F Hz, from the ensemble PSD of the keys' psd="},
+    {"mcplan", 1, 1, 0, "mcplan NAME KEYS: the Monte Carlo's transient, window or period, s"},
     {"rec", 2, 1, 0, "rec STAT QUANTITY KEYS: under record= (peak pred ratio)"},
     {"rec_duration", 0, 1, 0, "rec_duration KEYS: the record's D5-95 significant duration, s"},
     {"rec_pga", 0, 1, 0, "rec_pga KEYS: the record's peak ground acceleration, m/s^2"},
@@ -328,33 +332,8 @@ static int number(rquery *q, const char *fn, const char *const *w, const char *k
         *out = v[fn[4] == 'f' ? 0 : 1];
         return RFBI_OK;
     }
-    if (!strcmp(fn, "mc")) {
-        static const char *const stats[] = {"el", "sigma", "lo", "hi", "peak", "pred", "pred_dav"};
-        size_t j = 0;
-        while (j < 7 && strcmp(stats[j], w[0]) != 0)
-            j++;
-        if (j == 7 && strcmp(w[0], "rel") != 0) {
-            snprintf(err, errlen, "no statistic '%s' (sigma lo hi el rel peak pred pred_dav)", w[0]);
-            return RFBI_EINVAL;
-        }
-        if ((st = rquery_make_config(q->c, keys, q->pt, err, errlen)) != RFBI_OK)
-            return st;
-        const long k = rquery_output_index(q->c, w[1]);
-        if (k < 0) {
-            snprintf(err, errlen, "no output '%s' for these keys", w[1]);
-            return RFBI_EINVAL;
-        }
-        size_t nq;
-        montecarlo_opts mo;
-        config_montecarlo_opts(q->c, &mo);
-        if ((st = nlstats_mc(q->e, &q->c->prob, &mo, q->nl, &v, &nq)) != RFBI_OK) {
-            snprintf(err, errlen, "%s", rfbi_strerror(st));
-            return st;
-        }
-        const double *o = v + NLSTATS_MC_PER * (size_t)k;
-        *out = j < 7 ? o[j] : o[NLSTATS_MC_SIGMA] / o[NLSTATS_MC_EL] - 1.0;
-        return RFBI_OK;
-    }
+    if ((st = rquery_mc_number(q, fn, w, keys, out, err, errlen)) != RQUERY_NOT_MINE)
+        return st;
     if (!strcmp(fn, "rec") || !strcmp(fn, "rec_duration") || !strcmp(fn, "rec_pga") ||
         !strcmp(fn, "rec_arias") || !strcmp(fn, "rec_fpeak") || !strcmp(fn, "rec_pred_pga") ||
         !strcmp(fn, "rec_pred_arias")) {

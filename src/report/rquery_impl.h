@@ -72,5 +72,10 @@ int rquery_psd_at(rquery *q, const char *name, const char *fw, const char *keys,
                   char *err, size_t errlen);
 int rquery_model_value(rquery *q, const char *fn, const char *w, const char *keys, double *out,
                        char *err, size_t errlen);
+/* rquery_mc.c (the Monte Carlo functions): a status, or RQUERY_NOT_MINE when
+   fn is none of them. */
+#define RQUERY_NOT_MINE (-1)
+int rquery_mc_number(rquery *q, const char *fn, const char *const *w, const char *keys,
+                     double *out, char *err, size_t errlen);
 
 #endif
