@@ -79,7 +79,7 @@ CLI_SRC  := $(filter-out src/cli/figdiff_main.c src/cli/swapdirs_main.c src/cli/
 HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
-.PHONY: all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
+.PHONY: check-layout all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
         openblas openblas-deps bench-openblas test-openblas \
         fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi install uninstall test-install junit \
         check-figures update-figures
@@ -172,14 +172,22 @@ build/obj build/tests build/asan/obj build/asan/tests build/bench build/bin buil
 # The report tests check the built report, so the report is made first.
 test: deps
 	@$(MAKE) --no-print-directory report-build
-	@$(MAKE) --no-print-directory test-plain test-sanitize
+	@$(MAKE) --no-print-directory check-layout test-plain test-sanitize
+
+# The report's page rules (tests/check_layout.py): each figure within a page
+# of its first reference, no page but the body's last and the document's last
+# more than a quarter blank, the body at most 20 pages.  Reads the PDF and
+# the LaTeX aux of the last report build.
+check-layout: build/report/swapped
+	@python3 tests/check_layout.py report/report.pdf build/latex/report.aux
 
 # Each test binary runs with RFBI_BIN naming the rfbi program of its build.
 test-plain: $(addprefix build/tests/,$(TESTS)) build/librfbi.so.$(LIBVERSION)
 	@sh tests/check-layers.sh
 	@if command -v python3 >/dev/null 2>&1; then \
 	  PYTHONDONTWRITEBYTECODE=1 RFBI_LIB=build/librfbi.so.$(LIBVERSION) RFBI_BIN=build/rfbi \
-	  python3 -m unittest discover -s python -p 'test_*.py' || exit 1; fi
+	  python3 -m unittest discover -s python -p 'test_*.py' || exit 1; \
+	  PYTHONDONTWRITEBYTECODE=1 python3 -m unittest discover -s tests -p 'test_*.py' || exit 1; fi
 	@fail=0; for t in $(TESTS); do \
 	  RFBI_BIN=build/rfbi FIGDIFF_BIN=build/bin/figdiff ./build/tests/$$t || fail=1; done; \
 	  test $$fail -eq 0 && echo "plain build: all test binaries passed"
@@ -219,10 +227,13 @@ REPORT_SRC := templates/report.md.in
 LUA        := templates/rfbi.lua
 LATEX_TPL  := templates/report.latex
 STAGE      := build/stage/report
+# the benchmark figures the verdict on the paper's "quickly" reads: written by
+# make bench and committed, so that a rebuild of the report cannot change them
+BENCH_CLAIM := bench/claim.ini
 report: deps
 	@$(MAKE) --no-print-directory report-build
 report-build: build/report/swapped
-build/report/swapped: build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(LUA) $(LATEX_TPL)
+build/report/swapped: build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(LUA) $(LATEX_TPL) $(BENCH_CLAIM)
 	@rm -rf build/stage build/latex && mkdir -p build/stage build/report build/figstamps build/latex
 	@if [ -d report ]; then cp -al report $(STAGE); else mkdir -p $(STAGE); fi
 	@mkdir -p $(STAGE)/figures
@@ -232,7 +243,12 @@ build/report/swapped: build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC
 	@if [ ! -e build/figstamps/fig1.stamp ] || [ build/rfbi -nt build/figstamps/fig1.stamp ] || \
 	  [ build/rfbi-fig1 -nt build/figstamps/fig1.stamp ] || \
 	  [ ! -e $(STAGE)/figures/fig1.png ]; then ./build/rfbi fig1 --out $(STAGE)/figures; fi
-	@./build/rfbi report --template $(REPORT_SRC) --cache build/cache --out build/report/report.md $(FIGDEFS)
+	@keep=" fig1 $$(for f in $(FIGDEFS); do ./build/rfbi figures --tolerances $$f | cut -d' ' -f1; done | tr '\n' ' ')"; \
+	  for x in $(STAGE)/figures/*.dat $(STAGE)/figures/*.gp $(STAGE)/figures/*.png $(STAGE)/figures/*.pdf; do \
+	    [ -e "$$x" ] || continue; id=$$(basename "$$x"); id=$${id%.*}; \
+	    case "$$keep" in *" $$id "*) ;; *) rm -f "$$x";; esac; done
+	@./build/rfbi report --template $(REPORT_SRC) --cache build/cache --bench $(BENCH_CLAIM) \
+	  --commands $(STAGE)/commands.md --out build/report/report.md $(FIGDEFS)
 	@pandoc build/report/report.md -f markdown -t gfm+tex_math_dollars --lua-filter $(LUA) \
 	  -o build/stage/report.md && mv build/stage/report.md $(STAGE)/report.md
 	@ln -s ../../$(STAGE)/figures build/latex/figures
@@ -254,7 +270,7 @@ FIGDIR   ?= figures
 FIG_TOL  ?=
 check-figures: deps
 	@$(MAKE) --no-print-directory build/rfbi build/rfbi-fig1 build/bin/figdiff
-	@FIG_TOL=$(FIG_TOL) PANELS=$(PANELS) sh tests/check-figures.sh $(FIGDIR) build/figdiff build/rfbi build/bin/figdiff
+	@FIG_TOL=$(FIG_TOL) PANELS=$(PANELS) sh tests/check-figures.sh $(FIGDIR) build/figdiff build/rfbi build/bin/figdiff build/cache
 # accept the regenerated figures as the new baseline (then commit report/):
 # every panel, or PANELS=fig5a,fig5b alone (only the definitions holding
 # them are recomputed); the tools that drew them go to report/figures/VERSIONS

@@ -13,6 +13,7 @@
 #include "nonlinear/montecarlo.h"
 #include "core/errors.h"
 #include "core/spectrum.h"
+#include "core/sbuf.h"
 #include "../tests/testengine.h"
 
 #include <fcntl.h>
@@ -47,6 +48,17 @@ static double median(double *v, size_t n)
 }
 
 static engine *E;
+
+/* The figures the report's verdict on "quickly" reads (bench/claim.ini,
+   committed): written at the end of a run that measured them all. */
+static struct {
+    char machine[256], date[32];
+    double one_config_us;           /* N = 5, one configuration, Lyapunov */
+    double el_ms;                   /* EL, xi_e solved from mu' */
+    double mc5_s, mc1_s;            /* the Monte Carlo to 5 % and to 1 % */
+    size_t mc5_samples, mc1_samples;
+    int have_mc;
+} claim;
 
 static void cfg_for(config *c, size_t N, int fixed, double Ts, double xi_b, double xi_e,
                     const char *method)
@@ -342,6 +354,12 @@ static void bench_montecarlo(config *c)
            r1.seconds_mc, 100.0 * widest(&r1));
     printf("| ratio MC / EL, 5 %% | %.0f |\n| ratio MC / EL, 1 %% | %.0f |\n",
            r5.seconds_mc / tel, r1.seconds_mc / tel);
+    claim.el_ms = tel * 1e3;
+    claim.mc5_s = r5.seconds_mc;
+    claim.mc1_s = r1.seconds_mc;
+    claim.mc5_samples = n5;
+    claim.mc1_samples = n1;
+    claim.have_mc = 1;
     const double pts = (double)(pl->n_transient + pl->n_window - 1);
     printf("| record steps per second (exact stepper, N = 5), both cores | %.3g |\n",
            (double)r1.opts.samples * pts / r1.seconds_mc);
@@ -394,6 +412,10 @@ int main(void)
     double t5 = time_config(c, 20001, r);
     printf("| N = 5, one configuration, every sigma, Lyapunov (one core) | <= 50 us | %.1f us |\n",
            t5 * 1e6);
+    snprintf(claim.machine, sizeof claim.machine, "%s, %ld cores", cpu,
+             sysconf(_SC_NPROCESSORS_ONLN));
+    snprintf(claim.date, sizeof claim.date, "%s", date);
+    claim.one_config_us = t5 * 1e6;
     double ts[5];
     size_t npts = 0;
     for (int k = 0; k < 5; k++) {
@@ -495,6 +517,22 @@ int main(void)
     bench_linear();
     if (!getenv("RFBI_BENCH_NO_MC"))
         bench_montecarlo(c);
+    if (claim.have_mc) {
+        /* NAME = VALUE lines (the INI grammar): the report reads them */
+        sbuf sb;
+        sbuf_init(&sb);
+        sbuf_printf(&sb, "; written by make bench (bench/bench.c); the report's verdict on the\n"
+                         "; paper's \"quickly\" reads these figures, so a rebuild cannot change it\n"
+                         "machine = %s\ndate = %s\none_config_us = %.4g\nel_ms = %.4g\n"
+                         "mc5_s = %.4g\nmc5_samples = %zu\nmc1_s = %.4g\nmc1_samples = %zu\n",
+                    claim.machine, claim.date, claim.one_config_us, claim.el_ms, claim.mc5_s,
+                    claim.mc5_samples, claim.mc1_s, claim.mc1_samples);
+        if (sbuf_write_file(&sb, "bench/claim.ini") != RFBI_OK)
+            fprintf(stderr, "bench: cannot write bench/claim.ini\n");
+        else
+            printf("\nThe figures of the report's verdict on \"quickly\": bench/claim.ini.\n");
+        sbuf_free(&sb);
+    }
     engine_free(E);
     free(c);
     free(r);

@@ -26,7 +26,7 @@ int main(int argc, char **argv)
             return 2;
         }
         *eq = '\0';
-        have_mu = have_mu || strcmp(argv[i], "mu") == 0;
+        have_mu = have_mu || strcmp(argv[i], "mu") == 0 || strcmp(argv[i], "mu_norm") == 0;
         if (rfbi_config_set(c, argv[i], eq + 1) != RFBI_OK) {
             fprintf(stderr, "sigma: %s\n", rfbi_config_error(c));
             return 2;
@@ -43,11 +43,20 @@ int main(int argc, char **argv)
         fprintf(stderr, "sigma: %s\n", rfbi_config_error(c));
         return st == RFBI_EINVAL ? 2 : 1;
     }
+    double h, sigma_ag, mu_norm;
+    rfbi_intensity(c, &h, &sigma_ag, &mu_norm);
     printf("quantity,sigma\n");
     for (size_t k = 0; k < nq; k++) {
         char name[32];
         rfbi_output_name(c, k, name, sizeof name, NULL);
         printf("%s,%.10e\n", name, sigma[k]);
+    }
+    /* the drift ratios d_i / h, after the outputs */
+    for (size_t k = 0, i = 1; k < nq; k++) {
+        char name[32];
+        rfbi_output_name(c, k, name, sizeof name, NULL);
+        if (name[0] == 'd' && name[1] >= '1' && name[1] <= '9')
+            printf("r%zu,%.10e\n", i++, sigma[k] / h);
     }
     if (have_mu) {
         double xi_e, mu_lock;
@@ -55,6 +64,8 @@ int main(int argc, char **argv)
         int locked;
         rfbi_linearization(c, &xi_e, &it, &locked, &mu_lock);
         printf("xi_e,%.10e\niterations,%u\nlocked,%d\nmu_lock,%.10e\n", xi_e, it, locked, mu_lock);
+        if (mu_norm == mu_norm) /* not NaN: a spectrum, not white noise */
+            printf("mu_norm,%.10e\n", mu_norm);
     }
     free(sigma);
     rfbi_config_free(c);

@@ -31,7 +31,8 @@
 --    at every '|').
 --  * headings (LaTeX): shifted so that the highest level used becomes
 --    \section, with a \FloatBarrier (defined in report.latex) before each
---    \section so that floats stay in their section.
+--    \section so that floats stay in their section (except where the
+--    heading has the class floats-pass).
 
 local stringify = pandoc.utils.stringify
 
@@ -279,6 +280,14 @@ local LATEX_GRID = {
   [3] = { w = 0.32, gap = 0.015 },
 }
 
+-- A panel's width: an absolute one ("8.10cm", the size it was drawn at: the
+-- image then goes in at its natural size) or a fraction of \\linewidth.
+local function panel_width(div, g)
+  local w = div.attributes.width or ''
+  if w:match('^%d+%.?%d*cm$') then return w, true end
+  return string.format('%.3f\\linewidth', tonumber(w) or g.w), false
+end
+
 local function latex_figure(div, panels, caption, number, cols)
   local id = div.identifier
   local blocks = {}
@@ -291,11 +300,12 @@ local function latex_figure(div, panels, caption, number, cols)
   if #panels == 1 then
     -- one panel: no (a); its alt text, if any, as an unlabelled sub-caption
     local img = panels[1]
+    local w, natural = panel_width(div, g)
     local inl = {
-      raw(string.format('%s\\begin{subfigure}{%.2f\\linewidth}\n\\centering\n' ..
-        '%s\\includegraphics[width=\\linewidth]{%s}', anchor(id),
-        tonumber(div.attributes.width or '') or g.w,
-        img.identifier ~= id and anchor(img.identifier) or '', with_ext(img.src)))
+      raw(string.format('%s\\begin{subfigure}{%s}\n\\centering\n' ..
+        '%s\\includegraphics%s{%s}', anchor(id), w,
+        img.identifier ~= id and anchor(img.identifier) or '',
+        natural and '' or '[width=\\linewidth]', with_ext(img.src)))
     }
     local sub = trim(img.caption)
     if #sub > 0 then
@@ -310,16 +320,18 @@ local function latex_figure(div, panels, caption, number, cols)
     blocks[#blocks + 1] = pandoc.Plain(inl)
   else
     local row = {}
+    local w, natural = panel_width(div, g)
     for i, img in ipairs(panels) do
       local col = (i - 1) % cols
       if col > 0 then
-        row[#row + 1] = raw(string.format('\\hspace{%.3f\\linewidth}%%\n', g.gap))
+        row[#row + 1] = raw(natural and '\\hfill%\n'
+          or string.format('\\hspace{%.3f\\linewidth}%%\n', g.gap))
       end
       row[#row + 1] = raw(string.format(
-        '%s\\begin{subfigure}[t]{%.3f\\linewidth}\n\\centering\n' ..
-        '%s\\includegraphics[width=\\linewidth]{%s}\n\\caption{',
-        i == 1 and (anchor(id) .. '%\n') or '', tonumber(div.attributes.width or '') or g.w,
-        anchor(img.identifier),
+        '%s\\begin{subfigure}[t]{%s}\n\\centering\n' ..
+        '%s\\includegraphics%s{%s}\n\\caption{',
+        i == 1 and (anchor(id) .. '%\n') or '', w,
+        anchor(img.identifier), natural and '' or '[width=\\linewidth]',
         with_ext(img.src)))
       append(row, trim(img.caption))
       row[#row + 1] = raw('}' .. labels(img.identifier) .. '\n\\end{subfigure}%\n')
@@ -357,10 +369,38 @@ end
 
 -- A raw <img> on one line: GitHub scales it to `width` px, and a pipe-table
 -- cell must not be wrapped over several lines (pandoc wraps a pandoc Image).
-local function gfm_image(img, cols)
-  local alt = stringify(pandoc.Span(oneline(trim(img.caption))))
+-- TeX math as the plain text an alt attribute can carry: Greek letters and
+-- a few symbols as Unicode, \mathrm{..} and braces dropped ("\sigma_{y5}"
+-- becomes "σ_y5"), so that no raw TeX reaches a reader of the GFM page.
+local TEX_TEXT = {
+  alpha = 'α', beta = 'β', gamma = 'γ', delta = 'δ', varepsilon = 'ε', epsilon = 'ε',
+  zeta = 'ζ', eta = 'η', theta = 'θ', kappa = 'κ', lambda = 'λ', mu = 'μ', nu = 'ν',
+  xi = 'ξ', pi = 'π', rho = 'ρ', sigma = 'σ', tau = 'τ', phi = 'φ', omega = 'ω',
+  Phi = 'Φ', Delta = 'Δ', Omega = 'Ω', Sigma = 'Σ', times = '×', cdot = '·',
+  le = '≤', ge = '≥', approx = '≈', infty = '∞', prime = '′', ldots = '…', dots = '…',
+}
+local function tex_text(tex)
+  local t = tex:gsub('\\mathrm%s*', ''):gsub('\\textrm%s*', '')
+  t = t:gsub('\\(%a+)%s?', function(w) return TEX_TEXT[w] or w end)
+  t = t:gsub('[{}]', ''):gsub('\\', '')
+  return t
+end
+
+local function plain_inlines(inls)
+  local out = {}
+  for _, x in ipairs(oneline(inls)) do
+    out[#out + 1] = x.t == 'Math' and pandoc.Str(tex_text(x.text)) or x
+  end
+  return out
+end
+
+local function gfm_image(img, cols, width)
+  local alt = stringify(pandoc.Span(plain_inlines(trim(img.caption))))
+  -- an absolute width (cm, as printed) at 50 px a cm: 8.1 cm is 405 px
+  local cm = tonumber((width or ''):match('^(%d+%.?%d*)cm$') or '')
+  local px = cm and math.floor(cm * 50 + 0.5) or GFM_WIDTH[cols]
   return pandoc.RawInline('html', string.format('<img src="%s" width="%d" alt="%s" />',
-    html_attr(with_ext(img.src)), GFM_WIDTH[cols], html_attr(alt)))
+    html_attr(with_ext(img.src)), px, html_attr(alt)))
 end
 
 local function letter(i)
@@ -375,7 +415,7 @@ end
 local function gfm_figure(div, panels, caption, number, cols)
   local blocks = {}
   if #panels == 1 then
-    blocks[#blocks + 1] = pandoc.Para({ gfm_image(panels[1], 1) })
+    blocks[#blocks + 1] = pandoc.Para({ gfm_image(panels[1], 1, div.attributes.width) })
     local sub = trim(panels[1].caption)
     if #sub > 0 then blocks[#blocks + 1] = pandoc.Para({ pandoc.Emph(sub) }) end
   else
@@ -386,7 +426,7 @@ local function gfm_figure(div, panels, caption, number, cols)
         local i = r * cols + c
         local img = panels[i]
         if img then
-          imgs[#imgs + 1] = gfm_cell({ gfm_image(img, cols) })
+          imgs[#imgs + 1] = gfm_cell({ gfm_image(img, cols, div.attributes.width) })
           local sub = {}
           if img.identifier ~= '' then
             sub[1] = pandoc.RawInline('html', '<a id="' .. html_attr(img.identifier) .. '"></a>')
@@ -575,6 +615,44 @@ end
 ------------------------------------------------------------------------
 -- The passes
 
+-- Table numbers and references.  The scan pass numbers every table in
+-- document order; a caption that starts with a name in brackets,
+-- "[tbl:design] Design demands ...", gives that number a name, and
+-- "[tbl:design]" anywhere in the text becomes the number, so that a table
+-- added or moved never leaves a stale reference.  The caption gets its
+-- "Table N." label (fix_table_caption then sets it for each output).
+local table_names = {}
+local table_count = 0
+
+local function number_table(tbl)
+  table_count = table_count + 1
+  local long = table_caption_blocks(tbl)
+  local first = long[1]
+  if not (first and first.content) then return end
+  local inls = first.content
+  local name = inls[1] and inls[1].t == 'Str' and inls[1].text:match('^%[tbl:([%w_]+)%]$')
+  if name then
+    if table_names[name] then error('rfbi.lua: table name [tbl:' .. name .. '] given twice') end
+    table_names[name] = table_count
+    table.remove(inls, 1)
+    if inls[1] and inls[1].t == 'Space' then table.remove(inls, 1) end
+  end
+  table.insert(inls, 1, pandoc.Space())
+  table.insert(inls, 1, pandoc.Str('Table ' .. table_count .. '.'))
+  first.content = inls
+end
+
+local function table_reference(str)
+  if not str.text:find('[tbl:', 1, true) then return nil end
+  local bad
+  local text = str.text:gsub('%[tbl:([%w_]+)%]', function(name)
+    if not table_names[name] then bad = name end
+    return tostring(table_names[name] or '??')
+  end)
+  if bad then error('rfbi.lua: no table named [tbl:' .. bad .. ']') end
+  return pandoc.Str(text)
+end
+
 local min_level = 1
 
 local scan = {
@@ -593,11 +671,16 @@ local scan = {
     end
     local fs = doc.meta.fontsize and stringify(doc.meta.fontsize) or ''
     base_size = tonumber(fs:match('^(%d+)pt$') or '') or base_size
+    doc.blocks = doc.blocks:walk({ Table = function(t) number_table(t); return t end })
     return doc
   end,
 }
 
 local main = {}
+
+function main.Str(str)
+  return table_reference(str)
+end
 
 -- The provenance list ({{provenance}}: a div of class rfbi-provenance): in
 -- LaTeX two columns of small type, so that a hundred commands take a page.
@@ -712,9 +795,18 @@ function main.Header(h)
   h.attributes['rfbi-before-table'] = nil
   local out = { rawblock(string.format('\\Needspace{%d\\baselineskip}', need)),
     header_with_math(h) or h }
-  if h.level <= 2 then
-    -- floats stay in their section and subsection: a figure placed after the
-    -- paragraph that cites it does not drift past the next heading
+  -- a section marked {.floats-pass} lets the floats of the one before it
+  -- run on into it (the last figure of a section that would otherwise
+  -- leave the foot of its page empty)
+  local pass = false
+  for _, c in ipairs(h.classes) do if c == 'floats-pass' then pass = true end end
+  if pass then
+    h.classes = h.classes:filter(function(c) return c ~= 'floats-pass' end)
+  end
+  if h.level == 1 and not pass then
+    -- floats stay in their section: a figure placed after the paragraph
+    -- that cites it does not drift past the next section (a subsection it
+    -- may: a barrier there would flush it onto a page of its own)
     table.insert(out, 1, rawblock('\\FloatBarrier'))
   end
   return out

@@ -1,5 +1,5 @@
 #!/bin/sh
-# check-figures.sh FIGDIR OUT RFBI FIGDIFF — the body of `make check-figures`.
+# check-figures.sh FIGDIR OUT RFBI FIGDIFF [CACHE] — the body of `make check-figures`.
 #
 # Regenerates every panel of FIGDIR/*.ini (and Fig. 1) into OUT/result,
 # takes the baseline from the committed report/figures (git HEAD, not the
@@ -13,8 +13,11 @@
 # this machine's gnuplot, cairo or font differ from the baseline's
 # (report/figures/VERSIONS), and exits 1 if any panel is outside its
 # tolerance (2 on an error).  PANELS=fig5a,fig5b checks those panels alone.
+# CACHE: the Monte Carlo and record cache to regenerate from (the one make
+# report fills; its entries carry the program's hash, so a changed program
+# recomputes them).
 set -u
-figdir=$1 out=$2 rfbi=$3 figdiff=$4
+figdir=$1 out=$2 rfbi=$3 figdiff=$4 cache=${5:-}
 panels=$(printf '%s' "${PANELS:-}" | tr ',' ' ')
 chosen() { [ -z "$panels" ] && return 0; for p in $panels; do [ "$p" = "$1" ] && return 0; done; return 1; }
 rm -rf "$out" && mkdir -p "$out/baseline" "$out/result" "$out/diff" "$out/pdf" || exit 2
@@ -22,7 +25,7 @@ if ! git archive HEAD report/figures 2>/dev/null | tar -x -C "$out/baseline" --s
     echo "check-figures: cannot read the committed report/figures (git HEAD)" >&2
     exit 2
 fi
-if ! "$rfbi" figures --out "$out/result" "$figdir"/*.ini 2>"$out/rfbi.log" ||
+if ! "$rfbi" figures --out "$out/result" ${cache:+--cache "$cache"} "$figdir"/*.ini 2>"$out/rfbi.log" ||
    ! "$rfbi" fig1 --out "$out/result" 2>>"$out/rfbi.log"; then
     cat "$out/rfbi.log" >&2
     exit 2

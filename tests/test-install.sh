@@ -16,7 +16,7 @@ flags=$(pkg-config --define-variable=prefix="$root" --cflags --libs rfbi)
 cc -std=c11 -Wall -Wextra -Wpedantic -Werror examples/sigma.c $flags -o "$dest/sigma"
 # the shared library is the one linked (not the static one)
 readelf -d "$dest/sigma" | grep -q 'librfbi.so.0' || { echo "test-install: not linked to librfbi.so.0"; exit 1; }
-for keys in "" "Ts=0.8 mu=0.04" "base=fixed N=3 xi=0.05"; do
+for keys in "" "Ts=0.8 mu=0.04" "base=fixed N=3 xi=0.05" "mu_norm=0.9 h=3.5 scale=2"; do
   LD_LIBRARY_PATH="$root/lib" "$dest/sigma" $keys > "$dest/got"
   "$root/bin/rfbi" sigma $keys --format csv > "$dest/want"
   cmp -s "$dest/got" "$dest/want" || { echo "test-install: the example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }

@@ -9,6 +9,8 @@
 #include "testutil.h"
 #include "testengine.h"
 
+#include <float.h>
+
 static void test_a_configuration_set_by_key_gives_the_engine_s_sigma(void **state)
 {
     (void)state;
@@ -55,6 +57,41 @@ static void test_a_configuration_set_by_key_gives_the_engine_s_sigma(void **stat
     rfbi_config_free(NULL);
 }
 
+static void test_the_intensity_gives_the_story_height_and_the_normalized_friction(void **state)
+{
+    (void)state;
+    rfbi_config *c;
+    assert_int_equal(rfbi_config_alloc(&c), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "mu", "0.05"), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "h", "3.5"), RFBI_OK);
+    assert_int_equal(rfbi_intensity(c, NULL, NULL, NULL), RFBI_EINVAL); /* before a sigma */
+    double s[26], h, sg, mn;
+    assert_int_equal(rfbi_sigma(c, s, 26), RFBI_OK);
+    assert_int_equal(rfbi_intensity(c, &h, &sg, &mn), RFBI_OK);
+    assert_true(h == 3.5);
+    /* the M 7.3 spectrum's RMS acceleration, as the report's Table 4 gives
+       it to 4 decimals (0.5604 m/s^2), and mu' g / sigma_ag from it */
+    assert_true(fabs(sg - 0.5604) < 5e-5);
+    assert_true(mn == 0.05 * 9.80665 / sg);
+    /* mu_norm given: mu' is mu_norm sigma_ag / g, and the same mu_norm comes back */
+    rfbi_config_free(c);
+    assert_int_equal(rfbi_config_alloc(&c), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "mu_norm", "0.9"), RFBI_OK);
+    assert_int_equal(rfbi_sigma(c, s, 26), RFBI_OK);
+    assert_int_equal(rfbi_intensity(c, NULL, NULL, &mn), RFBI_OK);
+    assert_true(fabs(mn - 0.9) <= 4 * DBL_EPSILON);
+    rfbi_config_free(c);
+    /* white noise: no sigma_ag, no normalized friction */
+    assert_int_equal(rfbi_config_alloc(&c), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "input", "white"), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "G0", "1e-3"), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "mu", "0.05"), RFBI_OK);
+    assert_int_equal(rfbi_sigma(c, s, 26), RFBI_OK);
+    assert_int_equal(rfbi_intensity(c, NULL, &sg, &mn), RFBI_OK);
+    assert_true(isinf(sg) && isnan(mn));
+    rfbi_config_free(c);
+}
+
 static void test_bad_keys_and_values_are_refused_with_their_message(void **state)
 {
     (void)state;
@@ -78,6 +115,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_configuration_set_by_key_gives_the_engine_s_sigma),
         cmocka_unit_test(test_bad_keys_and_values_are_refused_with_their_message),
+        cmocka_unit_test(test_the_intensity_gives_the_story_height_and_the_normalized_friction),
     };
     return cmocka_run_group_tests_name("api", tests, NULL, NULL);
 }

@@ -215,11 +215,20 @@ static void test_the_intensity_keys_refuse_what_they_cannot_mean(void **state)
     assert_int_equal(config_check_sweep(&c, PROBLEM_MU_NORM, errbuf, sizeof errbuf), RFBI_EINVAL);
     /* psd and psd_window come together, and name outputs of the building */
     assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb", NULL}), RFBI_EINVAL);
-    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb,y9", "psd_window", "20",
+    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb,y9", "psd_window", "10",
                                                          NULL}),
                      RFBI_EINVAL);
     assert_non_null(strstr(errbuf, "y9"));
-    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb,a5", "psd_window", "20",
+    /* a Welch segment (a power of two of dt: 40.96 s) longer than the 20 s window */
+    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb", "psd_window", "40",
+                                                         NULL}),
+                     RFBI_EINVAL);
+    assert_non_null(strstr(errbuf, "'psd_window'"));
+    assert_non_null(strstr(errbuf, "40.96 s"));
+    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb", "psd_window", "40",
+                                                         "duration", "40.96", NULL}),
+                     RFBI_OK);
+    assert_int_equal(config_of(&c, (const char *const[]){"psd", "yb,a5", "psd_window", "10",
                                                          NULL}),
                      RFBI_OK);
     assert_int_equal((int)c.npsd, 2);

@@ -1,7 +1,8 @@
 /*
  * test_figdef.c — figure definitions: the committed ones describe exactly
  * MODEL.md's panels (Fig. 2; 3a-b; 4a-d; 5a-f; 6a-b); bad definitions are
- * refused with the line and the key.
+ * refused with the line and the key; the print size, the curve styles,
+ * the legend keys and the Monte Carlo kinds (mcstat, mcmap) parse.
  */
 #include "figures/figdef.h"
 #include "core/errors.h"
@@ -113,12 +114,87 @@ static void test_ids_that_could_reach_a_path_or_a_script_are_refused(void **stat
     expect_bad("[figure]\nid = f\nid = g\n", RFBI_EFORMAT, 3, "'id' given twice");
 }
 
+static void test_the_print_size_styles_and_monte_carlo_kinds_parse_and_bad_ones_name_the_key(
+    void **state)
+{
+    (void)state;
+    figdef_file *f = malloc(sizeof *f);
+    int line = -1;
+    const char *ok = tmp_def("[figure]\nid = f\nsize = 12 x 5.5\ncols = 1\n[p]\nkind = mcstat\n"
+                             "x = mu\nrange = 0:0.1:0.05\nquantity = yb\nstat = peak p84\n"
+                             "curve = Ts=0.5 | a legend | c=2 d=3 m=4\n"
+                             "key = d=2 | dashed: the 84 % fractile\n"
+                             "[q]\nkind = mcmap\nx = mu_norm\nrange = 0:1:0.5\ny = Ts\n"
+                             "yrange = 0.5:1:0.5\nquantity = yb\nstat = elerr\nabs = 1\n"
+                             "levels = 0.05 0.1\ncurve = | one\n");
+    if (figdef_load(ok, f, &line, err, sizeof err) != RFBI_OK)
+        fail_msg("line %d: %s", line, err);
+    unlink(ok);
+    assert_true(f->width_cm == 12.0 && f->height_cm == 5.5 && f->cols == 1);
+    const figdef_panel *p = &f->panels[0];
+    assert_int_equal(p->kind, FIGDEF_MCSTAT);
+    assert_int_equal(p->nq, 1);
+    assert_int_equal(p->nstat, 2);
+    assert_string_equal(p->stat[1], "p84");
+    /* the style's numbers count from 1 as written; 0 or absent: the default */
+    assert_true(p->curves[0].style.colour == 2 && p->curves[0].style.dash == 3 &&
+                p->curves[0].style.marker == 4);
+    assert_string_equal(p->curves[0].legend, "a legend");
+    assert_int_equal(p->nkeys, 1);
+    assert_int_equal(p->keys[0].style.dash, 2);
+    const figdef_panel *q = &f->panels[1];
+    assert_int_equal(q->kind, FIGDEF_MCMAP);
+    assert_int_equal(q->nlevels, 2);
+    assert_int_equal(q->ynpoints, 2);
+    free(f);
+    /* the default size: a panel 8.1 x 6 cm, two a row */
+    f = malloc(sizeof *f);
+    ok = tmp_def("[figure]\nid = f\n[p]\nkind = psd\nrange = 0.1:1:0.1\nquantity = yb\n"
+                 "curve = Ts=0.5 | a\n[p2]\nkind = psd\nrange = 0.1:1:0.1\nquantity = yb\n"
+                 "curve = Ts=0.5 | a\n");
+    assert_int_equal(figdef_load(ok, f, &line, err, sizeof err), RFBI_OK);
+    unlink(ok);
+    assert_true(f->width_cm == 8.1 && f->height_cm == 6.0 && f->cols == 2);
+    free(f);
+    const char *mc = "[figure]\nid = f\n[p]\nkind = mcstat\nx = mu\nrange = 0:0.1:0.05\n"
+                     "quantity = yb\n";
+    char text[1024];
+    expect_bad("[figure]\nid = f\nsize = 20 x 5\n", RFBI_EFORMAT, 3, "'size'");
+    expect_bad("[figure]\nid = f\nsize = wide\n", RFBI_EFORMAT, 3, "'size'");
+    expect_bad("[figure]\nid = f\ncols = 4\n", RFBI_EFORMAT, 3, "'cols'");
+    /* two panels a row of 9 cm do not fit the 16.6 cm text */
+    expect_bad("[figure]\nid = f\nsize = 9 x 5\ncols = 2\n[p]\nkind = psd\nrange = 0.1:1:0.1\n"
+               "quantity = yb\ncurve = Ts=0.5 | a\n",
+               RFBI_EFORMAT, 0, "text width");
+    snprintf(text, sizeof text, "%sstat = p99\n", mc);
+    expect_bad(text, RFBI_EFORMAT, 8, "'stat'");
+    /* 2 statistics of 2 quantities are 4 lines a curve, more than dashes tell */
+    snprintf(text, sizeof text, "%squantity = yb a5\nstat = peak p84\ncurve = Ts=0.5 | a\n",
+             "[figure]\nid = f\n[p]\nkind = mcstat\nx = mu\nrange = 0:0.1:0.05\n");
+    expect_bad(text, RFBI_EFORMAT, 4, "at most 3 lines a curve");
+    snprintf(text, sizeof text, "%sstat = peak\ncurve = Ts=0.5 | x | c=9\n", mc);
+    expect_bad(text, RFBI_EFORMAT, 9, "not a style");
+    snprintf(text, sizeof text, "%sstat = peak\nkey = nostyle\n", mc);
+    expect_bad(text, RFBI_EFORMAT, 9, "'key'");
+    snprintf(text, sizeof text, "%scurve = Ts=0.5 | a\n", mc);
+    expect_bad(text, RFBI_EFORMAT, 4, "needs 'stat'");
+    expect_bad("[figure]\nid = f\n[p]\nkind = mcmap\nx = mu_norm\nrange = 0:1:0.5\n"
+               "quantity = yb\nstat = elerr\ncurve = | one\n",
+               RFBI_EFORMAT, 4, "needs 'y', 'yrange'");
+    expect_bad("[figure]\nid = f\n[p]\nkind = mcmap\nyrange = 1:0:1\n", RFBI_EFORMAT, 5,
+               "'yrange'");
+    expect_bad("[figure]\nid = f\n[p]\nkind = mcmap\nlevels = a b\n", RFBI_EFORMAT, 5,
+               "'levels'");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_committed_definitions_hold_every_panel_of_model_md),
         cmocka_unit_test(test_bad_definitions_name_the_line_and_the_key),
         cmocka_unit_test(test_ids_that_could_reach_a_path_or_a_script_are_refused),
+        cmocka_unit_test(
+            test_the_print_size_styles_and_monte_carlo_kinds_parse_and_bad_ones_name_the_key),
     };
     return cmocka_run_group_tests_name("figdef", tests, NULL, NULL);
 }

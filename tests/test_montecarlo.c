@@ -531,7 +531,8 @@ static void test_the_ensemble_psd_of_the_linear_base_is_the_exact_one_seen_by_we
        4 standard errors measured over the samples, and the integral the
        samples' variance lambda_0 within its t interval */
     config c;
-    make_config(&c, (const char *const[]){"mu", "0", "psd", "yb,a5", "psd_window", "20.48",
+    make_config(&c, (const char *const[]){"mu", "0", "duration", "163.84", "psd", "yb,a5",
+                                          "psd_window", "20.48",
                                           NULL});
     montecarlo_opts o;
     config_montecarlo_opts(&c, &o);

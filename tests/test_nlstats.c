@@ -12,6 +12,8 @@
 #include "nonlinear/nlstats.h"
 #include "nonlinear/timehist.h"
 #include "testutil.h"
+
+#include <float.h>
 #include "testengine.h"
 
 static const char *rec_path(void)
@@ -127,11 +129,38 @@ static void test_a_monte_carlo_entry_is_keyed_by_every_option_that_changes_it(vo
     engine_free(e);
 }
 
+static void test_a_base_that_neither_model_moves_has_no_linearization_error(void **state)
+{
+    (void)state;
+    double o[NLSTATS_MC_PER] = {0};
+    double x = -5.0;
+    /* both sigma 0: the friction never yields, the locked linearization is exact */
+    assert_int_equal(nlstats_mc_stat(o, "elerr", &x), RFBI_OK);
+    assert_true(x == 0.0);
+    assert_int_equal(nlstats_mc_stat(o, "rel", &x), RFBI_OK);
+    assert_true(x == 0.0);
+    /* a locked linearization of a base that moves: -1, the form that stays finite */
+    o[NLSTATS_MC_SIGMA] = 2e-3;
+    o[NLSTATS_MC_LO] = 1e-3;
+    o[NLSTATS_MC_HI] = 4e-3;
+    assert_int_equal(nlstats_mc_stat(o, "elerr", &x), RFBI_OK);
+    assert_true(x == -1.0);
+    o[NLSTATS_MC_EL] = 3e-3;
+    assert_int_equal(nlstats_mc_stat(o, "elerr", &x), RFBI_OK);
+    assert_true(fabs(x - 0.5) <= 4 * DBL_EPSILON);
+    /* its interval through sigma's: el / hi - 1 to el / lo - 1 */
+    assert_int_equal(nlstats_mc_stat(o, "elerr_lo", &x), RFBI_OK);
+    assert_true(fabs(x + 0.25) <= 4 * DBL_EPSILON);
+    assert_int_equal(nlstats_mc_stat(o, "elerr_hi", &x), RFBI_OK);
+    assert_true(fabs(x - 2.0) <= 4 * DBL_EPSILON);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_record_peaks_are_the_history_s_and_a_second_request_is_cached),
         cmocka_unit_test(test_a_monte_carlo_entry_is_keyed_by_every_option_that_changes_it),
+        cmocka_unit_test(test_a_base_that_neither_model_moves_has_no_linearization_error),
     };
     return cmocka_run_group_tests_name("nlstats", tests, NULL, NULL);
 }

@@ -1,12 +1,14 @@
 /*
  * test_panel.c — panels to files: a sweep point, a ratio point and a PSD
  * point in the data equal the engine's own numbers for that configuration;
- * `rfbi figures` writes the data, script, PNG (1200 x 800) and PDF of every
- * panel, byte-identical data and PNG on a second run; a bad definition
+ * the Monte Carlo kinds (mcstat, mcmap, mcpsd) give what rfbi montecarlo
+ * prints for the same keys; `rfbi figures` writes the data, script, PNG
+ * (the printed size at 150 pixels an inch) and PDF of every panel, byte-identical data and PNG on a second run; a bad definition
  * exits 2 naming file:line and writes nothing.
  */
 #include "input/config.h"
 #include "core/engine.h"
+#include "core/qcache.h"
 #include "figures/figdef.h"
 #include "figures/panel.h"
 #include "core/errors.h"
@@ -121,6 +123,97 @@ static void test_panel_data_equal_the_engine_for_the_same_configuration(void **s
     unlink(path);
 }
 
+/* rfbi montecarlo KEYS (a space-separated string) --format csv: its output. */
+static char *mc_csv(const char *keys)
+{
+    char buf[512], *args[24] = {"montecarlo"};
+    snprintf(buf, sizeof buf, "%s", keys);
+    size_t n = 1;
+    for (char *t = strtok(buf, " "); t && n < 21; t = strtok(NULL, " "))
+        args[n++] = t;
+    args[n++] = "--format";
+    args[n++] = "csv";
+    args[n] = NULL;
+    run_result r = run_rfbi((const char *const *)args);
+    if (r.status != 0)
+        fail_msg("rfbi montecarlo %s: %s", keys, r.err);
+    char *out = strdup(r.out);
+    run_free(&r);
+    return out;
+}
+
+static void test_monte_carlo_panels_give_what_rfbi_montecarlo_prints_for_the_same_keys(
+    void **state)
+{
+    (void)state;
+    /* three kinds on small ensembles; the CLI runs the same samples by its
+       own path (montecarlo_problem_run, not the cached vectors) and prints
+       11 digits, so the data agree to 1e-9 */
+    const char *def =
+        "[figure]\nid = figm\ntitle = m\ndefaults = xi=A Tb=2.0 xi_b=0.10 samples=20 seed=3\n"
+        "[figma]\ntitle = s\nkind = mcstat\nx = mu\nrange = 0.03:0.06:0.03\nquantity = yb\n"
+        "stat = peak p84\ncurve = Ts=0.5 | iso\n"
+        "[figmb]\ntitle = m\nkind = mcmap\nx = mu_norm\nrange = 0.5:1.0:0.5\ny = Ts\n"
+        "yrange = 0.5:1.0:0.5\nquantity = a5\nstat = elerr\nabs = 1\nlevels = 0.1\n"
+        "curve = | m\n"
+        "[figmc]\ntitle = p\nkind = mcpsd\nrange = 0.09:1:0.01\nquantity = yb\n"
+        "curve = Ts=0.5 mu=0.05 duration=40.96 psd_window=10.24 | a\n";
+    FILE *fp = fopen("/tmp/figm.ini", "w");
+    fputs(def, fp);
+    fclose(fp);
+    figdef_file *f = malloc(sizeof *f);
+    int line;
+    if (figdef_load("/tmp/figm.ini", f, &line, err, sizeof err) != RFBI_OK)
+        fail_msg("line %d: %s", line, err);
+    engine *e;
+    qcache *qc;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    assert_int_equal(qcache_alloc(NULL, &qc), RFBI_OK);
+    sbuf dat;
+    /* mcstat: row 1 is mu = 0.06; columns mu, c1_yb_peak, c1_yb_p84 */
+    sbuf_init(&dat);
+    if (panel_data(e, qc, 1, f, &f->panels[0], &dat, err, sizeof err) != RFBI_OK)
+        fail_msg("%s", err);
+    char *csv = mc_csv("xi=A Tb=2.0 xi_b=0.10 samples=20 seed=3 Ts=0.5 mu=0.06");
+    assert_true(data_at(sbuf_text(&dat), 1, 0) == 0.06);
+    assert_rel(data_at(sbuf_text(&dat), 1, 1), csv_cell(csv, "quantity", "yb", "peak_mean"),
+               1e-9, "mean peak");
+    assert_rel(data_at(sbuf_text(&dat), 1, 2), csv_cell(csv, "quantity", "yb", "peak_p84"),
+               1e-9, "84 % peak");
+    free(csv);
+    sbuf_free(&dat);
+    /* mcmap: blocks of one mu_norm, a blank line between; row 3 is
+       mu_norm = 1.0, Ts = 0.5: |sigma_el / sigma_mc - 1| of a5 */
+    sbuf_init(&dat);
+    if (panel_data(e, qc, 1, f, &f->panels[1], &dat, err, sizeof err) != RFBI_OK)
+        fail_msg("%s", err);
+    csv = mc_csv("xi=A Tb=2.0 xi_b=0.10 samples=20 seed=3 Ts=0.5 mu_norm=1.0");
+    assert_true(data_at(sbuf_text(&dat), 3, 0) == 1.0 && data_at(sbuf_text(&dat), 3, 1) == 0.5);
+    const double el = csv_cell(csv, "quantity", "a5", "sigma_el");
+    const double mc = csv_cell(csv, "quantity", "a5", "sigma_mc");
+    assert_rel(data_at(sbuf_text(&dat), 3, 2), fabs(el / mc - 1.0), 1e-8, "EL error");
+    free(csv);
+    sbuf_free(&dat);
+    /* mcpsd: 10.24 s segments, 0.09765625 Hz bins; the first in the range
+       (row 0) is bin 1; columns f, c1_yb_mc, c1_yb_el */
+    sbuf_init(&dat);
+    if (panel_data(e, qc, 1, f, &f->panels[2], &dat, err, sizeof err) != RFBI_OK)
+        fail_msg("%s", err);
+    csv = mc_csv("xi=A Tb=2.0 xi_b=0.10 samples=20 seed=3 Ts=0.5 mu=0.05 duration=40.96 "
+                 "psd=yb psd_window=10.24");
+    assert_true(data_at(sbuf_text(&dat), 0, 0) == 0.09765625);
+    assert_rel(data_at(sbuf_text(&dat), 0, 1), csv_cell(csv, "f", "9.7656250000e-02", "S_mc_yb"),
+               1e-9, "ensemble PSD");
+    assert_rel(data_at(sbuf_text(&dat), 0, 2), csv_cell(csv, "f", "9.7656250000e-02", "S_el_yb"),
+               1e-9, "EL PSD");
+    free(csv);
+    sbuf_free(&dat);
+    qcache_free(qc);
+    engine_free(e);
+    free(f);
+    unlink("/tmp/figm.ini");
+}
+
 static char *slurp(const char *path, size_t *len)
 {
     FILE *fp = fopen(path, "rb");
@@ -177,8 +270,9 @@ static void test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte
         snprintf(p, sizeof p, "%s/%s.png", out, ids[i]);
         cairo_surface_t *s = cairo_image_surface_create_from_png(p);
         assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
-        assert_int_equal(cairo_image_surface_get_width(s), 1200);
-        assert_int_equal(cairo_image_surface_get_height(s), 800);
+        /* the default printed size, 8.1 x 6 cm, at 150 pixels an inch */
+        assert_int_equal(cairo_image_surface_get_width(s), 478);
+        assert_int_equal(cairo_image_surface_get_height(s), 354);
         cairo_surface_destroy(s);
         snprintf(p, sizeof p, "%s/%s.pdf", out, ids[i]);
         size_t n;
@@ -249,6 +343,34 @@ static void test_a_bad_definition_exits_2_and_writes_nothing(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+static void test_a_statistic_that_is_not_finite_is_an_error_with_its_cause_never_a_nan(
+    void **state)
+{
+    (void)state;
+    /* with 10 samples the 84 % fractile has no upper bound (its order
+       statistic would be the 11th): the panel refuses to write a NaN */
+    char dir[] = "/tmp/rfbi-fign-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char def[300], out[300];
+    snprintf(def, sizeof def, "%s/nan.ini", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    FILE *fp = fopen(def, "w");
+    fputs("[figure]\nid = n\n[p]\nkind = mcstat\nx = mu\nrange = 0.05:0.1:0.05\n"
+          "quantity = yb\nstat = p84_hi\ncurve = samples=10 | ten\n", fp);
+    fclose(fp);
+    run_result r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "at mu = 0.05: the statistic 'p84_hi' is not finite"));
+    assert_int_equal(count_lines(r.err), 1);
+    struct stat sb;
+    if (stat(out, &sb) == 0)
+        assert_int_equal(files_in(out), 0); /* no data file, no half of one */
+    run_free(&r);
+    char cmd[320];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 static void test_a_panel_id_cannot_write_outside_the_output_folder(void **state)
 {
     (void)state;
@@ -306,9 +428,13 @@ static void test_a_figure_whose_last_panel_fails_replaces_none_of_its_files(void
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(
+            test_monte_carlo_panels_give_what_rfbi_montecarlo_prints_for_the_same_keys),
         cmocka_unit_test(test_panel_data_equal_the_engine_for_the_same_configuration),
         cmocka_unit_test(test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte),
         cmocka_unit_test(test_a_bad_definition_exits_2_and_writes_nothing),
+        cmocka_unit_test(
+            test_a_statistic_that_is_not_finite_is_an_error_with_its_cause_never_a_nan),
         cmocka_unit_test(test_a_panel_id_cannot_write_outside_the_output_folder),
         cmocka_unit_test(test_a_figure_whose_last_panel_fails_replaces_none_of_its_files),
     };

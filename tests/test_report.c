@@ -41,6 +41,30 @@ static void test_every_figure_the_report_references_exists_and_nothing_is_left_u
     pclose(pp);
     assert_int_equal(check_refs(md, "src=\"", "\""), (size_t)panels + 1);
     assert_null(strstr(md, "{{"));
+    /* the tables numbered in the order they appear, every named reference
+       resolved; the report's own figures numbered from 7 in order */
+    assert_null(strstr(md, "[tbl:"));
+    assert_null(strstr(md, "Table ??"));
+    int want = 1;
+    for (const char *p = strstr(md, "**Table "); p; p = strstr(p + 1, "**Table ")) {
+        if (atoi(p + 8) != want)
+            fail_msg("Table %d where Table %d was due", atoi(p + 8), want);
+        want++;
+    }
+    assert_true(want > 10);
+    int fig = 7;
+    for (const char *p = strstr(md, "**Figure "); p; p = strstr(p + 1, "**Figure ")) {
+        const int n = atoi(p + 9);
+        if (n >= 7 && n != fig++)
+            fail_msg("Figure %d where Figure %d was due", n, fig - 1);
+    }
+    /* alt texts carry no raw TeX (the GFM page shows them as text) */
+    for (const char *p = strstr(md, "alt=\""); p; p = strstr(p + 1, "alt=\"")) {
+        const char *e = strchr(p + 5, '"');
+        for (const char *c = p + 5; c < e; c++)
+            if (*c == '\\' || *c == '$')
+                fail_msg("raw TeX in an alt text: %.*s", (int)(e - p), p);
+    }
     free(md);
     char *eval = slurp_text("build/report/report.md");
     assert_non_null(eval);
@@ -98,18 +122,22 @@ static void test_a_number_in_a_table_equals_rfbi_sigma(void **state)
     char h[16][64];
     double v[16];
     /* the main configurations at T_s = 1.0: y5 fixed, y5 isolated (mm, 2 decimals) */
-    assert_true(table_row(md, "The main configurations", "1.0", h, v) >= 2);
+    assert_true(table_row(md, "main configurations (set A", "1.0", h, v) >= 2);
     const double y5i = cli("y5", (const char *[]){"sigma", "Ts=1.0", "Tb=2.0", "xi=A", "xi_b=0.10",
                                                    "xi_e=0.10", "--format", "csv", NULL});
     const double y5f = cli("y5", (const char *[]){"sigma", "Ts=1.0", "xi=A", "base=fixed", "--format",
                                                    "csv", NULL});
     assert_true(fabs(v[0] - 1e3 * y5f) <= 5e-3 + 1e-12);
     assert_true(fabs(v[1] - 1e3 * y5i) <= 5e-3 + 1e-12);
-    /* the appendix: numbered commands with the template lines using them */
-    assert_non_null(strstr(md, "`rfbi sigma "));
-    assert_non_null(strstr(md, "`rfbi montecarlo "));
-    assert_non_null(strstr(md, "`rfbi timehist "));
     free(md);
+    /* the provenance list, a file of its own beside the report: numbered
+       commands with the template lines using them */
+    char *cmds = slurp_text("report/commands.md");
+    assert_non_null(cmds);
+    assert_non_null(strstr(cmds, "`rfbi sigma "));
+    assert_non_null(strstr(cmds, "`rfbi montecarlo "));
+    assert_non_null(strstr(cmds, "`rfbi timehist "));
+    free(cmds);
 }
 
 /* The cells of the pipe-table row that starts with "| label" in the table
@@ -154,10 +182,13 @@ static void test_the_summary_quotes_the_tables(void **state)
     assert_non_null(md);
     const char *labels[] = {"0.5", "1.0", "2.0"};
     for (size_t r = 0; r < 3; r++) {
-        char hs[16][64], ht[16][64];
-        double vs[16], vt[16];
+        char hs[16][64], ht[32][64];
+        double vs[16], vt[32];
         const size_t ns = table_row(md, "Key results", labels[r], hs, vs);
-        const size_t nt = table_row(md, "The main configurations", labels[r], ht, vt);
+        /* the body's two tables of the same configurations, side by side */
+        size_t nt = table_row(md, "main configurations (set A", labels[r], ht, vt);
+        nt += table_row(md, "The same configurations: expected peaks", labels[r], ht + nt,
+                        vt + nt);
         size_t matched = 0;
         for (size_t i = 0; i < ns; i++)
             for (size_t j = 0; j < nt; j++) {
@@ -176,8 +207,10 @@ static void test_the_summary_quotes_the_tables(void **state)
                              vs[i], vt[j]);
                 matched++;
             }
-        /* a5 fixed and isolated, V/W fixed and isolated, y_b */
-        assert_true(matched >= 5);
+        /* every column of the summary: a5 and V/W fixed and isolated, y_b
+           (Table 9); the drift ratio fixed and isolated, the peak y_b (Table 10) */
+        assert_int_equal(matched, ns);
+        assert_true(matched >= 8);
     }
     free(md);
 }

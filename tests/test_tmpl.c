@@ -33,7 +33,8 @@ static run_result render(const char *text, const char *outpath, char **out)
     close(fd);
     spit(tpath, text);
     run_result r = run_rfbi((const char *[]){"report", "--template", tpath, "--out", outpath,
-                                             "figures/fig2.ini", NULL});
+                                             "--bench", "bench/claim.ini", "figures/fig2.ini",
+                                             NULL});
     if (out)
         *out = slurp_text(outpath);
     unlink(tpath);
@@ -66,6 +67,25 @@ static double cli_sigma(const char *name, const char *const *keys)
     const double v = csv_value(r.out, name);
     run_free(&r);
     return v;
+}
+
+/* rfbi montecarlo KEYS --format F: its standard output (caller frees). */
+static char *cli_mc(const char *const *keys, const char *format)
+{
+    const char *args[32] = {"montecarlo"};
+    size_t n = 1;
+    while (*keys)
+        args[n++] = *keys++;
+    if (format) {
+        args[n++] = "--format";
+        args[n++] = format;
+    }
+    args[n] = NULL;
+    run_result r = run_rfbi(args);
+    assert_int_equal(r.status, 0);
+    char *out = strdup(r.out);
+    run_free(&r);
+    return out;
 }
 
 /* The text after "EXn: " up to the end of its line. */
@@ -137,6 +157,12 @@ static const char *const examples[] = {
     "{{figure fig2}}",                                                              /* 19 */
     "{{meta version}}",                                                             /* 20 */
     "{{# …}}",                                                                      /* 21 */
+    "{{mc p84 yb mu=0.05 samples=20 | %.6e}}",                                      /* 22 */
+    "{{mcbase slip mu=0.05 samples=20 | %.6f}}",                                    /* 23 */
+    "{{mcred p84 a5 mu=0.05 samples=20 | %.6f}}",                                   /* 24 */
+    "{{mcshare yb 0.05 mu=0.05 samples=20 duration=163.84 psd=yb psd_window=40.96 | %.4f}}",
+    "{{mcplan transient mu=0.05 | %.2f}}",                                          /* 26 */
+    "{{bench one_config_us | %.3f}}",                                               /* 27 */
 };
 
 static void test_every_readme_example_gives_what_the_cli_prints(void **state)
@@ -252,12 +278,52 @@ static void test_every_readme_example_gives_what_the_cli_prints(void **state)
     assert_string_equal(t, want);
     ex_text(doc, 18, t, sizeof t);
     assert_string_equal(t, y5 > 0.01 ? "above" : "below");
-    assert_non_null(strstr(doc, "EX19: ::: {#fig2 .rfbi-figure number=\"2\" cols=\"1\"}"));
+    /* fig2.ini: size = 11 x 6.5, cols = 1 */
+    assert_non_null(
+        strstr(doc, "EX19: ::: {#fig2 .rfbi-figure number=\"2\" cols=\"1\" width=\"11.00cm\"}"));
     assert_non_null(strstr(doc, "](figures/fig2){#fig2}"));
     ex_text(doc, 20, t, sizeof t);
     assert_true(strlen(t) > 0);
     ex_text(doc, 21, t, sizeof t);
     assert_string_equal(t, "");
+    /* the Monte Carlo queries against rfbi montecarlo with the same keys */
+    const char *mc20[] = {"mu=0.05", "samples=20", NULL};
+    const char *mc20f[] = {"mu=0.05", "samples=20", "base=fixed", NULL};
+    char *iso = cli_mc(mc20, "csv"), *fix = cli_mc(mc20f, "csv"), *js = cli_mc(mc20, "json");
+    assert_rel(ex_num(doc, 22), csv_cell(iso, "quantity", "yb", "peak_p84"), 5e-7, "EX22 p84");
+    const char *slipf = strstr(js, "\"slip_fraction\": [");
+    assert_non_null(slipf);
+    assert_rel(ex_num(doc, 23), strtod(slipf + strlen("\"slip_fraction\": ["), NULL), 5e-6,
+               "EX23 slip");
+    /* the paired reduction's point: 1 - p84 isolated / p84 fixed, the fixed
+       run drawing the same ground motions */
+    const double p84i = csv_cell(iso, "quantity", "a5", "peak_p84");
+    const double p84f = csv_cell(fix, "quantity", "a5", "peak_p84");
+    assert_rel(ex_num(doc, 24), 1.0 - p84i / p84f, 5e-6, "EX24 reduction");
+    free(iso);
+    free(fix);
+    free(js);
+    char *tab = cli_mc((const char *[]){"mu=0.05", "samples=20", "duration=163.84", "psd=yb",
+                                        "psd_window=40.96", NULL},
+                       NULL);
+    const char *sh = strstr(tab, "# yb: share of the mean square below 0.05 Hz ");
+    assert_non_null(sh);
+    ex_text(doc, 25, t, sizeof t);
+    char want4[32];
+    snprintf(want4, sizeof want4, "%.4f", strtod(sh + strlen("# yb: share of the mean square "
+                                                              "below 0.05 Hz "), NULL));
+    assert_string_equal(t, want4);
+    free(tab);
+    js = cli_mc((const char *[]){"mu=0.05", "samples=10", NULL}, "json");
+    const char *tr = strstr(js, "\"transient\": ");
+    assert_non_null(tr);
+    assert_rel(ex_num(doc, 26), strtod(tr + strlen("\"transient\": "), NULL), 5e-4, "EX26");
+    free(js);
+    char *bench = slurp_text("bench/claim.ini");
+    const char *b = strstr(bench, "\none_config_us = ");
+    assert_non_null(b);
+    assert_rel(ex_num(doc, 27), strtod(b + strlen("\none_config_us = "), NULL), 5e-4, "EX27");
+    free(bench);
     /* the table: a row per point, the value rfbi sigma prints */
     char row[128];
     snprintf(row, sizeof row, "| 1.0 | %.3f |",
@@ -314,6 +380,13 @@ static void test_each_template_error_names_line_and_column_and_writes_nothing(vo
     strcat(deep, "}}");
     bad(deep, 1, 67, "nests more than 64 deep");
     bad("{{max S0=100:200:50 (sigma y1)}}", 1, 22, "needs input=cp");
+    /* figures print at their definitions' size, within the text width */
+    bad("{{figure fig2 width=0.4}}", 1, 15, "no width=");
+    bad("{{figure fig2 cols=2}}", 1, 21, "exceed the 16.6 cm text width");
+    /* the Monte Carlo and benchmark queries name what they lack */
+    bad("{{bench nosuch}}", 1, 3, "no benchmark item 'nosuch'");
+    bad("{{mcshare yb 0.05 mu=0.05}}", 1, 3, "'yb' must be among the keys' psd= outputs");
+    bad("{{mc p99 yb mu=0.05}}", 1, 3, "no statistic 'p99'");
 }
 
 static void test_a_range_sets_typed_points_that_the_call_s_own_keys_override(void **state)
@@ -338,7 +411,7 @@ static void test_a_range_sets_typed_points_that_the_call_s_own_keys_override(voi
     free(doc);
 }
 
-/* "(N configurations computed by both routes" in rfbi report's stderr */
+/* "(N configurations by both routes" in rfbi report's stderr */
 static long computed(const run_result *r)
 {
     const char *p = strstr(r->err, "(");
@@ -366,6 +439,46 @@ static void test_a_configuration_asked_for_many_times_is_computed_once_and_never
     assert_true(fabs(y77 - y78) > 1e-6 * y77);
     run_free(&r);
     free(doc);
+}
+
+static void test_a_persisted_sigma_is_served_to_its_own_configuration_only(void **state)
+{
+    (void)state;
+    /* both routes' sigma persist in --cache: a second run reads them, counts
+       them in the verification as the first did, and a configuration that
+       differs gets its own value, never the stored neighbour's */
+    char dir[] = "/tmp/rfbi-sigcache-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char tpath[] = "/tmp/rfbi-tmplc-XXXXXX";
+    close(mkstemp(tpath));
+    const char *texts[] = {"EX1: {{sigma y5 Ts=0.91 | %.10e}}\n",
+                           "EX1: {{sigma y5 Ts=0.91 | %.10e}}\n",
+                           "EX1: {{sigma y5 Ts=0.92 | %.10e}}\n"};
+    double got[3];
+    long count[3];
+    for (int i = 0; i < 3; i++) {
+        spit(tpath, texts[i]);
+        run_result r = run_rfbi((const char *[]){"report", "--template", tpath, "--cache", dir,
+                                                 "--out", "/tmp/rfbi-tmplc.md",
+                                                 "figures/fig2.ini", NULL});
+        if (r.status != 0)
+            fail_msg("%s", r.err);
+        count[i] = computed(&r);
+        char *doc = slurp_text("/tmp/rfbi-tmplc.md");
+        got[i] = ex_num(doc, 1);
+        free(doc);
+        run_free(&r);
+    }
+    assert_true(got[0] == got[1]);
+    assert_int_equal(count[0], 1);
+    assert_int_equal(count[1], 1);
+    assert_rel(got[0], cli_sigma("y5", (const char *[]){"Ts=0.91", NULL}), 1e-10, "Ts=0.91");
+    assert_rel(got[2], cli_sigma("y5", (const char *[]){"Ts=0.92", NULL}), 1e-10, "Ts=0.92");
+    assert_true(fabs(got[2] - got[0]) > 1e-6 * got[0]);
+    unlink(tpath);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
 }
 
 /* Render template text to Markdown and PDF in dir with pandoc and pdflatex,
@@ -502,6 +615,7 @@ int main(void)
         cmocka_unit_test(test_a_range_sets_typed_points_that_the_call_s_own_keys_override),
         cmocka_unit_test(test_the_inputs_the_fuzzer_found_are_errors_not_crashes),
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),
+        cmocka_unit_test(test_a_persisted_sigma_is_served_to_its_own_configuration_only),
         cmocka_unit_test(test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike),
         cmocka_unit_test(test_the_design_quantities_match_their_independent_computations),
         cmocka_unit_test(test_the_provenance_names_the_reference_archives_rfbi_holds),

@@ -135,4 +135,35 @@ static inline size_t count_lines(const char *s)
     return n;
 }
 
+
+/* The cell of column col in the row whose first cell is q of a csv text
+   whose header row starts with first (e.g. rfbi montecarlo's "quantity"):
+   NaN where the cell is "n/a". */
+static inline double csv_cell(const char *csv, const char *first, const char *q, const char *col)
+{
+    char hk[32];
+    snprintf(hk, sizeof hk, "%s,", first);
+    const char *h = strstr(csv, hk);
+    if (!h)
+        fail_msg("no csv header %s", hk);
+    size_t k = 0;
+    const size_t len = strlen(col);
+    while (strncmp(h, col, len) || (h[len] != ',' && h[len] != '\n')) {
+        h = strpbrk(h, ",\n");
+        if (!h || *h == '\n')
+            fail_msg("no column %s", col);
+        h++;
+        k++;
+    }
+    char key[40];
+    snprintf(key, sizeof key, "\n%s,", q);
+    const char *c = strstr(csv, key);
+    if (!c)
+        fail_msg("no csv row %s", q);
+    c++;
+    for (size_t j = 0; j < k; j++)
+        c = strchr(c, ',') + 1;
+    return strncmp(c, "n/a", 3) ? strtod(c, NULL) : NAN;
+}
+
 #endif

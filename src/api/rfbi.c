@@ -131,6 +131,21 @@ int rfbi_linearization(const rfbi_config *c, double *xi_e, unsigned *iterations,
     return RFBI_OK;
 }
 
+int rfbi_intensity(const rfbi_config *c, double *h, double *sigma_ag, double *mu_norm)
+{
+    if (!c || !c->have_last)
+        return RFBI_EINVAL;
+    if (h)
+        *h = c->work.story_h;
+    if (sigma_ag)
+        *sigma_ag = c->last.sigma_g;
+    if (mu_norm)
+        *mu_norm = c->work.prob.have_mu && isfinite(c->last.sigma_g)
+                       ? c->work.prob.mu * RFBI_G / c->last.sigma_g
+                       : NAN;
+    return RFBI_OK;
+}
+
 int rfbi_psd(rfbi_config *c, double f, double *row, size_t n)
 {
     size_t nq;

@@ -73,6 +73,14 @@ int rfbi_sigma(rfbi_config *c, double *sigma, size_t n);
 int rfbi_linearization(const rfbi_config *c, double *xi_e, unsigned *iterations, int *locked,
                        double *mu_lock);
 
+/* The story height h (m) of c, for the drift ratios r_i = d_i / h that
+   rfbi sigma prints after the outputs; and from the last rfbi_sigma the RMS
+   ground acceleration sigma_ag (m/s^2; INFINITY for white noise) and, with
+   mu given and an input that is not white noise, the normalized friction
+   mu' g / sigma_ag (NaN otherwise).  Any pointer may be NULL.  Errors:
+   RFBI_EINVAL (no rfbi_sigma yet). */
+int rfbi_intensity(const rfbi_config *c, double *h, double *sigma_ag, double *mu_norm);
+
 /* The one-sided PSDs at f Hz: row[0] the input Phi_g (m^2/s^3), row[1 + k]
    that of output k; row holds n >= 1 + rfbi_output_count.  Errors: as
    rfbi_sigma. */

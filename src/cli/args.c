@@ -53,7 +53,7 @@ int cli_fail(const char *fmt, ...)
 /* ---- options -------------------------------------------------------------- */
 
 enum { O_HELP = 'h', O_CONFIG = 'c', O_VERSION = 256, O_FORMAT, O_OUT, O_CACHE, O_TEMPLATE,
-       O_FIGDIR, O_THREADS, O_TOLERANCES };
+       O_FIGDIR, O_THREADS, O_TOLERANCES, O_COMMANDS, O_BENCH };
 
 static const struct option long_options[] = {
     {"help", no_argument, NULL, O_HELP},
@@ -65,6 +65,8 @@ static const struct option long_options[] = {
     {"figdir", required_argument, NULL, O_FIGDIR},
     {"threads", required_argument, NULL, O_THREADS},
     {"tolerances", no_argument, NULL, O_TOLERANCES},
+    {"commands", required_argument, NULL, O_COMMANDS},
+    {"bench", required_argument, NULL, O_BENCH},
     {NULL, 0, NULL, 0},
 };
 
@@ -95,6 +97,8 @@ static unsigned option_flag(int val)
     case O_FIGDIR: return CLI_OPT_FIGDIR;
     case O_THREADS: return CLI_OPT_THREADS;
     case O_TOLERANCES: return CLI_OPT_TOLERANCES;
+    case O_COMMANDS: return CLI_OPT_COMMANDS;
+    case O_BENCH: return CLI_OPT_BENCH;
     default: return 0;
     }
 }
@@ -173,6 +177,8 @@ void cli_parse(const cli_command *cmd, int argc, char **argv, cli_args *out)
                            : c == O_CACHE    ? &out->cache
                            : c == O_TEMPLATE ? &out->template_path
                            : c == O_FIGDIR   ? &out->figdir
+                           : c == O_COMMANDS ? &out->commands
+                           : c == O_BENCH    ? &out->bench
                                              : NULL;
         if (dst) {
             *dst = optarg;

@@ -42,7 +42,9 @@ enum {
     CLI_OPT_TEMPLATE = 1 << 4, /* --template FILE */
     CLI_OPT_FIGDIR = 1 << 5,   /* --figdir DIR */
     CLI_OPT_THREADS = 1 << 6,  /* --threads N */
-    CLI_OPT_TOLERANCES = 1 << 7 /* --tolerances */
+    CLI_OPT_TOLERANCES = 1 << 7, /* --tolerances */
+    CLI_OPT_COMMANDS = 1 << 8, /* --commands FILE */
+    CLI_OPT_BENCH = 1 << 9     /* --bench FILE */
 };
 
 typedef struct {
@@ -59,6 +61,7 @@ typedef struct {
     const char *config;        /* -c (NULL none, "-" standard input) */
     cli_format format;
     const char *out, *cache, *template_path, *figdir; /* NULL unless given */
+    const char *commands, *bench;                      /* NULL unless given */
     size_t threads;            /* --threads (0 unless given) */
     int tolerances;            /* --tolerances given */
     char **operands;           /* KEY=VALUE words and files, in order */

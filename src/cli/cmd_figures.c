@@ -46,14 +46,16 @@ static int panel_write(engine *e, qcache *qc, size_t threads, const char *out,
     sbuf_init(&dat);
     sbuf_init(&gp);
     int rc = 0;
-    int st = panel_data(e, qc, threads, f, p, &dat, err, sizeof err);
+    panel_grid grid = {NULL, 0};
+    int st = panel_data_grid(e, qc, threads, f, p, &dat, &grid, err, sizeof err);
     if (st != RFBI_OK) {
         cli_fail("%s: panel [%s]: %s%s%s", f->path, p->id, rfbi_strerror(st), err[0] ? ": " : "",
                  err);
         rc = st == RFBI_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
     }
-    if (rc == 0 && gnuplot_script(f, p, &gp) != RFBI_OK)
+    if (rc == 0 && gnuplot_script(f, p, grid.x, grid.n, &gp) != RFBI_OK)
         rc = cli_fail("%s", rfbi_strerror(RFBI_ENOMEM));
+    free(grid.x);
     if (rc == 0) {
         snprintf(path, sizeof path, "%s/%s.dat", out, p->id);
         if (sbuf_write_file(&dat, path) == RFBI_OK) {

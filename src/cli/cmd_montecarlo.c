@@ -15,6 +15,21 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+
+/* "v [lo, hi]" at 4 digits, each bound that the sample cannot give "n/a". */
+static void g4_interval(sbuf *out, const mcstats_ci *c)
+{
+    const double x[3] = {c->v, c->lo, c->hi};
+    for (size_t j = 0; j < 3; j++) {
+        sbuf_puts(out, j == 1 ? " [" : j == 2 ? ", " : "");
+        if (isnan(x[j]))
+            sbuf_puts(out, "n/a");
+        else
+            sbuf_printf(out, "%.4g", x[j]);
+    }
+    sbuf_puts(out, "]");
+}
+
 static const cli_command command = {
     "montecarlo",
     "usage: rfbi montecarlo [-c FILE.ini|-] [KEY=VALUE ...] [samples=200] [duration=20]\n"
@@ -245,13 +260,16 @@ static int write_stats(const config *c, const montecarlo_result *res, cli_format
                          "[%.4g, %.4g]\n",
                     bs.slip.v, bs.slip.lo, bs.slip.hi, bs.episodes.v, bs.episodes.lo,
                     bs.episodes.hi);
-        sbuf_printf(out, "#   offset (window mean of yb): RMS %.4g m [%.4g, %.4g], |offset| 84%% "
-                         "%.4g m\n",
-                    bs.offset_rms.v, bs.offset_rms.lo, bs.offset_rms.hi, bs.offset.frac[1].v);
-        sbuf_printf(out, "#   residual displacement (at rest after a %g s taper): |residual| "
-                         "mean %.4g m [%.4g, %.4g], 84%% %.4g m [%.4g, %.4g]\n",
-                    o->taper, bs.residual.mean.v, bs.residual.mean.lo, bs.residual.mean.hi,
-                    bs.residual.frac[1].v, bs.residual.frac[1].lo, bs.residual.frac[1].hi);
+        sbuf_puts(out, "#   offset (window mean of yb): RMS ");
+        g4_interval(out, &bs.offset_rms);
+        sbuf_puts(out, " m, |offset| 84% ");
+        g4_interval(out, &bs.offset.frac[1]);
+        sbuf_printf(out, " m\n#   residual displacement (at rest after a %g s taper): |residual| "
+                         "mean ", o->taper);
+        g4_interval(out, &bs.residual.mean);
+        sbuf_puts(out, " m, 84% ");
+        g4_interval(out, &bs.residual.frac[1]);
+        sbuf_puts(out, " m\n#   (n/a: a bound that needs more samples than were run)\n");
     }
     free(work);
     free(col);

@@ -19,14 +19,18 @@
 static const cli_command command = {
     "report",
     "usage: rfbi report [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR]\n"
-    "                   [--threads N] FIGURE.ini ...\n\n"
+    "                   [--threads N] [--commands FILE] [--bench FILE] FIGURE.ini ...\n\n"
     "Evaluates the template (default templates/report.md.in) into pandoc Markdown\n"
     "(default build/report/report.md), the figures' panels found in DIR (default\n"
     "figures).  Every point of every sweep panel is first computed by both exact\n"
     "routes on N threads (0, the default: one per processor); --cache shares the\n"
-    "Monte Carlo and record statistics with rfbi figures.  A template error is one\n"
-    "line naming template:line:column, exit 2, and no output written.\n",
-    CLI_OPT_OUT | CLI_OPT_CACHE | CLI_OPT_TEMPLATE | CLI_OPT_FIGDIR | CLI_OPT_THREADS,
+    "Monte Carlo and record statistics with rfbi figures.  --commands writes the\n"
+    "commands behind every value, each with the template lines that use it, as a\n"
+    "Markdown list; --bench names the committed benchmark figures the template's\n"
+    "bench NAME reads (make bench writes them).  A template error is one line\n"
+    "naming template:line:column, exit 2, and no output written.\n",
+    CLI_OPT_OUT | CLI_OPT_CACHE | CLI_OPT_TEMPLATE | CLI_OPT_FIGDIR | CLI_OPT_THREADS |
+        CLI_OPT_COMMANDS | CLI_OPT_BENCH,
     0,
     CLI_TABLE,
     "",
@@ -73,15 +77,33 @@ static char *read_text(const char *path)
    verification's counts and largest difference are final wherever the text
    quotes them), the second, all from the cache, is the document. */
 static int render(rquery *q, const char *text, const char *path, const figdef_file *defs,
-                  size_t n, const char *figdir, sbuf *doc, char *err, size_t errlen)
+                  size_t n, const char *figdir, sbuf *doc, sbuf *cmds, char *err,
+                  size_t errlen)
 {
     int st = tmpl_render(q, text, path, defs, n, figdir, doc, err, errlen);
     if (st == RFBI_OK) {
         sbuf_free(doc);
         sbuf_init(doc);
-        st = tmpl_render(q, text, path, defs, n, figdir, doc, err, errlen);
+        st = tmpl_render_commands(q, text, path, defs, n, figdir, doc, cmds, err, errlen);
     }
     return st;
+}
+
+/* The commands list as a document of its own: a heading, and the list
+   without the div that the report's layout sets in two columns. */
+static void commands_doc(const sbuf *list, const char *tmplpath, sbuf *out)
+{
+    sbuf_printf(out, "# The commands behind every value of the report\n\n"
+                     "Each number of the report is computed by one of these commands of rfbi "
+                     "(in parentheses, the lines of `%s` that use it). A key written "
+                     "`KEY=a:b:step` is a sweep, which `rfbi sigma` runs as such; a key written "
+                     "`KEY={v1,v2,...}` stands for one command per value.\n\n",
+                tmplpath);
+    const char *t = sbuf_text(list);
+    const char *nl = strchr(t, '\n'); /* past the div's opening line */
+    const char *body = nl ? nl + 1 : t;
+    const char *end = strstr(body, ":::");
+    sbuf_append(out, body, end ? (size_t)(end - body) : strlen(body));
 }
 
 int cmd_report(int argc, char **argv)
@@ -99,21 +121,24 @@ int cmd_report(int argc, char **argv)
     /* compute: the verification of every sweep point, then the document */
     char err[4096] = "";
     rquery *q = NULL;
-    sbuf doc;
+    sbuf doc, cmds;
     sbuf_init(&doc);
+    sbuf_init(&cmds);
     int rc = 0;
-    const rquery_opts o = {a.cache, defs, nfiles, a.threads};
+    const rquery_opts o = {a.cache, a.bench, defs, nfiles, a.threads};
     int st = rquery_alloc(&o, &q);
     if (st == RFBI_OK)
         st = provenance_set(q, &cli_build);
     if (st != RFBI_OK)
-        rc = cli_fail("report: %s", rfbi_strerror(st));
+        rc = cli_fail("report: %s%s%s", rfbi_strerror(st), a.bench ? ": the benchmark file " : "",
+                      a.bench ? a.bench : "");
     if (rc == 0 && (st = rquery_verify_panels(q, err, sizeof err)) != RFBI_OK) {
         cli_fail("report: verification: %s", err);
         rc = st == RFBI_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
     }
     if (rc == 0 &&
-        (st = render(q, text, tmplpath, defs, nfiles, figdir, &doc, err, sizeof err)) != RFBI_OK) {
+        (st = render(q, text, tmplpath, defs, nfiles, figdir, &doc, &cmds, err, sizeof err)) !=
+            RFBI_OK) {
         cli_fail("%s", err);
         rc = st == RFBI_EFORMAT || st == RFBI_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
     }
@@ -130,15 +155,24 @@ int cmd_report(int argc, char **argv)
         if (sbuf_write_file(&doc, out) != RFBI_OK)
             rc = cli_fail("cannot write %s", out);
     }
+    if (rc == 0 && a.commands) {
+        sbuf cd;
+        sbuf_init(&cd);
+        commands_doc(&cmds, tmplpath, &cd);
+        if (sbuf_status(&cd) != RFBI_OK || sbuf_write_file(&cd, a.commands) != RFBI_OK)
+            rc = cli_fail("cannot write %s", a.commands);
+        sbuf_free(&cd);
+    }
     if (rc == 0) {
         size_t computed, served;
         rquery_counts(q, &computed, &served);
-        fprintf(stderr, "rfbi: report: %s (%zu configurations computed by both routes, %zu "
+        fprintf(stderr, "rfbi: report: %s (%zu configurations by both routes, %zu "
                         "answers from the cache)\n",
                 out, computed, served);
     }
     rquery_free(q);
     sbuf_free(&doc);
+    sbuf_free(&cmds);
     free(text);
     free(defs);
     return rc;

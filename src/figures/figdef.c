@@ -4,6 +4,7 @@
 #include "figures/figdef.h"
 #include "input/config.h"
 #include "core/errors.h"
+#include "nonlinear/nlstats.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -98,6 +99,27 @@ static int parse_range(const char *s, double *a, double *b, double *c)
     return isfinite(*a) && isfinite(*b) && isfinite(*c) && *c > 0.0 && *b > *a;
 }
 
+/* A style "c=N d=N m=N" (any of them, any order; N from 0 to 8). */
+static int parse_style(const char *s, figdef_style *st)
+{
+    char buf[FIGDEF_TEXT];
+    snprintf(buf, sizeof buf, "%s", s);
+    char *save = NULL;
+    for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
+        if ((t[0] != 'c' && t[0] != 'd' && t[0] != 'm') || t[1] != '=' || t[2] < '0' ||
+            t[2] > '8' || t[3])
+            return 0;
+        const int v = t[2] - '0';
+        if (t[0] == 'c')
+            st->colour = v;
+        else if (t[0] == 'd')
+            st->dash = v;
+        else
+            st->marker = v;
+    }
+    return 1;
+}
+
 static int figdef_entry(void *user, const char *section, const char *name, const char *value)
 {
     figdef_ctx *x = user;
@@ -134,8 +156,26 @@ static int figdef_entry(void *user, const char *section, const char *name, const
                 return figdef_fail(x, RFBI_EINVAL, "key 'defaults': %s", x->err);
             return copy_text(x, f->defaults, sizeof f->defaults, name, value);
         }
-        return figdef_fail(x, RFBI_EFORMAT, "unknown key '%s' in [figure] (id, title, defaults)",
-                           name);
+        if (strcmp(name, "size") == 0) {
+            double w, h;
+            char tail;
+            if (sscanf(value, "%lf x %lf %c", &w, &h, &tail) != 2 || !(w >= 3.0) ||
+                !(w <= FIGDEF_TEXT_WIDTH_CM) || !(h >= 2.0) || !(h <= 24.0))
+                return figdef_fail(x, RFBI_EFORMAT, "key 'size': '%s' is not W x H in cm "
+                                                    "(W 3 to %.1f, H 2 to 24)",
+                                   value, FIGDEF_TEXT_WIDTH_CM);
+            f->width_cm = w;
+            f->height_cm = h;
+            return 1;
+        }
+        if (strcmp(name, "cols") == 0) {
+            if (strcmp(value, "1") && strcmp(value, "2") && strcmp(value, "3"))
+                return figdef_fail(x, RFBI_EFORMAT, "key 'cols': '%s' is not 1, 2 or 3", value);
+            f->cols = value[0] - '0';
+            return 1;
+        }
+        return figdef_fail(x, RFBI_EFORMAT,
+                           "unknown key '%s' in [figure] (id, title, defaults, size, cols)", name);
     }
     if (!section[0])
         return figdef_fail(x, RFBI_EFORMAT, "key '%s' outside any section", name);
@@ -176,21 +216,102 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         return copy_text(x, p->ratio, sizeof p->ratio, name, value);
     }
     if (strcmp(name, "kind") == 0) {
-        static const char *const kinds[] = {"sweep", "psd", "montecarlo", "history", "peaks"};
+        static const char *const kinds[] = {"sweep",  "psd",    "montecarlo", "history",
+                                            "peaks",  "mcstat", "mcpsd",      "mcmap"};
         for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
             if (strcmp(value, kinds[i]) == 0) {
                 p->kind = (figdef_kind)i;
                 return 1;
             }
         return figdef_fail(x, RFBI_EFORMAT,
-                           "key 'kind': '%s' is not sweep, psd, montecarlo, history or peaks",
+                           "key 'kind': '%s' is not sweep, psd, montecarlo, history, peaks, "
+                           "mcstat, mcpsd or mcmap",
                            value);
     }
-    if (strcmp(name, "x") == 0) {
+    if (strcmp(name, "x") == 0 || strcmp(name, "y") == 0) {
         if (problem_param_find(value, NULL) != RFBI_OK)
-            return figdef_fail(x, RFBI_EINVAL, "key 'x': '%s' is not a key a sweep may range over",
+            return figdef_fail(x, RFBI_EINVAL, "key '%s': '%s' is not a key a sweep may range "
+                                               "over",
+                               name, value);
+        return name[0] == 'x' ? copy_text(x, p->x, sizeof p->x, name, value)
+                              : copy_text(x, p->y, sizeof p->y, name, value);
+    }
+    if (strcmp(name, "zlabel") == 0)
+        return copy_text(x, p->zlabel, sizeof p->zlabel, name, value);
+    if (strcmp(name, "keytitle") == 0)
+        return copy_text(x, p->keytitle, sizeof p->keytitle, name, value);
+    if (strcmp(name, "yrange") == 0) {
+        if (!parse_range(value, &p->ystart, &p->ystop, &p->ystep))
+            return figdef_fail(x, RFBI_EFORMAT, "key 'yrange': '%s' is not start:stop:step with "
+                                                "stop > start, step > 0",
                                value);
-        return copy_text(x, p->x, sizeof p->x, name, value);
+        const double n = floor((p->ystop - p->ystart) / p->ystep * (1.0 + 64.0 * DBL_EPSILON)) + 1.0;
+        if (n < 2 || n > FIGDEF_MAX_POINTS)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'yrange': %g points (2 to %d)", n,
+                               FIGDEF_MAX_POINTS);
+        p->ynpoints = (size_t)n;
+        return 1;
+    }
+    if (strcmp(name, "stat") == 0) {
+        char buf[FIGDEF_TEXT];
+        snprintf(buf, sizeof buf, "%s", value);
+        p->nstat = 0;
+        char *save = NULL;
+        for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
+            if (p->nstat == FIGDEF_MAX_STAT)
+                return figdef_fail(x, RFBI_EFORMAT, "key 'stat': more than %d", FIGDEF_MAX_STAT);
+            double probe[128] = {0}, v;
+            if (nlstats_mc_stat(probe, t, &v) != RFBI_OK &&
+                nlstats_mc_base_stat(probe, t, &v) != RFBI_OK)
+                return figdef_fail(x, RFBI_EFORMAT, "key 'stat': no statistic '%s' (%s; of the "
+                                                    "isolator: %s)",
+                                   t, nlstats_mc_stat_names(0), nlstats_mc_stat_names(1));
+            snprintf(p->stat[p->nstat++], sizeof p->stat[0], "%s", t);
+        }
+        return p->nstat ? 1 : figdef_fail(x, RFBI_EFORMAT, "key 'stat' is empty");
+    }
+    if (strcmp(name, "levels") == 0) {
+        char buf[FIGDEF_TEXT];
+        snprintf(buf, sizeof buf, "%s", value);
+        p->nlevels = 0;
+        char *save = NULL;
+        for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
+            char *end;
+            const double v = strtod(t, &end);
+            if (p->nlevels == FIGDEF_MAX_LEVELS || end == t || *end || !isfinite(v))
+                return figdef_fail(x, RFBI_EFORMAT, "key 'levels': at most %d numbers",
+                                   FIGDEF_MAX_LEVELS);
+            p->levels[p->nlevels++] = v;
+        }
+        return p->nlevels ? 1 : figdef_fail(x, RFBI_EFORMAT, "key 'levels' is empty");
+    }
+    if (strcmp(name, "abs") == 0) {
+        if (strcmp(value, "0") && strcmp(value, "1"))
+            return figdef_fail(x, RFBI_EFORMAT, "key 'abs': '%s' is not 0 or 1", value);
+        p->absval = value[0] == '1';
+        return 1;
+    }
+    if (strcmp(name, "key") == 0) {
+        if (p->nkeys == FIGDEF_MAX_KEYS)
+            return figdef_fail(x, RFBI_EFORMAT, "more than %d legend entries", FIGDEF_MAX_KEYS);
+        figdef_key *k = &p->keys[p->nkeys];
+        const char *bar = strchr(value, '|');
+        char sty[FIGDEF_TEXT];
+        const size_t sl = bar ? (size_t)(bar - value) : 0;
+        if (!bar || sl >= sizeof sty)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'key': 'STYLE | TEXT' expected");
+        memcpy(sty, value, sl);
+        sty[sl] = '\0';
+        if (!parse_style(sty, &k->style))
+            return figdef_fail(x, RFBI_EFORMAT, "key 'key': '%s' is not a style (c=N d=N m=N)",
+                               sty);
+        const char *t = bar + 1;
+        while (*t == ' ' || *t == '\t')
+            t++;
+        if (!copy_text(x, k->text, sizeof k->text, name, t))
+            return 0;
+        p->nkeys++;
+        return 1;
     }
     if (strcmp(name, "range") == 0) {
         if (!parse_range(value, &p->start, &p->stop, &p->step))
@@ -273,16 +394,41 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         const char *leg = bar ? bar + 1 : "";
         while (*leg == ' ' || *leg == '\t')
             leg++;
-        if (!copy_text(x, c->legend, sizeof c->legend, name, leg))
+        /* an optional third part: the curve's style */
+        c->style = (figdef_style){-1, -1, -1};
+        const char *bar2 = strchr(leg, '|');
+        char lbuf[FIGDEF_TEXT];
+        size_t ll = bar2 ? (size_t)(bar2 - leg) : strlen(leg);
+        if (ll >= sizeof lbuf)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'curve': legend too long");
+        memcpy(lbuf, leg, ll);
+        lbuf[ll] = '\0';
+        while (ll > 0 && (lbuf[ll - 1] == ' ' || lbuf[ll - 1] == '\t'))
+            lbuf[--ll] = '\0';
+        if (bar2 && !parse_style(bar2 + 1, &c->style))
+            return figdef_fail(x, RFBI_EFORMAT, "key 'curve': '%s' is not a style (c=N d=N m=N)",
+                               bar2 + 1);
+        if (!copy_text(x, c->legend, sizeof c->legend, name, lbuf))
             return 0;
         c->line = x->rd.line;
-        /* the curve's whole configuration must be valid */
+        /* the curve's whole configuration must be valid (an mcpsd panel's
+           with the psd= its quantities give it) */
         config cf;
         config_default(&cf);
-        char where[FIGDEF_TEXT + 16];
+        char where[FIGDEF_TEXT + 16], extra[FIGDEF_TEXT] = "";
         snprintf(where, sizeof where, "%s:%d", f->path, x->rd.line);
+        if (p->kind == FIGDEF_MCPSD) {
+            if (!p->nq)
+                return figdef_fail(x, RFBI_EFORMAT, "an mcpsd panel gives its 'quantity' before "
+                                                    "its curves (their psd= outputs)");
+            size_t off = (size_t)snprintf(extra, sizeof extra, "psd=");
+            for (size_t q = 0; q < p->nq && off < sizeof extra; q++)
+                off += (size_t)snprintf(extra + off, sizeof extra - off, "%s%s", q ? "," : "",
+                                        p->q[q]);
+        }
         if (figdef_apply(&cf, f->defaults, where, x->err, x->errlen) != RFBI_OK ||
             figdef_apply(&cf, c->keys, where, x->err, x->errlen) != RFBI_OK ||
+            figdef_apply(&cf, extra, where, x->err, x->errlen) != RFBI_OK ||
             config_finish(&cf, x->err, x->errlen) != RFBI_OK)
             return figdef_fail(x, RFBI_EINVAL, "curve: %s", x->err);
         p->ncurves++;
@@ -340,6 +486,8 @@ int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t
         return RFBI_EINVAL;
     }
     snprintf(out->path, sizeof out->path, "%s", path);
+    out->width_cm = 8.1;
+    out->height_cm = 6.0;
     FILE *fp = fopen(path, "r");
     if (!fp) {
         snprintf(err, errlen, "cannot open figure definition: %s", strerror(errno));
@@ -393,14 +541,42 @@ int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t
             return RFBI_EFORMAT;
         }
         const int swept = p->kind == FIGDEF_SWEEP || p->kind == FIGDEF_MONTECARLO ||
-                          p->kind == FIGDEF_PEAKS;
+                          p->kind == FIGDEF_PEAKS || p->kind == FIGDEF_MCSTAT ||
+                          p->kind == FIGDEF_MCMAP;
         if (swept && !p->x[0]) {
             snprintf(err, errlen, "panel [%s]: a sweep needs 'x'", p->id);
             return RFBI_EFORMAT;
         }
         if (swept && sweep_check(out, p, err, errlen) != RFBI_OK)
             return RFBI_EINVAL;
-        if (p->kind == FIGDEF_PSD)
+        if ((p->kind == FIGDEF_MCSTAT || p->kind == FIGDEF_MCMAP) && !p->nstat) {
+            snprintf(err, errlen, "panel [%s]: an %s panel needs 'stat'", p->id,
+                     p->kind == FIGDEF_MCSTAT ? "mcstat" : "mcmap");
+            return RFBI_EFORMAT;
+        }
+        if (p->kind == FIGDEF_MCMAP) {
+            problem_param py;
+            if (!p->y[0] || !p->ynpoints || p->nstat != 1 || p->nq != 1 || p->ncurves != 1) {
+                snprintf(err, errlen, "panel [%s]: an mcmap panel needs 'y', 'yrange', one "
+                                      "'stat', one 'quantity' and one 'curve'",
+                         p->id);
+                return RFBI_EFORMAT;
+            }
+            problem_param_find(p->y, &py);
+            if (sweep_axis_init(py, p->ystart, p->ystop, p->ystep, FIGDEF_MAX_POINTS, &p->yaxis) !=
+                RFBI_OK) {
+                snprintf(err, errlen, "panel [%s]: key 'yrange' does not fit a sweep of %s", p->id,
+                         p->y);
+                return RFBI_EINVAL;
+            }
+        }
+        if (p->kind == FIGDEF_MCSTAT && p->nstat * p->nq > FIGDEF_MAX_Q) {
+            snprintf(err, errlen, "panel [%s]: %zu statistics of %zu quantities: at most %d "
+                                  "lines a curve",
+                     p->id, p->nstat, p->nq, FIGDEF_MAX_Q);
+            return RFBI_EFORMAT;
+        }
+        if (p->kind == FIGDEF_PSD || p->kind == FIGDEF_MCPSD)
             snprintf(p->x, sizeof p->x, "f");
         if (p->kind == FIGDEF_HISTORY)
             snprintf(p->x, sizeof p->x, "t");
@@ -408,6 +584,13 @@ int figdef_load(const char *path, figdef_file *out, int *line, char *err, size_t
     *line = 0;
     if (out->npanels == 0) {
         snprintf(err, errlen, "no panels");
+        return RFBI_EFORMAT;
+    }
+    if (!out->cols)
+        out->cols = out->npanels == 1 ? 1 : 2;
+    if ((double)out->cols * out->width_cm > FIGDEF_TEXT_WIDTH_CM * (1.0 + 64.0 * DBL_EPSILON)) {
+        snprintf(err, errlen, "[figure]: %d panels a row of %.1f cm exceed the %.1f cm text width",
+                 out->cols, out->width_cm, FIGDEF_TEXT_WIDTH_CM);
         return RFBI_EFORMAT;
     }
     return RFBI_OK;

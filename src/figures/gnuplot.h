@@ -13,10 +13,19 @@
 
 #include <stddef.h>
 
-/* Append the gnuplot script of panel p to gp: it reads <id>.dat from its
-   own folder and writes <out>.png and <out>.pdf, out = "<id>" unless the
-   caller sets it (gnuplot -e "out='...'").  Errors: those of the builder. */
-int gnuplot_script(const figdef_file *f, const figdef_panel *p, sbuf *gp);
+/*
+ * Append the gnuplot script of panel p to gp: it reads <id>.dat from its
+ * own folder and writes <out>.png and <out>.pdf, out = "<id>" unless the
+ * caller sets it (gnuplot -e "out='...'").  The panel is drawn at the size
+ * the report prints it (the figure's size, cm), its text at FIGDEF_FONT_PT;
+ * each curve's markers fall evenly along the plotted axis (linear or
+ * logarithmic), staggered from curve to curve, at the rows nearest those
+ * places among x[0..nx-1], the data rows' x (panel_data_grid; NULL: the
+ * definition's own grid); every line style and marker is explained in the
+ * legend.  Errors: those of the builder.
+ */
+int gnuplot_script(const figdef_file *f, const figdef_panel *p, const double *x, size_t nx,
+                   sbuf *gp);
 
 /*
  * Run "gnuplot -e out='<outbase>' <script>" in folder dir, then date the

@@ -2,6 +2,7 @@
  * panel.c — the data of a figure panel; see panel.h.
  */
 #include "figures/panel.h"
+#include "figures/panel_impl.h"
 #include "core/sweep.h"
 #include "input/config.h"
 #include "core/model.h"
@@ -22,7 +23,7 @@
 #include <unistd.h>
 
 /* Index of output name of the finished configuration c; -1 if none. */
-static long output_index(const config *c, const char *name)
+long panel_output_index(const config *c, const char *name)
 {
     size_t k;
     return model_output_index(c->prob.model.n_stories, c->prob.model.base, name, &k) == RFBI_OK
@@ -30,8 +31,8 @@ static long output_index(const config *c, const char *name)
                : -1;
 }
 
-static int curve_config(const figdef_file *f, const figdef_curve *cv, const char *extra,
-                        config *c, char *err, size_t errlen)
+int panel_curve_config(const figdef_file *f, const figdef_curve *cv, const char *extra,
+                       config *c, char *err, size_t errlen)
 {
     char where[FIGDEF_TEXT + 16];
     snprintf(where, sizeof where, "%s:%d", f->path, cv->line);
@@ -45,7 +46,7 @@ static int curve_config(const figdef_file *f, const figdef_curve *cv, const char
 
 /* The data file's lines shared by every kind: the curves' configurations
    (after the kind's own header lines) ... */
-static void dat_curves(sbuf *dat, const figdef_file *f, const figdef_panel *p, int with_ratio)
+void panel_dat_curves(sbuf *dat, const figdef_file *f, const figdef_panel *p, int with_ratio)
 {
     if (p->scale != 1.0)
         sbuf_printf(dat, "# every value is multiplied by %.17g\n", p->scale);
@@ -58,7 +59,7 @@ static void dat_curves(sbuf *dat, const figdef_file *f, const figdef_panel *p, i
 }
 
 /* ... and the np rows of nc round-trip numbers (after the columns line). */
-static void dat_rows(sbuf *dat, const double *v, size_t np, size_t nc)
+void panel_dat_rows(sbuf *dat, const double *v, size_t np, size_t nc)
 {
     for (size_t i = 0; i < np; i++) {
         for (size_t k = 0; k < nc; k++) {
@@ -71,7 +72,29 @@ static void dat_rows(sbuf *dat, const double *v, size_t np, size_t nc)
 }
 
 static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const figdef_panel *p,
-                          sbuf *dat, char *err, size_t errlen);
+                          sbuf *dat, panel_grid *grid, char *err, size_t errlen);
+
+/* The x of the np rows of v (nc columns, x first) into grid (NULL: none). */
+int panel_grid_of(const double *v, size_t np, size_t nc, panel_grid *grid)
+{
+    if (!grid)
+        return RFBI_OK;
+    grid->n = 0;
+    if (!(grid->x = malloc((np ? np : 1) * sizeof *grid->x)))
+        return RFBI_ENOMEM;
+    for (size_t i = 0; i < np; i++)
+        grid->x[i] = v[i * nc];
+    grid->n = np;
+    return RFBI_OK;
+}
+
+int panel_dat_finish(sbuf *dat, const double *v, size_t np, size_t nc, panel_grid *grid)
+{
+    sbuf_puts(dat, "\n");
+    panel_dat_rows(dat, v, np, nc);
+    const int st = sbuf_status(dat);
+    return st == RFBI_OK ? panel_grid_of(v, np, nc, grid) : st;
+}
 
 /* The sigmas of every point of a sweep panel for one curve's finished
    configuration c: s is [npoints x nq]. */
@@ -95,12 +118,12 @@ static int psd_curves(engine *e, const figdef_file *f, const figdef_panel *p, co
     int st = RFBI_OK;
     for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
         const figdef_curve *cv = &p->curves[ci];
-        if ((st = curve_config(f, cv, NULL, c, err, errlen)) != RFBI_OK ||
+        if ((st = panel_curve_config(f, cv, NULL, c, err, errlen)) != RFBI_OK ||
             (st = config_finish(c, err, errlen)) != RFBI_OK)
             break;
         long idx[FIGDEF_MAX_Q];
         for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
-            idx[q] = strcmp(p->q[q], "input") == 0 ? -1 : output_index(c, p->q[q]);
+            idx[q] = strcmp(p->q[q], "input") == 0 ? -1 : panel_output_index(c, p->q[q]);
             if (idx[q] < 0 && strcmp(p->q[q], "input") != 0) {
                 snprintf(err, errlen, "%s:%d: panel [%s]: quantity '%s' is not an output",
                          f->path, cv->line, p->id, p->q[q]);
@@ -136,7 +159,7 @@ static int sweep_curves(const figdef_file *f, const figdef_panel *p, size_t thre
     int st = RFBI_OK;
     for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
         const figdef_curve *cv = &p->curves[ci];
-        if ((st = curve_config(f, cv, NULL, c, err, errlen)) != RFBI_OK)
+        if ((st = panel_curve_config(f, cv, NULL, c, err, errlen)) != RFBI_OK)
             break;
         if (p->ratio[0]) {
             *cr = *c;
@@ -148,17 +171,17 @@ static int sweep_curves(const figdef_file *f, const figdef_panel *p, size_t thre
             break;
         long k[FIGDEF_MAX_Q], kr[FIGDEF_MAX_Q], ko = -1;
         for (size_t q = 0; q < p->nq && st == RFBI_OK; q++) {
-            if ((k[q] = output_index(c, p->q[q])) < 0) {
+            if ((k[q] = panel_output_index(c, p->q[q])) < 0) {
                 snprintf(err, errlen, "%s:%d: panel [%s]: quantity '%s' is not an output",
                          f->path, cv->line, p->id, p->q[q]);
                 st = RFBI_EINVAL;
-            } else if (p->ratio[0] && (kr[q] = output_index(cr, p->q[q])) < 0) {
+            } else if (p->ratio[0] && (kr[q] = panel_output_index(cr, p->q[q])) < 0) {
                 snprintf(err, errlen, "panel [%s]: the ratio configuration has no '%s'", p->id,
                          p->q[q]);
                 st = RFBI_EINVAL;
             }
         }
-        if (st == RFBI_OK && p->over[0] && (ko = output_index(c, p->over)) < 0) {
+        if (st == RFBI_OK && p->over[0] && (ko = panel_output_index(c, p->over)) < 0) {
             snprintf(err, errlen, "panel [%s]: key 'over': '%s' is not an output of "
                                   "this configuration", p->id, p->over);
             st = RFBI_EINVAL;
@@ -193,15 +216,26 @@ static int sweep_curves(const figdef_file *f, const figdef_panel *p, size_t thre
 int panel_data(engine *e, qcache *qc, size_t threads, const figdef_file *f,
                const figdef_panel *p, sbuf *dat, char *err, size_t errlen)
 {
+    return panel_data_grid(e, qc, threads, f, p, dat, NULL, err, errlen);
+}
+
+int panel_data_grid(engine *e, qcache *qc, size_t threads, const figdef_file *f,
+                    const figdef_panel *p, sbuf *dat, panel_grid *grid, char *err, size_t errlen)
+{
     if (!e || !f || !p || !dat)
         return RFBI_EINVAL;
     if (errlen)
         err[0] = '\0';
-    if (p->kind == FIGDEF_MONTECARLO || p->kind == FIGDEF_HISTORY || p->kind == FIGDEF_PEAKS) {
+    if (grid)
+        *grid = (panel_grid){NULL, 0};
+    if (p->kind != FIGDEF_SWEEP && p->kind != FIGDEF_PSD) {
         qcache *own = NULL;
         if (!qc && qcache_alloc(NULL, &own) != RFBI_OK)
             return RFBI_ENOMEM;
-        const int st = data_nonlinear(e, qc ? qc : own, f, p, dat, err, errlen);
+        const int mcs = p->kind == FIGDEF_MCSTAT || p->kind == FIGDEF_MCPSD ||
+                        p->kind == FIGDEF_MCMAP;
+        const int st = mcs ? panel_data_mc(e, qc ? qc : own, f, p, dat, grid, err, errlen)
+                           : data_nonlinear(e, qc ? qc : own, f, p, dat, grid, err, errlen);
         qcache_free(own);
         return st;
     }
@@ -226,14 +260,12 @@ int panel_data(engine *e, qcache *qc, size_t threads, const figdef_file *f,
         if (p->over[0])
             sbuf_printf(dat, ", each divided by the standard deviation of %s", p->over);
         sbuf_puts(dat, " (SI units)\n");
-        dat_curves(dat, f, p, 1);
+        panel_dat_curves(dat, f, p, 1);
         sbuf_printf(dat, "# columns: %s", p->kind == FIGDEF_PSD ? "f" : p->x);
         for (size_t ci = 0; ci < p->ncurves; ci++)
             for (size_t q = 0; q < p->nq; q++)
                 sbuf_printf(dat, " c%zu_%s", ci + 1, p->q[q]);
-        sbuf_puts(dat, "\n");
-        dat_rows(dat, v, np, nc);
-        st = sbuf_status(dat);
+        st = panel_dat_finish(dat, v, np, nc, grid);
     }
     free(v);
     free(c);
@@ -260,7 +292,7 @@ static int load_record(const figdef_file *f, const figdef_curve *cv, const confi
 }
 
 static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const figdef_panel *p,
-                          sbuf *dat, char *err, size_t errlen)
+                          sbuf *dat, panel_grid *grid, char *err, size_t errlen)
 {
     const int mc = p->kind == FIGDEF_MONTECARLO, hist = p->kind == FIGDEF_HISTORY;
     const size_t per = mc ? 4 : hist ? 1 : 2; /* columns per curve and quantity */
@@ -280,12 +312,12 @@ static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const fig
     long idx[FIGDEF_MAX_CURVES][FIGDEF_MAX_Q];
     for (size_t ci = 0; ci < p->ncurves && st == RFBI_OK; ci++) {
         const figdef_curve *cv = &p->curves[ci];
-        if ((st = curve_config(f, cv, NULL, &cc[ci], err, errlen)) != RFBI_OK ||
+        if ((st = panel_curve_config(f, cv, NULL, &cc[ci], err, errlen)) != RFBI_OK ||
             (st = config_finish(&cc[ci], err, errlen)) != RFBI_OK)
             break;
         *c = cc[ci];
         for (size_t q = 0; q < p->nq && st == RFBI_OK; q++)
-            if ((idx[ci][q] = output_index(c, p->q[q])) < 0) {
+            if ((idx[ci][q] = panel_output_index(c, p->q[q])) < 0) {
                 snprintf(err, errlen, "%s:%d: panel [%s]: quantity '%s' is not an output",
                          f->path, cv->line, p->id, p->q[q]);
                 st = RFBI_EINVAL;
@@ -402,7 +434,7 @@ static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const fig
         for (size_t q = 1; q < p->nq; q++)
             sbuf_printf(dat, ", %s", p->q[q]);
         sbuf_puts(dat, " (SI units)\n");
-        dat_curves(dat, f, p, 0); /* the nonlinear kinds apply no ratio */
+        panel_dat_curves(dat, f, p, 0); /* the nonlinear kinds apply no ratio */
         static const char *const sfx[3][4] = {{"el", "mc", "lo", "hi"}, {""}, {"rec", "pred"}};
         sbuf_printf(dat, "# columns: %s", p->x);
         for (size_t ci = 0; ci < p->ncurves; ci++)
@@ -410,9 +442,7 @@ static int data_nonlinear(engine *e, qcache *qc, const figdef_file *f, const fig
                 for (size_t j = 0; j < per; j++)
                     sbuf_printf(dat, " c%zu_%s%s%s", ci + 1, p->q[q], hist ? "" : "_",
                                 sfx[mc ? 0 : hist ? 1 : 2][j]);
-        sbuf_puts(dat, "\n");
-        dat_rows(dat, v, np, nc);
-        st = sbuf_status(dat);
+        st = panel_dat_finish(dat, v, np, nc, grid);
     }
     for (size_t ci = 0; rec && ci < p->ncurves; ci++)
         record_free(rec[ci]);

@@ -29,4 +29,16 @@
 int panel_data(engine *e, qcache *qc, size_t threads, const figdef_file *f,
                const figdef_panel *p, sbuf *dat, char *err, size_t errlen);
 
+/* The x of every row of panel p's data, as panel_data_grid writes them: x
+   (malloc'd, the caller frees) and their count. */
+typedef struct {
+    double *x;
+    size_t n;
+} panel_grid;
+
+/* panel_data, and the rows' x into *grid (for the script's markers,
+   gnuplot.h).  Errors: those of panel_data, RFBI_ENOMEM. */
+int panel_data_grid(engine *e, qcache *qc, size_t threads, const figdef_file *f,
+                    const figdef_panel *p, sbuf *dat, panel_grid *grid, char *err, size_t errlen);
+
 #endif

@@ -52,11 +52,17 @@ static void text(cairo_t *cr, double x, double y, double size, const char *s, in
     text_run(cr, x0, y, size, s, 1);
 }
 
+/* The drawing is in points at the size it is printed (SCHEMATIC_WIDTH x
+   SCHEMATIC_HEIGHT pt); the labels are LABEL pt, their subscripts SUB of
+   that, so that every character on the page is at least 7 pt. */
+#define LABEL 9.5
+#define SUB 0.75
+
 /* A zig-zag spring between (x, y0) and (x, y1), vertical. */
 static void spring(cairo_t *cr, double x, double y0, double y1)
 {
-    const int turns = 6;
-    const double lead = 0.15 * (y1 - y0), w = 14.0;
+    const int turns = 4;
+    const double lead = 0.18 * (y1 - y0), w = 3.5;
     cairo_move_to(cr, x, y0);
     cairo_line_to(cr, x, y0 + lead);
     const double h = (y1 - y0 - 2 * lead) / (2 * turns);
@@ -70,17 +76,17 @@ static void spring(cairo_t *cr, double x, double y0, double y1)
 /* A dashpot between (x, y0) and (x, y1): cylinder and piston. */
 static void dashpot(cairo_t *cr, double x, double y0, double y1)
 {
-    const double mid = 0.5 * (y0 + y1), w = 14.0;
+    const double mid = 0.5 * (y0 + y1), w = 3.5;
     cairo_move_to(cr, x, y0);
-    cairo_line_to(cr, x, mid - 8);
-    cairo_move_to(cr, x - w, mid - 8);
-    cairo_line_to(cr, x + w, mid - 8);
+    cairo_line_to(cr, x, mid - 2);
+    cairo_move_to(cr, x - w, mid - 2);
+    cairo_line_to(cr, x + w, mid - 2);
     cairo_stroke(cr);
-    cairo_move_to(cr, x - w - 4, mid - 20);
-    cairo_line_to(cr, x - w - 4, mid + 12);
-    cairo_line_to(cr, x + w + 4, mid + 12);
-    cairo_line_to(cr, x + w + 4, mid - 20);
-    cairo_move_to(cr, x, mid + 12);
+    cairo_move_to(cr, x - w - 1.5, mid - 6);
+    cairo_line_to(cr, x - w - 1.5, mid + 4);
+    cairo_line_to(cr, x + w + 1.5, mid + 4);
+    cairo_line_to(cr, x + w + 1.5, mid - 6);
+    cairo_move_to(cr, x, mid + 4);
     cairo_line_to(cr, x, y1);
     cairo_stroke(cr);
 }
@@ -92,8 +98,8 @@ static void arrow(cairo_t *cr, double x0, double y, double x1)
     cairo_stroke(cr);
     const double d = x1 > x0 ? -1.0 : 1.0;
     cairo_move_to(cr, x1, y);
-    cairo_line_to(cr, x1 + d * 12, y - 6);
-    cairo_line_to(cr, x1 + d * 12, y + 6);
+    cairo_line_to(cr, x1 + d * 4, y - 2);
+    cairo_line_to(cr, x1 + d * 4, y + 2);
     cairo_close_path(cr);
     cairo_fill(cr);
 }
@@ -104,55 +110,52 @@ static void draw(cairo_t *cr, size_t N)
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 2.5);
+    cairo_set_line_width(cr, 0.8);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
 
-    const double left = 250, right = 650, slab = 36;
-    const double ground = H - 120, top = 110;
-    const double iso_h = 150;                     /* isolator height */
+    const double left = 78, right = 168, slab = 13;
+    const double ground = H - 26, top = 8;
+    const double iso_h = 44;                      /* isolator height */
     const double base_y = ground - iso_h - slab;  /* top of the base mass */
     const double story = (base_y - top) / (double)N;
 
-    text(cr, W / 2 - 300, 60, 30, "N-story building on an R-FBI isolator", 0);
-
-    /* ground with hatching */
-    cairo_move_to(cr, 120, ground);
-    cairo_line_to(cr, W - 120, ground);
+    /* ground with hatching, and the ground acceleration */
+    cairo_move_to(cr, 40, ground);
+    cairo_line_to(cr, W - 40, ground);
     cairo_stroke(cr);
-    cairo_set_line_width(cr, 1.5);
-    for (double x = 130; x < W - 120; x += 24) {
+    cairo_set_line_width(cr, 0.5);
+    for (double x = 44; x < W - 40; x += 7) {
         cairo_move_to(cr, x, ground);
-        cairo_line_to(cr, x - 18, ground + 18);
+        cairo_line_to(cr, x - 5, ground + 5);
     }
     cairo_stroke(cr);
-    cairo_set_line_width(cr, 2.5);
-    /* the ground acceleration arrow */
-    arrow(cr, 140, ground + 40, 260);
-    text(cr, 275, ground + 48, 24, "ground acceleration \xc3\xbf_g (t)", 0);
+    cairo_set_line_width(cr, 0.8);
+    arrow(cr, 44, ground + 14, 76);
+    text(cr, 80, ground + 17.5, LABEL, "ground acceleration \xc3\xbf_g (t)", 0);
 
     /* isolator: laminated rubber bearing (left) and friction plates (right) */
     const double iy0 = ground - iso_h;
     for (int layer = 0; layer < 7; layer++) {
-        const double y = iy0 + 12 + layer * (iso_h - 24) / 7.0;
-        cairo_rectangle(cr, left + 20, y, 150, (iso_h - 24) / 7.0 - 4);
+        const double y = iy0 + 3 + layer * (iso_h - 6) / 7.0;
+        cairo_rectangle(cr, left + 5, y, 36, (iso_h - 6) / 7.0 - 1);
         if (layer % 2)
             cairo_fill(cr);
         else
             cairo_stroke(cr);
     }
-    text(cr, left - 10, iy0 + 50, 22, "rubber", 1);
-    text(cr, left - 10, iy0 + 78, 22, "k_b, c_b", 1);
+    text(cr, left - 3, iy0 + 16, LABEL, "rubber", 1);
+    text(cr, left - 3, iy0 + 30, LABEL, "k_b, c_b", 1);
     /* concentric Teflon-coated plates */
     for (int layer = 0; layer < 5; layer++) {
-        const double y = iy0 + 20 + layer * (iso_h - 40) / 5.0;
-        const double inset = 12.0 * (layer % 2);
-        cairo_rectangle(cr, right - 190 + inset, y, 160 - 2 * inset, 12);
+        const double y = iy0 + 5 + layer * (iso_h - 10) / 5.0;
+        const double inset = 3.0 * (layer % 2);
+        cairo_rectangle(cr, right - 44 + inset, y, 38 - 2 * inset, 3.5);
         cairo_stroke(cr);
     }
-    text(cr, right + 10, iy0 + 50, 22, "friction plates", 0);
-    text(cr, right + 10, iy0 + 78, 22, "\xce\xbc' M_t g sgn(\xe1\xba\x8f_b)", 0);
+    text(cr, right + 3, iy0 + 16, LABEL, "friction plates", 0);
+    text(cr, right + 3, iy0 + 30, LABEL, "\xce\xbc' M_t g sgn(\xe1\xba\x8f_b)", 0);
 
     /* base mass */
     cairo_rectangle(cr, left, base_y, right - left, slab);
@@ -160,53 +163,52 @@ static void draw(cairo_t *cr, size_t N)
     cairo_fill_preserve(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_stroke(cr);
-    text(cr, (left + right) / 2 - 20, base_y + 26, 22, "m_b", 0);
-    arrow(cr, right + 20, base_y + slab / 2, right + 110);
-    text(cr, right + 120, base_y + slab / 2 + 8, 22, "y_b", 0);
+    text(cr, (left + right) / 2 - 6, base_y + slab - 4.0, LABEL, "m_b", 0);
+    arrow(cr, right + 3, base_y + slab / 2, right + 24);
+    text(cr, right + 27, base_y + slab / 2 + 3.5, LABEL, "y_b", 0);
 
     /* floors, top (N) to bottom (1); story i joins floor i-1 (or base) to i */
     char buf[64];
     for (size_t i = 1; i <= N; i++) {
         const double y = base_y - (double)i * story; /* top of floor i's slab */
         const double below = y + story;              /* top of the slab under it */
-        cairo_rectangle(cr, left, y, right - left, slab * 0.8);
+        cairo_rectangle(cr, left, y, right - left, slab);
         cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
         cairo_fill_preserve(cr);
         cairo_set_source_rgb(cr, 0, 0, 0);
         cairo_stroke(cr);
         snprintf(buf, sizeof buf, "m_%zu", i);
-        text(cr, (left + right) / 2 - 20, y + slab * 0.8 - 8, 22, buf, 0);
+        text(cr, (left + right) / 2 - 6, y + slab - 4.0, LABEL, buf, 0);
         /* columns, a spring and a dashpot in the story below */
-        const double y0 = y + slab * 0.8, y1 = below;
-        cairo_move_to(cr, left + 10, y0);
-        cairo_line_to(cr, left + 10, y1);
-        cairo_move_to(cr, right - 10, y0);
-        cairo_line_to(cr, right - 10, y1);
+        const double y0 = y + slab, y1 = below;
+        cairo_move_to(cr, left + 3, y0);
+        cairo_line_to(cr, left + 3, y1);
+        cairo_move_to(cr, right - 3, y0);
+        cairo_line_to(cr, right - 3, y1);
         cairo_stroke(cr);
-        spring(cr, left + 140, y0, y1);
-        dashpot(cr, right - 140, y0, y1);
+        spring(cr, left + 24, y0, y1);
+        dashpot(cr, right - 30, y0, y1);
         snprintf(buf, sizeof buf, "k_%zu", i);
-        text(cr, left + 170, 0.5 * (y0 + y1) + 8, 20, buf, 0);
+        text(cr, left + 31, 0.5 * (y0 + y1) + 3.5, LABEL, buf, 0);
         snprintf(buf, sizeof buf, "c_%zu", i);
-        text(cr, right - 110, 0.5 * (y0 + y1) + 8, 20, buf, 0);
-        arrow(cr, right + 20, y + slab * 0.4, right + 110);
+        text(cr, right - 23, 0.5 * (y0 + y1) + 3.5, LABEL, buf, 0);
+        arrow(cr, right + 3, y + slab / 2, right + 24);
         snprintf(buf, sizeof buf, "y_%zu", i);
-        text(cr, right + 120, y + slab * 0.4 + 8, 22, buf, 0);
+        text(cr, right + 27, y + slab / 2 + 3.5, LABEL, buf, 0);
     }
-    text(cr, 60, H - 40, 18,
-         "y_i: floor i relative to the base;  y_b: base relative to the ground", 0);
-    /* both damping variants, labelled: the dashpots drawn are damping=story's */
-    text(cr, 60, H - 14, 18,
-         "c_i: story dashpots (damping=story); the default, modal damping, draws none", 0);
 }
 
 static int render_png(size_t N, const char *path)
 {
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, SCHEMATIC_WIDTH,
-                                                    SCHEMATIC_HEIGHT);
+    /* 150 px an inch of the printed size, as the panels' PNGs */
+    const double k = SCHEMATIC_PNG_PPI / 72.0;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32,
+                                                    (int)ceil(SCHEMATIC_WIDTH * k),
+                                                    (int)ceil(SCHEMATIC_HEIGHT * k));
     cairo_t *cr = cairo_create(s);
+    cairo_scale(cr, k, k);
     draw(cr, N);
     cairo_destroy(cr);
     cairo_status_t cs = cairo_surface_write_to_png(s, tmp);
@@ -244,12 +246,10 @@ static int render_pdf(size_t N, const char *path)
 {
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    /* 1 px = 0.6 pt: a 7.5 x 9.2 inch page */
-    const double k = 0.6;
-    cairo_surface_t *s = cairo_pdf_surface_create(tmp, SCHEMATIC_WIDTH * k, SCHEMATIC_HEIGHT * k);
+    /* the printed size: the drawing is in points */
+    cairo_surface_t *s = cairo_pdf_surface_create(tmp, SCHEMATIC_WIDTH, SCHEMATIC_HEIGHT);
     set_create_date(s);
     cairo_t *cr = cairo_create(s);
-    cairo_scale(cr, k, k);
     draw(cr, N);
     cairo_destroy(cr);
     cairo_surface_finish(s);

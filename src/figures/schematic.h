@@ -11,14 +11,17 @@
 #include <stddef.h>
 
 /*
- * Draw the schematic for n_stories (1..12) into path_png (ARGB32,
- * width x height pixels) and path_pdf (the same drawing, in points).
+ * Draw the schematic for n_stories (1..12) into path_pdf at the size it is
+ * printed, SCHEMATIC_WIDTH x SCHEMATIC_HEIGHT pt (9.7 x 10.6 cm; labels
+ * 9.5 pt, subscripts 7.1 pt), and path_png (ARGB32, the same drawing at 150
+ * pixels an inch).
  * Files are written under temporary names and renamed.
  * Errors: RFBI_EINVAL, RFBI_EIO (cairo could not write a file).
  */
 int schematic_draw(size_t n_stories, const char *path_png, const char *path_pdf);
 
-#define SCHEMATIC_WIDTH 900
-#define SCHEMATIC_HEIGHT 1100
+#define SCHEMATIC_WIDTH 275.0  /* pt */
+#define SCHEMATIC_HEIGHT 300.0
+#define SCHEMATIC_PNG_PPI 150.0 /* the PNG's pixels an inch, as the panels' */
 
 #endif

@@ -8,6 +8,7 @@
 
 #include <errno.h>
 #include <ini.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -576,6 +577,16 @@ static int psd_outputs(config *c, char *err, size_t errlen)
         return fail(err, errlen, "%s: key '%s' needs key '%s'", loc(c, k), keys[k].name,
                     keys[k == K_PSD ? K_PSD_WINDOW : K_PSD].name);
     }
+    /* the segment, a power of two of dt at least psd_window long, must fit
+       in the window: one whole segment at least (montecarlo_plan) */
+    double seg = 16.0 * c->dt;
+    while (seg < c->psd_window * (1.0 - 64.0 * DBL_EPSILON))
+        seg *= 2.0;
+    if (seg > c->duration * (1.0 + 64.0 * DBL_EPSILON))
+        return fail(err, errlen,
+                    "%s: key 'psd_window': its segment of %g s (a power of two of dt) is longer "
+                    "than the window, duration = %g s",
+                    loc(c, K_PSD_WINDOW), seg, c->duration);
     const char *p = c->psd;
     for (;;) {
         const char *comma = strchr(p, ',');

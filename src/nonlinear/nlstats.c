@@ -71,15 +71,27 @@ static int slot_of(const stat_slot *t, const char *name, size_t *at)
     return RFBI_EINVAL;
 }
 
+/* a / b - 1, and 0 where a equals b: a base that neither the linearization
+   nor the exact model moves (both sigma 0: the friction never yields) is
+   predicted without error, not 0/0. */
+static double rel_err(double a, double b)
+{
+    return a == b ? 0.0 : a / b - 1.0;
+}
+
 int nlstats_mc_stat(const double *o, const char *name, double *out)
 {
     size_t at;
     if (!o || !name || !out)
         return RFBI_EINVAL;
     if (!strcmp(name, "rel"))
-        *out = o[NLSTATS_MC_SIGMA] / o[NLSTATS_MC_EL] - 1.0;
+        *out = rel_err(o[NLSTATS_MC_SIGMA], o[NLSTATS_MC_EL]);
     else if (!strcmp(name, "elerr"))
-        *out = o[NLSTATS_MC_EL] / o[NLSTATS_MC_SIGMA] - 1.0;
+        *out = rel_err(o[NLSTATS_MC_EL], o[NLSTATS_MC_SIGMA]);
+    else if (!strcmp(name, "elerr_lo")) /* through sigma_mc's interval */
+        *out = rel_err(o[NLSTATS_MC_EL], o[NLSTATS_MC_HI]);
+    else if (!strcmp(name, "elerr_hi"))
+        *out = rel_err(o[NLSTATS_MC_EL], o[NLSTATS_MC_LO]);
     else if (!strcmp(name, "peak_lo")) /* apart from the peak: added later */
         *out = o[NLSTATS_MC_PEAK_LO];
     else if (!strcmp(name, "peak_hi"))
@@ -113,7 +125,8 @@ const char *nlstats_mc_stat_names(int which)
 {
     switch (which) {
     case 0:
-        return "el sigma sigma_lo sigma_hi lo hi rel elerr peak peak_lo peak_hi pred pred_dav "
+        return "el sigma sigma_lo sigma_hi lo hi rel elerr elerr_lo elerr_hi peak peak_lo peak_hi "
+               "pred pred_dav "
                "p50 p50_lo p50_hi p84 p84_lo p84_hi p90 p90_lo p90_hi";
     case 1:
         return "slip episodes offset_rms offset offset_p50 offset_p84 offset_p90 residual "

@@ -78,8 +78,10 @@ enum {
  * The named statistics of the vectors below, by the names a report or a
  * figure uses.  Of an output (o: its NLSTATS_MC_PER slots): el sigma lo hi
  * peak peak_lo peak_hi pred pred_dav p50 p84 p90 (each also _lo, _hi), and
- * two derived ones: rel = sigma / el - 1 and elerr = el / sigma - 1 (finite
- * where the linearization locks, el -> 0).  Of the base (b: its
+ * derived ones: rel = sigma / el - 1 and elerr = el / sigma - 1 (0 where the
+ * two are equal, both 0 included: a base neither model moves; finite
+ * where the linearization locks, el -> 0), with elerr_lo = el / hi - 1 and
+ * elerr_hi = el / lo - 1, elerr's interval through sigma's.  Of the base (b: its
  * NLSTATS_MC_BASE slots): slip episodes offset_rms (each also _lo, _hi),
  * offset and residual (their magnitudes' mean; _p50 _p84 _p90; each also
  * _lo, _hi).  Of a reduction (r: an output's NLSTATS_RED_PER slots): sigma

@@ -60,6 +60,8 @@ static const rquery_function functions[] = {
     {"worst_diff", 0, 0, 0, "worst_diff: their largest relative difference in any sigma"},
     {"worst_where", 0, 0, 1, "worst_where: the keys of that configuration"},
     {"meta", 1, 0, 1, "meta NAME: provenance (version, commit_date, lapack, blas, cairo, gnuplot, pandoc, cc)"},
+    {"bench", 1, 0, 0, "bench NAME: a number of the committed benchmark file (make bench writes it)"},
+    {"benchinfo", 1, 0, 1, "benchinfo NAME: a text of the committed benchmark file (machine, date)"},
     {NULL, 0, 0, 0, NULL},
 };
 
@@ -71,6 +73,42 @@ const rquery_function *rquery_find(const char *name)
         if (strcmp(f->name, name) == 0)
             return f;
     return NULL;
+}
+
+/* The benchmark file's NAME = VALUE lines into q (no sections). */
+typedef struct {
+    inifile_reader rd;
+    rquery *q;
+    int bad;
+} bench_ctx;
+
+static int bench_entry(void *user, const char *section, const char *name, const char *value)
+{
+    bench_ctx *x = user;
+    rquery *q = x->q;
+    if ((section && section[0]) || !value || q->nbench == RQ_BENCH_MAX ||
+        strlen(name) >= sizeof q->bench_name[0] || strlen(value) >= sizeof q->bench_value[0] ||
+        !inifile_line_ok(&x->rd, NULL, 0)) {
+        x->bad = 1;
+        return 0;
+    }
+    snprintf(q->bench_name[q->nbench], sizeof q->bench_name[0], "%s", name);
+    snprintf(q->bench_value[q->nbench], sizeof q->bench_value[0], "%s", value);
+    q->nbench++;
+    return 1;
+}
+
+static int bench_read(rquery *q, const char *path)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return RFBI_EIO;
+    bench_ctx x = {{fp, 0, 0, ""}, q, 0};
+    char err[256];
+    const int r = inifile_parse(&x.rd, bench_entry, &x, err, sizeof err);
+    const int rd = ferror(fp);
+    fclose(fp);
+    return rd ? RFBI_EIO : (r || x.bad) ? RFBI_EFORMAT : RFBI_OK;
 }
 
 int rquery_alloc(const rquery_opts *o, rquery **out)
@@ -87,6 +125,8 @@ int rquery_alloc(const rquery_opts *o, rquery **out)
         st = qcache_alloc(o->cachedir, &q->nl);
     if (st == RFBI_OK && !(q->c = malloc(sizeof *q->c)))
         st = RFBI_ENOMEM;
+    if (st == RFBI_OK && o->benchfile)
+        st = bench_read(q, o->benchfile);
     if (st != RFBI_OK) {
         rquery_free(q);
         return st;
@@ -250,6 +290,18 @@ int rquery_sigma_entry(rquery *q, const char *keys, const double **v, char *err,
         sbuf_free(&key);
         return st;
     }
+    /* a vector of both routes that an earlier run of this same program
+       persisted: accounted in the verification as if computed now, so the
+       report's counts do not depend on the cache */
+    const double *disk = qcache_get(q->nl, sbuf_text(&key), &n);
+    if (disk) {
+        rquery_verify(q, disk, keys);
+        if ((st = qcache_put(q->mem, sbuf_text(&key), disk, n)) == RFBI_OK)
+            *v = qcache_get(q->mem, sbuf_text(&key), &n);
+        q->served++;
+        sbuf_free(&key);
+        return st;
+    }
     double *buf = malloc((RQ_HEAD + 2 * rquery_nq_of(q->c)) * sizeof *buf);
     if (st == RFBI_OK && !buf)
         st = RFBI_ENOMEM;
@@ -259,6 +311,8 @@ int rquery_sigma_entry(rquery *q, const char *keys, const double **v, char *err,
         rquery_verify(q, buf, keys);
         st = qcache_put(q->mem, sbuf_text(&key), buf, n);
     }
+    if (st == RFBI_OK)
+        st = qcache_put(q->nl, sbuf_text(&key), buf, n);
     if (st == RFBI_OK)
         *v = qcache_get(q->mem, sbuf_text(&key), &n);
     free(buf);
@@ -419,6 +473,21 @@ static int number(rquery *q, const char *fn, const char *const *w, const char *k
         return rquery_model_value(q, fn, w[0], keys, out, err, errlen);
     if (!strcmp(fn, "eq8"))
         return rquery_eq8(q, keys, out, err, errlen);
+    if (!strcmp(fn, "bench")) {
+        for (size_t i = 0; i < q->nbench; i++)
+            if (!strcmp(q->bench_name[i], w[0])) {
+                char *end;
+                *out = strtod(q->bench_value[i], &end);
+                if (end == q->bench_value[i] || *end || !isfinite(*out)) {
+                    snprintf(err, errlen, "benchmark item '%s' is not a number", w[0]);
+                    return RFBI_EINVAL;
+                }
+                return RFBI_OK;
+            }
+        snprintf(err, errlen, "no benchmark item '%s'%s", w[0],
+                 q->nbench ? "" : " (no benchmark file: rfbi report --bench FILE)");
+        return RFBI_EINVAL;
+    }
     if (!strcmp(fn, "val"))
         return rquery_val_of(q, w[0], keys, out, err, errlen);
     if (!strcmp(fn, "checked")) {
@@ -442,6 +511,16 @@ int rquery_text(rquery *q, const char *fn, const char *const *w, const char *key
     if (!strcmp(fn, "worst_where")) {
         *out = q->worst_where;
         return RFBI_OK;
+    }
+    if (!strcmp(fn, "benchinfo")) {
+        for (size_t i = 0; i < q->nbench; i++)
+            if (!strcmp(q->bench_name[i], w[0])) {
+                *out = q->bench_value[i];
+                return RFBI_OK;
+            }
+        snprintf(err, errlen, "no benchmark item '%s'%s", w[0],
+                 q->nbench ? "" : " (no benchmark file: rfbi report --bench FILE)");
+        return RFBI_EINVAL;
     }
     if (!strcmp(fn, "meta")) {
         for (size_t i = 0; i < q->nmeta; i++)

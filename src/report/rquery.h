@@ -23,13 +23,16 @@
 typedef struct rquery rquery;
 
 typedef struct {
-    const char *cachedir;     /* persisted Monte Carlo / record entries; NULL: none */
+    const char *cachedir;     /* persisted Monte Carlo, record and sigma entries; NULL: none */
+    const char *benchfile;    /* the committed benchmark figures (bench NAME): an INI file
+                                 of NAME = VALUE lines that make bench writes; NULL: none */
     const figdef_file *figs;  /* the figure definitions (for verify_panels) */
     size_t nfigs;
     size_t threads;           /* for the panel verification; 0: one per processor */
 } rquery_opts;
 
-/* Errors: RFBI_ENOMEM, RFBI_EIO (cache folder). */
+/* Errors: RFBI_ENOMEM, RFBI_EIO (cache folder, or a benchmark file that
+   cannot be read), RFBI_EFORMAT (a benchmark file not NAME = VALUE lines). */
 int rquery_alloc(const rquery_opts *o, rquery **out);
 /* NULL-safe. */
 void rquery_free(rquery *q);
@@ -81,12 +84,15 @@ int rquery_set_meta(rquery *q, const char *name, const char *value);
 /*
  * Every point of every sweep panel of the figures (and each ratio panel's
  * denominator), computed by both routes into the cache, on opts.threads
- * threads; the count and the largest difference join the verification.
+ * threads, or read from the persisted cache (opts.cachedir), where an
+ * earlier run of the same program left both routes' results; the count and
+ * the largest difference join the verification either way, in the panels'
+ * order, so that neither depends on the cache.
  */
 int rquery_verify_panels(rquery *q, char *err, size_t errlen);
 
-/* Counters: distinct configurations computed by both routes, and the
-   queries answered from the cache. */
+/* Counters: distinct configurations whose sigma both routes gave (now or
+   in an earlier run, persisted), and the queries answered from a cache. */
 void rquery_counts(const rquery *q, size_t *computed, size_t *served);
 
 #endif

@@ -24,6 +24,7 @@
 #define RQ_HEAD 6
 #define RQ_KEYS_MAX 8192
 #define RQ_META_MAX 16
+#define RQ_BENCH_MAX 32
 
 struct rquery {
     engine *e;
@@ -41,6 +42,9 @@ struct rquery {
     char meta_name[RQ_META_MAX][32];
     char *meta_value[RQ_META_MAX];
     size_t nmeta;
+    char bench_name[RQ_BENCH_MAX][32]; /* the benchmark file's lines */
+    char bench_value[RQ_BENCH_MAX][128];
+    size_t nbench;
 };
 
 /* The shared helpers.  keys is a template's "KEY=VALUE ..." text (parsed

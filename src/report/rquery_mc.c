@@ -74,7 +74,7 @@ int rquery_mc_number(rquery *q, const char *fn, const char *const *w, const char
         while (j < mo.npsd && mo.psd_q[j] != (size_t)k)
             j++;
         if (j == mo.npsd) {
-            snprintf(err, errlen, "mcshare needs '%s' among the keys' psd= outputs", w[0]);
+            snprintf(err, errlen, "'%s' must be among the keys' psd= outputs", w[0]);
             return RFBI_EINVAL;
         }
         size_t B;

@@ -128,7 +128,8 @@ int rquery_val_of(rquery *q, const char *key, const char *keys, double *out, cha
              {"samples", (double)c->samples},
              {"duration", c->duration},
              {"seed", (double)c->seed},
-             {"h", c->story_h}};
+             {"h", c->story_h},
+             {"taper", c->taper}};
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
         if (strcmp(t[i].k, key) == 0) {
             if (isnan(t[i].v)) {
@@ -139,7 +140,7 @@ int rquery_val_of(rquery *q, const char *key, const char *keys, double *out, cha
             return RFBI_OK;
         }
     snprintf(err, errlen, "val knows N, Ts, Tb, xi_b, xi_e, mu, alpha, G0, samples, duration, "
-                          "seed, h, not '%s'",
+                          "taper, seed, h, not '%s'",
              key);
     return RFBI_EINVAL;
 }

@@ -109,36 +109,59 @@ int rquery_verify_panels(rquery *q, char *err, size_t errlen)
                 }
         }
     qcache_free(seen);
-    /* compute them on the pool, each row sized for the largest output count
-       among them; account them in order */
-    size_t nqmax = 0;
-    for (size_t i = 0; i < n; i++) {
-        const size_t m = model_nq(ps[i].model.n_stories, ps[i].model.base);
-        nqmax = m > nqmax ? m : nqmax;
+    /* the ones an earlier run of this program persisted (q->nl) are read;
+       the others are computed on the pool, each row sized for the largest
+       output count among them; all are accounted in list order, so that the
+       verification's counts and its worst case do not depend on the cache */
+    const double **disk = n ? calloc(n, sizeof *disk) : NULL;
+    size_t *todo = n ? malloc(n * sizeof *todo) : NULL;
+    problem *pt = n ? malloc(n * sizeof *pt) : NULL;
+    if (n && (!disk || !todo || !pt) && st == RFBI_OK)
+        st = RFBI_ENOMEM;
+    size_t nt_todo = 0, nqmax = 0;
+    for (size_t i = 0; i < n && st == RFBI_OK; i++) {
+        sbuf key;
+        size_t m;
+        q->c->prob = ps[i];
+        if ((st = rquery_key_of("sigma", q->c, &key)) == RFBI_OK &&
+            !(disk[i] = qcache_get(q->nl, sbuf_text(&key), &m))) {
+            pt[nt_todo] = ps[i];
+            todo[nt_todo++] = i;
+            m = model_nq(ps[i].model.n_stories, ps[i].model.base);
+            nqmax = m > nqmax ? m : nqmax;
+        }
+        sbuf_free(&key);
     }
-    job j = {ps, NULL, RQ_HEAD + 2 * nqmax};
-    const size_t nt = pool_threads(q->o.threads, n);
+    job j = {pt, NULL, RQ_HEAD + 2 * nqmax};
+    const size_t nt = pool_threads(q->o.threads, nt_todo);
     void **es = NULL;
-    if (st == RFBI_OK && n) {
-        j.v = malloc(n * j.stride * sizeof *j.v);
+    if (st == RFBI_OK && nt_todo) {
+        j.v = malloc(nt_todo * j.stride * sizeof *j.v);
         st = j.v ? engine_alloc_array(nt, &es) : RFBI_ENOMEM;
     }
-    if (st == RFBI_OK && n) {
+    if (st == RFBI_OK && nt_todo) {
         size_t bad = 0;
-        const pool_job pj = {nt, n, verify_task, &j, es, NULL};
+        const pool_job pj = {nt, nt_todo, verify_task, &j, es, NULL};
         if ((st = pool_run(&pj, &bad)) != RFBI_OK)
-            snprintf(err, errlen, "%s: %s", keys[bad], rfbi_strerror(st));
-        for (size_t i = 0; i < n && st == RFBI_OK; i++) {
-            const double *v = j.v + i * j.stride;
-            rquery_verify(q, v, keys[i]);
-            sbuf key;
-            q->c->prob = ps[i];
-            st = rquery_key_of("sigma", q->c, &key);
-            if (st == RFBI_OK)
-                st = qcache_put(q->mem, sbuf_text(&key), v, RQ_HEAD + 2 * (size_t)v[0]);
-            sbuf_free(&key);
-        }
+            snprintf(err, errlen, "%s: %s", keys[todo[bad]], rfbi_strerror(st));
     }
+    for (size_t i = 0, t = 0; i < n && st == RFBI_OK; i++) {
+        const int fresh = !disk[i];
+        const double *v = fresh ? j.v + (t++) * j.stride : disk[i];
+        rquery_verify(q, v, keys[i]);
+        sbuf key;
+        q->c->prob = ps[i];
+        st = rquery_key_of("sigma", q->c, &key);
+        const size_t len = RQ_HEAD + 2 * (size_t)v[0];
+        if (st == RFBI_OK)
+            st = qcache_put(q->mem, sbuf_text(&key), v, len);
+        if (st == RFBI_OK && fresh)
+            st = qcache_put(q->nl, sbuf_text(&key), v, len);
+        sbuf_free(&key);
+    }
+    free(disk);
+    free(todo);
+    free(pt);
     engine_free_array(es, nt);
     for (size_t i = 0; i < n; i++)
         free(keys[i]);

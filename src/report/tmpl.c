@@ -153,7 +153,6 @@ static int form_figure(ev *e, sbuf *out)
     const figdef_panel *pan[FIGDEF_MAX_PANELS];
     size_t np = 0;
     long cols = 0;
-    double width = 0.0;
     for (const tok *k = peek(e); k->t != T_END; k = peek(e)) {
         char id[TMPL_NAME_MAX];
         tmpl_tok_text(k, id, sizeof id);
@@ -164,14 +163,9 @@ static int form_figure(ev *e, sbuf *out)
             e->pos++;
             continue;
         }
-        if (k->t == T_KV && !strncmp(id, "width=", 6)) {
-            char *end;
-            width = strtod(id + 6, &end);
-            if (*end || !(width > 0.05 && width <= 1.0))
-                return tmpl_fail(e, RFBI_EINVAL, k->off, "width is a fraction of the line, 0.05 to 1");
-            e->pos++;
-            continue;
-        }
+        if (k->t == T_KV && !strncmp(id, "width=", 6))
+            return tmpl_fail(e, RFBI_EINVAL, k->off, "a figure is printed at the size its "
+                                                     "definition gives ([figure] size): no width=");
         if (k->t != T_ID)
             return tmpl_fail(e, RFBI_EFORMAT, k->off, "figure takes figure or panel ids");
         int found = 0;
@@ -200,14 +194,17 @@ static int form_figure(ev *e, sbuf *out)
     if (!fig)
         return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "figure needs an id");
     if (!cols)
-        cols = np == 1 ? 1 : 2;
+        cols = np == 1 ? 1 : fig->cols;
+    if ((double)cols * fig->width_cm > FIGDEF_TEXT_WIDTH_CM * (1.0 + 64.0 * DBL_EPSILON))
+        return tmpl_fail(e, RFBI_EINVAL, peek(e)->off, "%ld panels of %.1f cm exceed the %.1f cm "
+                                                       "text width",
+                         cols, fig->width_cm, FIGDEF_TEXT_WIDTH_CM);
     const char *num = fig->id;
     while (*num && !isdigit((unsigned char)*num))
         num++;
-    sbuf_printf(out, "::: {#%s .rfbi-figure number=\"%s\" cols=\"%ld\"", fig->id, num, cols);
-    if (width > 0.0)
-        sbuf_printf(out, " width=\"%.2f\"", width);
-    sbuf_puts(out, "}\n");
+    /* the panels at the size they were drawn (gnuplot.h): width in cm */
+    sbuf_printf(out, "::: {#%s .rfbi-figure number=\"%s\" cols=\"%ld\" width=\"%.2fcm\"}\n",
+                fig->id, num, cols, fig->width_cm);
     for (size_t i = 0; i < np; i++) {
         sbuf_puts(out, "![");
         if (np > 1) /* one panel: the figure's caption says it all */
@@ -271,6 +268,13 @@ static int placeholder(ev *e, size_t a, size_t b, sbuf *out)
 int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file *figs,
                 size_t nfigs, const char *figdir, sbuf *out, char *err, size_t errlen)
 {
+    return tmpl_render_commands(q, text, name, figs, nfigs, figdir, out, NULL, err, errlen);
+}
+
+int tmpl_render_commands(rquery *q, const char *text, const char *name, const figdef_file *figs,
+                         size_t nfigs, const char *figdir, sbuf *out, sbuf *commands, char *err,
+                         size_t errlen)
+{
     if (!q || !text || !name || !out || !err || !errlen)
         return RFBI_EINVAL;
     ev e;
@@ -323,6 +327,9 @@ int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file
     }
     if (st == RFBI_OK)
         st = sbuf_status(out);
+    /* the commands behind every value, for a list of their own */
+    if (st == RFBI_OK && commands)
+        st = tmpl_form_provenance(&e, commands);
     if (st != RFBI_OK && !err[0])
         snprintf(err, errlen, "%s: %s", name, rfbi_strerror(st));
     free(e.toks);

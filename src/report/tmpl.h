@@ -47,6 +47,15 @@ int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file
                 size_t nfigs, const char *figdir, sbuf *out, char *err, size_t errlen);
 
 /*
+ * tmpl_render, and then the commands behind every value it computed into
+ * commands (the {{provenance}} list: numbered, each with the template lines
+ * that use it, in a div of class rfbi-provenance).  Errors: tmpl_render's.
+ */
+int tmpl_render_commands(rquery *q, const char *text, const char *name, const figdef_file *figs,
+                         size_t nfigs, const char *figdir, sbuf *out, sbuf *commands, char *err,
+                         size_t errlen);
+
+/*
  * Convert a caption of a figure definition (gnuplot enhanced text: Greek
  * letters in UTF-8, x_{sub}, x^{sup}) to Markdown with $math$.
  */

@@ -307,7 +307,7 @@ static int parse_primary(ev *e, val *out)
     if (tmpl_is_op(k, "(")) {
         e->pos++;
         val v;
-        int st = tmpl_parse_or(e, &v);
+        int st = tmpl_parse_expr(e, &v); /* a ternary may nest in parentheses */
         if (st == RFBI_OK)
             st = tmpl_expect_op(e, ")");
         if (st != RFBI_OK)

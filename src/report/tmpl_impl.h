@@ -131,8 +131,6 @@ int tmpl_form_table(ev *e, size_t a, size_t b, sbuf *out);
 int tmpl_form_provenance(ev *e, sbuf *out);
 
 /* tmpl.c */
-int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file *figs,
-                size_t nfigs, const char *figdir, sbuf *out, char *err, size_t errlen);
 int tmpl_caption(const char *s, sbuf *sb);
 
 #endif

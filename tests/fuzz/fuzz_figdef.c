@@ -18,7 +18,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
         for (size_t i = 0; i < f.npanels; i++) {
             sbuf gp;
             sbuf_init(&gp);
-            if (gnuplot_script(&f, &f.panels[i], &gp) == RFBI_OK && strchr(sbuf_text(&gp), '`'))
+            if (gnuplot_script(&f, &f.panels[i], NULL, 0, &gp) == RFBI_OK && strchr(sbuf_text(&gp), '`'))
                 abort();
             sbuf_free(&gp);
         }

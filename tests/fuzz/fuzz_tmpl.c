@@ -13,7 +13,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
 {
     static rquery *q;
     if (!q) {
-        const rquery_opts o = {NULL, NULL, 0, 1};
+        const rquery_opts o = {NULL, NULL, NULL, 0, 1};
         if (rquery_alloc(&o, &q) != RFBI_OK)
             abort();
     }
