@@ -31,8 +31,7 @@
 --    at every '|').
 --  * headings (LaTeX): shifted so that the highest level used becomes
 --    \section, with a \FloatBarrier (defined in report.latex) before each
---    \section so that floats stay in their section (except where the
---    heading has the class floats-pass).
+--    \section so that floats stay in their section.
 
 local stringify = pandoc.utils.stringify
 
@@ -795,15 +794,7 @@ function main.Header(h)
   h.attributes['rfbi-before-table'] = nil
   local out = { rawblock(string.format('\\Needspace{%d\\baselineskip}', need)),
     header_with_math(h) or h }
-  -- a section marked {.floats-pass} lets the floats of the one before it
-  -- run on into it (the last figure of a section that would otherwise
-  -- leave the foot of its page empty)
-  local pass = false
-  for _, c in ipairs(h.classes) do if c == 'floats-pass' then pass = true end end
-  if pass then
-    h.classes = h.classes:filter(function(c) return c ~= 'floats-pass' end)
-  end
-  if h.level == 1 and not pass then
+  if h.level == 1 then
     -- floats stay in their section: a figure placed after the paragraph
     -- that cites it does not drift past the next section (a subsection it
     -- may: a barrier there would flush it onto a page of its own)

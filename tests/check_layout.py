@@ -18,7 +18,9 @@ The rules (issue 26, "Layout"), in their order of priority:
      runs of at least two lines of body text (24 pt), so that the spaces
      between paragraphs, around headings and floats count as print, and a
      page that ends early counts its empty foot;
-  3. the body, up to the page before Appendix A, is at most 20 pages.
+  3. the body, up to the page before Appendix A, is at most 20 pages;
+  and no page's content runs past its text block into the foot (LaTeX's
+  "Overfull \\vbox" in the log beside the aux file, REPORT.log).
 
 Prints one line a violation and exits 1 if there is any; otherwise one
 line with the pages' largest blank share.  Needs pdftoppm and pdftotext
@@ -167,9 +169,15 @@ def main(argv):
         if share > max_blank:
             bad.append('page %d is %.0f %% blank (at most %.0f %%)'
                        % (page, 100 * share, 100 * max_blank))
-    # 3. the body's length
+    # 3. the body's length, and nothing past a page's foot
     if body > max_body:
         bad.append('the body (up to Appendix A) has %d pages (at most %d)' % (body, max_body))
+    log = os.path.splitext(aux)[0] + '.log'
+    if os.path.exists(log):
+        with open(log, encoding='utf-8', errors='replace') as f:
+            for line in f:
+                if line.startswith('Overfull \\vbox'):
+                    bad.append('a page overflows its text block (LaTeX: %s)' % line.strip())
     for b in bad:
         print('check-layout: ' + b)
     if bad:
