@@ -1,26 +1,35 @@
 # gnuplot script for panel fig10c of fig10, written by rfbi figures from figures/fig10.ini.
-# SCT 1985 E-W: peak roof acceleration
-# Plots fig10c.dat; writes out.png and out.pdf (out = "fig10c" unless set).
+# the roof absolute acceleration a_5
+# Plots fig10c.dat; writes out.png and out.pdf (out = "fig10c" unless set), 5.4 x 5.6 cm as printed, text 7.5 pt.
 if (!exists("out")) out = "fig10c"
 set encoding utf8
-set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
+set terminal pngcairo size 319,331 enhanced font "DejaVu Sans,7.5" fontscale 1.5625 linewidth 1.2
 set output out.".png"
-set title "SCT 1985 E-W: peak roof acceleration" font ",15"
-set xlabel "T_s (s)"
-set ylabel "max |a_5| (m/s^2)"
-set xrange [0.062000000000000006:2.0379999999999998]
-set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set xlabel "μ′g / σ_{/=7 ag}"
+set ylabel "T_{/=7 s} (s)"
+set xrange [0:3]
+set yrange [0.10000000000000001:2]
+set grid lw 0.5 lc rgb "#c8c8c8"
+set key outside top center horizontal Left reverse maxcols 2 samplen 2.5 spacing 1.0 width -1 font ",7.5"
 set border lw 1
-set tics out nomirror
-plot \
-  "fig10c.dat" using 1:2 with linespoints lw 1.5 lc rgb "#0072B2" pt 7 ps 1.1 title "fixed base: under the record", \
-  "fig10c.dat" using 1:3 with lines lw 1.5 dt 2 lc rgb "#0072B2" title "fixed base: predicted (peak factor x {/Symbol s}_{EL})", \
-  "fig10c.dat" using 1:4 with linespoints lw 1.5 lc rgb "#D55E00" pt 5 ps 1.1 title "isolated, μ′ = 0.05: under the record", \
-  "fig10c.dat" using 1:5 with lines lw 1.5 dt 2 lc rgb "#D55E00" title "isolated, μ′ = 0.05: predicted (peak factor x {/Symbol s}_{EL})"
-set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
-unset title
-set key font ",8"
+set tics out nomirror scale 0.6
+set palette defined (0 "#ffffff", 1 "#d9d9d9", 2 "#969696", 3 "#525252")
+set colorbox vertical user origin graph 1.03, graph 0 size graph 0.04, graph 1
+set cblabel "|σ_{/=7 EL} / σ_{/=7 MC} − 1|"
+set rmargin at screen 0.74
+set key width 1.5 samplen 2
+set contour base
+set cntrparam levels discrete 0.050000000000000003, 0.10000000000000001, 0.20000000000000001
+unset surface
+set table $cont
+splot "fig10c.dat" using 1:2:3
+unset table
+unset contour
+plot "fig10c.dat" using 1:2:3 with image notitle, \
+  $cont using 1:(abs($3 - 0.050000000000000003) <= 1e-5 * abs(0.050000000000000003) ? $2 : NaN) with lines lw 2 dt 1 lc rgb "#000000" title "5 %", \
+  $cont using 1:(abs($3 - 0.10000000000000001) <= 1e-5 * abs(0.10000000000000001) ? $2 : NaN) with lines lw 2 dt (6,3) lc rgb "#000000" title "10 %", \
+  $cont using 1:(abs($3 - 0.20000000000000001) <= 1e-5 * abs(0.20000000000000001) ? $2 : NaN) with lines lw 2 dt (2,2) lc rgb "#000000" title "20 %"
+set terminal pdfcairo size 5.40cm,5.60cm enhanced font "DejaVu Sans,7.5" fontscale 0.75 linewidth 1.2
 set output out.".pdf"
 replot
 unset output

@@ -1,31 +1,48 @@
 # gnuplot script for panel fig3b of fig3, written by rfbi figures from figures/fig3.ini.
 # PSD of the absolute acceleration of the 5th floor, T_s = 0.5 s
-# Plots fig3b.dat; writes out.png and out.pdf (out = "fig3b" unless set).
+# Plots fig3b.dat; writes out.png and out.pdf (out = "fig3b" unless set), 8.1 x 6.0 cm as printed, text 7.5 pt.
 if (!exists("out")) out = "fig3b"
 set encoding utf8
-set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
+set terminal pngcairo size 478,354 enhanced font "DejaVu Sans,7.5" fontscale 1.5625 linewidth 1.2
 set output out.".png"
-set title "PSD of the absolute acceleration of the 5th floor, T_s = 0.5 s" font ",15"
 set xlabel "frequency f (Hz)"
-set ylabel "S_{a5} ((m/s^2)^2/Hz)"
+set ylabel "S_{/=7 a5} ((m/s^{/=7 2})^{/=7 2}/Hz)"
 set logscale x
 set xrange [0.01:10]
 set logscale y
-set format y "10^{%L}"
-set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set format y "10^{/=7 %L}"
+set grid lw 0.5 lc rgb "#c8c8c8"
+set key outside top center horizontal Left reverse maxcols 2 samplen 2.5 spacing 1.0 width -1 font ",7.5"
+set key title "base, damping set, ξ_{/=7 b} = ξ_{/=7 e}:"
 set border lw 1
-set tics out nomirror
+set tics out nomirror scale 0.6
+mk0 = " 0 2 5 14 35 84 200 476 "
+mk1 = " 0 2 6 16 39 95 227 539 "
+mk2 = " 1 2 7 18 45 108 256 610 "
+mk3 = " 1 3 8 21 51 122 290 690 "
+mk4 = " 1 3 9 24 58 138 329 780 "
+mk5 = " 1 4 11 27 65 156 372 883 "
+mark(s, i) = strstrt(s, sprintf(" %d ", int(i))) > 0
 plot \
-  "fig3b.dat" using 1:2 with linespoints lw 1.5 dt 1 lc rgb "#0072B2" pt 7 ps 1.1 pi 100 title "fixed, set A", \
-  "fig3b.dat" using 1:3 with linespoints lw 1.5 dt 2 lc rgb "#D55E00" pt 5 ps 1.1 pi 100 title "fixed, set B", \
-  "fig3b.dat" using 1:4 with linespoints lw 1.5 dt 3 lc rgb "#009E73" pt 9 ps 1.1 pi 100 title "isolated, set A, ξ_b = ξ_e = 0.10", \
-  "fig3b.dat" using 1:5 with linespoints lw 1.5 dt 4 lc rgb "#CC79A7" pt 13 ps 1.1 pi 100 title "isolated, set B, ξ_b = ξ_e = 0.10", \
-  "fig3b.dat" using 1:6 with linespoints lw 1.5 dt 5 lc rgb "#E69F00" pt 6 ps 1.1 pi 100 title "isolated, set A, ξ_b = ξ_e = 0.20", \
-  "fig3b.dat" using 1:7 with linespoints lw 1.5 dt (18,6,3,6) lc rgb "#56B4E9" pt 4 ps 1.1 pi 100 title "isolated, set B, ξ_b = ξ_e = 0.20"
-set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
-unset title
-set key font ",8"
+  "fig3b.dat" using 1:2 with lines lw 1.5 dt 1 lc rgb "#0072B2" notitle, \
+  "fig3b.dat" using 1:(mark(mk0, $0) ? column(2) : NaN) with points pt 7 ps 0.6 lc rgb "#0072B2" notitle, \
+  "fig3b.dat" using 1:3 with lines lw 1.5 dt (6,3) lc rgb "#D55E00" notitle, \
+  "fig3b.dat" using 1:(mark(mk1, $0) ? column(3) : NaN) with points pt 5 ps 0.6 lc rgb "#D55E00" notitle, \
+  "fig3b.dat" using 1:4 with lines lw 1.5 dt (2,2) lc rgb "#009E73" notitle, \
+  "fig3b.dat" using 1:(mark(mk2, $0) ? column(4) : NaN) with points pt 9 ps 0.6 lc rgb "#009E73" notitle, \
+  "fig3b.dat" using 1:5 with lines lw 1.5 dt (8,3,2,3) lc rgb "#CC79A7" notitle, \
+  "fig3b.dat" using 1:(mark(mk3, $0) ? column(5) : NaN) with points pt 13 ps 0.6 lc rgb "#CC79A7" notitle, \
+  "fig3b.dat" using 1:6 with lines lw 1.5 dt (3,4) lc rgb "#E69F00" notitle, \
+  "fig3b.dat" using 1:(mark(mk4, $0) ? column(6) : NaN) with points pt 6 ps 0.6 lc rgb "#E69F00" notitle, \
+  "fig3b.dat" using 1:7 with lines lw 1.5 dt (12,3,3,3) lc rgb "#56B4E9" notitle, \
+  "fig3b.dat" using 1:(mark(mk5, $0) ? column(7) : NaN) with points pt 4 ps 0.6 lc rgb "#56B4E9" notitle, \
+  NaN with linespoints lw 1.5 dt 1 pt 7 ps 0.6 lc rgb "#0072B2" title "fixed, A", \
+  NaN with linespoints lw 1.5 dt (6,3) pt 5 ps 0.6 lc rgb "#D55E00" title "fixed, B", \
+  NaN with linespoints lw 1.5 dt (2,2) pt 9 ps 0.6 lc rgb "#009E73" title "isolated, A, 0.10", \
+  NaN with linespoints lw 1.5 dt (8,3,2,3) pt 13 ps 0.6 lc rgb "#CC79A7" title "isolated, B, 0.10", \
+  NaN with linespoints lw 1.5 dt (3,4) pt 6 ps 0.6 lc rgb "#E69F00" title "isolated, A, 0.20", \
+  NaN with linespoints lw 1.5 dt (12,3,3,3) pt 4 ps 0.6 lc rgb "#56B4E9" title "isolated, B, 0.20"
+set terminal pdfcairo size 8.10cm,6.00cm enhanced font "DejaVu Sans,7.5" fontscale 0.75 linewidth 1.2
 set output out.".pdf"
 replot
 unset output

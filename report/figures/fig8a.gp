@@ -1,26 +1,37 @@
 # gnuplot script for panel fig8a of fig8, written by rfbi figures from figures/fig8.ini.
-# σ_{MC} / σ_{EL} of base displacement, roof displacement and roof acceleration
-# Plots fig8a.dat; writes out.png and out.pdf (out = "fig8a" unless set).
+# σ of the 5th-floor displacement
+# Plots fig8a.dat; writes out.png and out.pdf (out = "fig8a" unless set), 5.4 x 5.6 cm as printed, text 7.5 pt.
 if (!exists("out")) out = "fig8a"
 set encoding utf8
-set terminal pngcairo size 1200,800 enhanced font "DejaVu Sans,17" linewidth 2
+set terminal pngcairo size 319,331 enhanced font "DejaVu Sans,7.5" fontscale 1.5625 linewidth 1.2
 set output out.".png"
-set title "σ_{MC} / σ_{EL} of base displacement, roof displacement and roof acceleration" font ",15"
-set xlabel "T_s (s)"
-set ylabel "σ_{MC} / σ_{EL}"
-set xrange [0.062000000000000006:2.0379999999999998]
-set grid lw 0.5 lc rgb "#c0c0c0"
-set key outside top center horizontal Left reverse samplen 3 spacing 1.1 maxcols 3 font ",13"
+set xlabel "T_{/=7 b} (s)"
+set ylabel "σ_{/=7 y5} (mm)"
+set xrange [0.93999999999999995:4.0599999999999996]
+set grid lw 0.5 lc rgb "#c8c8c8"
+set key outside top center horizontal Left reverse maxcols 2 samplen 2.5 spacing 1.0 width -1 font ",7.5"
+set key title "held as T_{/=7 b} grows:"
 set border lw 1
-set tics out nomirror
+set tics out nomirror scale 0.6
+mk0 = " 1 9 17 24 32 39 47 54 "
+mk1 = " 3 10 18 25 33 41 48 56 "
+mk2 = " 5 12 20 27 34 42 49 57 "
+mk3 = " 6 14 21 28 36 43 51 58 "
+mark(s, i) = strstrt(s, sprintf(" %d ", int(i))) > 0
 plot \
-  1 with lines lw 1.5 lc rgb "#000000" title "equivalent linearization", \
-  "fig8a.dat" using 1:($3/$2):($4/$2):($5/$2) with yerrorlines lw 1.5 dt 1 lc rgb "#0072B2" pt 7 ps 1.3 title "yb: Monte Carlo / EL, 95% interval", \
-  "fig8a.dat" using 1:($7/$6):($8/$6):($9/$6) with yerrorlines lw 1.5 dt 2 lc rgb "#D55E00" pt 5 ps 1.3 title "y5: Monte Carlo / EL, 95% interval", \
-  "fig8a.dat" using 1:($11/$10):($12/$10):($13/$10) with yerrorlines lw 1.5 dt 3 lc rgb "#009E73" pt 9 ps 1.3 title "a5: Monte Carlo / EL, 95% interval"
-set terminal pdfcairo size 4.8in,3.4in enhanced font "DejaVu Sans,9" linewidth 1.5
-unset title
-set key font ",8"
+  "fig8a.dat" using 1:2 with lines lw 1.5 dt 1 lc rgb "#0072B2" notitle, \
+  "fig8a.dat" using 1:(mark(mk0, $0) ? column(2) : NaN) with points pt 7 ps 0.6 lc rgb "#0072B2" notitle, \
+  "fig8a.dat" using 1:3 with lines lw 1.5 dt (6,3) lc rgb "#D55E00" notitle, \
+  "fig8a.dat" using 1:(mark(mk1, $0) ? column(3) : NaN) with points pt 5 ps 0.6 lc rgb "#D55E00" notitle, \
+  "fig8a.dat" using 1:4 with lines lw 1.5 dt (2,2) lc rgb "#009E73" notitle, \
+  "fig8a.dat" using 1:(mark(mk2, $0) ? column(4) : NaN) with points pt 9 ps 0.6 lc rgb "#009E73" notitle, \
+  "fig8a.dat" using 1:5 with lines lw 1.5 dt (8,3,2,3) lc rgb "#CC79A7" notitle, \
+  "fig8a.dat" using 1:(mark(mk3, $0) ? column(5) : NaN) with points pt 13 ps 0.6 lc rgb "#CC79A7" notitle, \
+  NaN with linespoints lw 1.5 dt 1 pt 7 ps 0.6 lc rgb "#0072B2" title "ξ_{/=7 e} = 0.10", \
+  NaN with linespoints lw 1.5 dt (6,3) pt 5 ps 0.6 lc rgb "#D55E00" title "ξ_{/=7 e} = 0.20", \
+  NaN with linespoints lw 1.5 dt (2,2) pt 9 ps 0.6 lc rgb "#009E73" title "μ′ = 0.01", \
+  NaN with linespoints lw 1.5 dt (8,3,2,3) pt 13 ps 0.6 lc rgb "#CC79A7" title "μ′ = 0.05"
+set terminal pdfcairo size 5.40cm,5.60cm enhanced font "DejaVu Sans,7.5" fontscale 0.75 linewidth 1.2
 set output out.".pdf"
 replot
 unset output

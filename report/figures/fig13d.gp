@@ -1,0 +1,20 @@
+# gnuplot script for panel fig13d of fig13, written by rfbi figures from figures/fig13.ini.
+# SCT 1985 E-W: base displacement of the isolated building
+# Plots fig13d.dat; writes out.png and out.pdf (out = "fig13d" unless set), 8.1 x 5.4 cm as printed, text 7.5 pt.
+if (!exists("out")) out = "fig13d"
+set encoding utf8
+set terminal pngcairo size 478,319 enhanced font "DejaVu Sans,7.5" fontscale 1.5625 linewidth 1.2
+set output out.".png"
+set xlabel "t (s)"
+set ylabel "y_{/=7 b} (mm)"
+set xrange [0:120]
+set grid lw 0.5 lc rgb "#c8c8c8"
+set key outside top center horizontal Left reverse maxcols 1 samplen 2.5 spacing 1.0 width -1 font ",7.5"
+set border lw 1
+set tics out nomirror scale 0.6
+plot \
+  "fig13d.dat" using 1:2 with lines lw 0.9 dt 1 lc rgb "#000000" title "isolated, μ′ = 0.05"
+set terminal pdfcairo size 8.10cm,5.40cm enhanced font "DejaVu Sans,7.5" fontscale 0.75 linewidth 1.2
+set output out.".pdf"
+replot
+unset output
