@@ -316,31 +316,51 @@ static void test_rfbi_figures_writes_every_file_and_repeats_itself_byte_for_byte
     assert_int_equal(system(cmd), 0);
 }
 
+/* A scratch folder for one rfbi figures run: the definition text written to
+   dir/name, the output asked in dir/outsub. */
+typedef struct {
+    char dir[32], def[300], out[300];
+} scratch;
+
+static run_result figures_in_scratch(scratch *sc, const char *name, const char *text,
+                                     const char *outsub)
+{
+    snprintf(sc->dir, sizeof sc->dir, "/tmp/rfbi-figs-XXXXXX");
+    assert_non_null(mkdtemp(sc->dir));
+    snprintf(sc->def, sizeof sc->def, "%s/%s", sc->dir, name);
+    snprintf(sc->out, sizeof sc->out, "%s/%s", sc->dir, outsub);
+    FILE *fp = fopen(sc->def, "w");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+    return run_rfbi((const char *[]){"figures", "--out", sc->out, sc->def, NULL});
+}
+
+static void scratch_remove(const scratch *sc)
+{
+    char cmd[64];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", sc->dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 static void test_a_bad_definition_exits_2_and_writes_nothing(void **state)
 {
     (void)state;
-    char dir[] = "/tmp/rfbi-figs-XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char def[300], out[300];
-    snprintf(def, sizeof def, "%s/bad.ini", dir);
-    snprintf(out, sizeof out, "%s/out", dir);
-    FILE *fp = fopen(def, "w");
-    fputs("[figure]\nid = b\n[p]\nkind = sweep\nx = Ts\nrange = 0.1:1:0.1\nquantity = y5\n"
-          "curve = xi_b=-1 | bad\n", fp);
-    fclose(fp);
-    run_result r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    scratch sc;
+    run_result r = figures_in_scratch(&sc, "bad.ini",
+                                      "[figure]\nid = b\n[p]\nkind = sweep\nx = Ts\n"
+                                      "range = 0.1:1:0.1\nquantity = y5\ncurve = xi_b=-1 | bad\n",
+                                      "out");
     char where[320];
-    snprintf(where, sizeof where, "%s:8", def);
+    snprintf(where, sizeof where, "%s:8", sc.def);
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, where));
     assert_non_null(strstr(r.err, "'xi_b'"));
     assert_int_equal(count_lines(r.err), 1);
     struct stat sb;
-    assert_int_not_equal(stat(out, &sb), 0); /* not even the output folder */
+    assert_int_not_equal(stat(sc.out, &sb), 0); /* not even the output folder */
     run_free(&r);
-    char cmd[320];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(system(cmd), 0);
+    scratch_remove(&sc);
 }
 
 static void test_a_statistic_that_is_not_finite_is_an_error_with_its_cause_never_a_nan(
@@ -349,51 +369,38 @@ static void test_a_statistic_that_is_not_finite_is_an_error_with_its_cause_never
     (void)state;
     /* with 10 samples the 84 % fractile has no upper bound (its order
        statistic would be the 11th): the panel refuses to write a NaN */
-    char dir[] = "/tmp/rfbi-fign-XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char def[300], out[300];
-    snprintf(def, sizeof def, "%s/nan.ini", dir);
-    snprintf(out, sizeof out, "%s/out", dir);
-    FILE *fp = fopen(def, "w");
-    fputs("[figure]\nid = n\n[p]\nkind = mcstat\nx = mu\nrange = 0.05:0.1:0.05\n"
-          "quantity = yb\nstat = p84_hi\ncurve = samples=10 | ten\n", fp);
-    fclose(fp);
-    run_result r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    scratch sc;
+    run_result r = figures_in_scratch(&sc, "nan.ini",
+                                      "[figure]\nid = n\n[p]\nkind = mcstat\nx = mu\n"
+                                      "range = 0.05:0.1:0.05\nquantity = yb\nstat = p84_hi\n"
+                                      "curve = samples=10 | ten\n",
+                                      "out");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "at mu = 0.05: the statistic 'p84_hi' is not finite"));
     assert_int_equal(count_lines(r.err), 1);
     struct stat sb;
-    if (stat(out, &sb) == 0)
-        assert_int_equal(files_in(out), 0); /* no data file, no half of one */
+    if (stat(sc.out, &sb) == 0)
+        assert_int_equal(files_in(sc.out), 0); /* no data file, no half of one */
     run_free(&r);
-    char cmd[320];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(system(cmd), 0);
+    scratch_remove(&sc);
 }
 
 static void test_a_panel_id_cannot_write_outside_the_output_folder(void **state)
 {
     (void)state;
-    char dir[] = "/tmp/rfbi-figs-XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char def[300], out[300];
-    snprintf(def, sizeof def, "%s/esc.ini", dir);
-    snprintf(out, sizeof out, "%s/X/sub", dir);
-    FILE *fp = fopen(def, "w");
-    fputs("[figure]\nid = e\n[../escaped]\nkind = psd\nrange = 0:10:1\nquantity = input\n"
-          "curve = N=5 | c\n", fp);
-    fclose(fp);
-    run_result r = run_rfbi((const char *[]){"figures", "--out", out, def, NULL});
+    scratch sc;
+    run_result r = figures_in_scratch(&sc, "esc.ini",
+                                      "[figure]\nid = e\n[../escaped]\nkind = psd\n"
+                                      "range = 0:10:1\nquantity = input\ncurve = N=5 | c\n",
+                                      "X/sub");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "panel id"));
     run_free(&r);
     char x[320];
-    snprintf(x, sizeof x, "%s/X", dir);
+    snprintf(x, sizeof x, "%s/X", sc.dir);
     struct stat sb;
     assert_int_not_equal(stat(x, &sb), 0); /* nothing written at all */
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(system(cmd), 0);
+    scratch_remove(&sc);
 }
 
 static void test_a_figure_whose_last_panel_fails_replaces_none_of_its_files(void **state)

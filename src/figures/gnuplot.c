@@ -189,10 +189,12 @@ static void lines_plot(const figdef_panel *p, const double *x, size_t nx, sbuf *
                         first ? "" : ", \\\n", p->id, col, dash[(d < 0 ? 0 : d) % 8],
                         colour_of(c));
             first = 0;
-            if (m >= 0 && !el)
+            /* the linearization's line (mcpsd) carries the open form of the
+               curve's marker, so that each friction stays apart in grey */
+            if (m >= 0)
                 sbuf_printf(gp, ", \\\n  \"%s.dat\" using 1:(mark(mk%zu, $0) ? column(%zu) : NaN) "
                                 "with points pt %d ps 0.6 lc rgb \"%s\" notitle",
-                            p->id, ci, col, marker[m % 8], colour_of(c));
+                            p->id, ci, col, marker[(m + (el ? 4 : 0)) % 8], colour_of(c));
         }
     }
     /* the legend */
@@ -312,7 +314,7 @@ static void map_plot(const figdef_panel *p, sbuf *gp)
         gp_string(gp, p->zlabel);
         sbuf_puts(gp, "\n");
     }
-    sbuf_puts(gp, "set rmargin at screen 0.74\n");
+    sbuf_puts(gp, "set rmargin at screen 0.70\n");
     /* room between the contour entries: the narrow panels' key is otherwise
        set at the text's own width, and the lines run into the next label */
     sbuf_puts(gp, "set key width 1.5 samplen 2\n");

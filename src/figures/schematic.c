@@ -56,7 +56,7 @@ static void text(cairo_t *cr, double x, double y, double size, const char *s, in
    SCHEMATIC_HEIGHT pt); the labels are LABEL pt, their subscripts SUB of
    that, so that every character on the page is at least 7 pt. */
 #define LABEL 9.5
-#define SUB 0.75
+#define SUB 0.78
 
 /* A zig-zag spring between (x, y0) and (x, y1), vertical. */
 static void spring(cairo_t *cr, double x, double y0, double y1)

@@ -13,7 +13,7 @@
 /*
  * Draw the schematic for n_stories (1..12) into path_pdf at the size it is
  * printed, SCHEMATIC_WIDTH x SCHEMATIC_HEIGHT pt (9.7 x 10.6 cm; labels
- * 9.5 pt, subscripts 7.1 pt), and path_png (ARGB32, the same drawing at 150
+ * 9.5 pt, subscripts 7.4 pt), and path_png (ARGB32, the same drawing at 150
  * pixels an inch).
  * Files are written under temporary names and renamed.
  * Errors: RFBI_EINVAL, RFBI_EIO (cairo could not write a file).
