@@ -16,7 +16,7 @@ set tics out nomirror scale 0.6
 set palette defined (0 "#ffffff", 1 "#d9d9d9", 2 "#969696", 3 "#525252")
 set colorbox vertical user origin graph 1.03, graph 0 size graph 0.04, graph 1
 set cblabel "|σ_{/=7 EL} / σ_{/=7 MC} − 1|"
-set rmargin at screen 0.74
+set rmargin at screen 0.70
 set key width 1.5 samplen 2
 set contour base
 set cntrparam levels discrete 0.050000000000000003, 0.10000000000000001, 0.20000000000000001

@@ -23,12 +23,15 @@ plot \
   "fig11a.dat" using 1:2 with lines lw 1.5 dt 1 lc rgb "#0072B2" notitle, \
   "fig11a.dat" using 1:(mark(mk0, $0) ? column(2) : NaN) with points pt 7 ps 0.6 lc rgb "#0072B2" notitle, \
   "fig11a.dat" using 1:3 with lines lw 1.5 dt (6,3) lc rgb "#0072B2" notitle, \
+  "fig11a.dat" using 1:(mark(mk0, $0) ? column(3) : NaN) with points pt 6 ps 0.6 lc rgb "#0072B2" notitle, \
   "fig11a.dat" using 1:4 with lines lw 1.5 dt 1 lc rgb "#D55E00" notitle, \
   "fig11a.dat" using 1:(mark(mk1, $0) ? column(4) : NaN) with points pt 5 ps 0.6 lc rgb "#D55E00" notitle, \
   "fig11a.dat" using 1:5 with lines lw 1.5 dt (6,3) lc rgb "#D55E00" notitle, \
+  "fig11a.dat" using 1:(mark(mk1, $0) ? column(5) : NaN) with points pt 4 ps 0.6 lc rgb "#D55E00" notitle, \
   "fig11a.dat" using 1:6 with lines lw 1.5 dt 1 lc rgb "#009E73" notitle, \
   "fig11a.dat" using 1:(mark(mk2, $0) ? column(6) : NaN) with points pt 9 ps 0.6 lc rgb "#009E73" notitle, \
   "fig11a.dat" using 1:7 with lines lw 1.5 dt (6,3) lc rgb "#009E73" notitle, \
+  "fig11a.dat" using 1:(mark(mk2, $0) ? column(7) : NaN) with points pt 8 ps 0.6 lc rgb "#009E73" notitle, \
   NaN with linespoints lw 1.5 dt 1 pt 7 ps 0.6 lc rgb "#0072B2" title "μ′ = 0.01", \
   NaN with linespoints lw 1.5 dt 1 pt 5 ps 0.6 lc rgb "#D55E00" title "μ′ = 0.05", \
   NaN with linespoints lw 1.5 dt 1 pt 9 ps 0.6 lc rgb "#009E73" title "μ′ = 0.10", \

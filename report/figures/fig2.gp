@@ -1,9 +1,9 @@
 # gnuplot script for panel fig2 of fig2, written by rfbi figures from figures/fig2.ini.
 # Φ_g(f) for the three Table 1 fits (one-sided, per Hz)
-# Plots fig2.dat; writes out.png and out.pdf (out = "fig2" unless set), 11.0 x 6.5 cm as printed, text 7.5 pt.
+# Plots fig2.dat; writes out.png and out.pdf (out = "fig2" unless set), 11.0 x 5.6 cm as printed, text 7.5 pt.
 if (!exists("out")) out = "fig2"
 set encoding utf8
-set terminal pngcairo size 650,384 enhanced font "DejaVu Sans,7.5" fontscale 1.5625 linewidth 1.2
+set terminal pngcairo size 650,331 enhanced font "DejaVu Sans,7.5" fontscale 1.5625 linewidth 1.2
 set output out.".png"
 set xlabel "frequency f (Hz)"
 set ylabel "Φ_{/=7 g} (cm^{/=7 2}/s^{/=7 3})"
@@ -29,7 +29,7 @@ plot \
   NaN with linespoints lw 1.5 dt 1 pt 7 ps 0.6 lc rgb "#0072B2" title "M = 7.3", \
   NaN with linespoints lw 1.5 dt (6,3) pt 5 ps 0.6 lc rgb "#D55E00" title "M = 6.7", \
   NaN with linespoints lw 1.5 dt (2,2) pt 9 ps 0.6 lc rgb "#009E73" title "M = 6.0"
-set terminal pdfcairo size 11.00cm,6.50cm enhanced font "DejaVu Sans,7.5" fontscale 0.75 linewidth 1.2
+set terminal pdfcairo size 11.00cm,5.60cm enhanced font "DejaVu Sans,7.5" fontscale 0.75 linewidth 1.2
 set output out.".pdf"
 replot
 unset output
