@@ -1,5 +1,5 @@
 # gnuplot script for panel fig12b of fig12, written by rfbi figures from figures/fig12.ini.
-# the base shear coefficient V/W (W the superstructure weight, 5 × 9.807 N a kg of floor)
+# the base shear coefficient V/W (W = N m g, the superstructure weight)
 # Plots fig12b.dat; writes out.png and out.pdf (out = "fig12b" unless set), 8.1 x 6.4 cm as printed, text 7.5 pt.
 if (!exists("out")) out = "fig12b"
 set encoding utf8
