@@ -607,6 +607,42 @@ static void test_a_numerical_failure_exits_1_saying_why_and_leaks_nothing(void *
     run_free(&r);
 }
 
+static void test_a_value_outside_the_checked_domain_exits_2_naming_the_domain(void **state)
+{
+    (void)state;
+    /* issue #27's corners lie outside the keys' domain: refused before any
+       computation, the domain in the message (problem_param_domain) */
+    expect_input_error((const char *[]){"sigma", "Ts=1e-6", NULL}, "'Ts'", "0.01..10 s");
+    expect_input_error((const char *[]){"sigma", "Ts=1e5", NULL}, "'Ts'", "outside its domain");
+    expect_input_error((const char *[]){"sigma", "Tb=3e5", NULL}, "'Tb'", "0.5..20 s");
+    expect_input_error((const char *[]){"sigma", "mu=0.6", NULL}, "'mu'", "0..0.5");
+    expect_input_error((const char *[]){"sigma", "Tb=1:2000:100", NULL}, "sweep of 'Tb'",
+                       "outside its domain");
+    expect_input_error((const char *[]){"montecarlo", "alpha=0.05", NULL}, "'alpha'",
+                       "0.1..10");
+    /* and --help states the domain of every such key */
+    run_result r = run_rfbi((const char *[]){"sigma", "--help", NULL});
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "[domain 0.01..10 s]"));
+    assert_non_null(strstr(r.out, "[domain 0..1]"));
+    run_free(&r);
+}
+
+static void test_an_ill_conditioned_configuration_exits_1_saying_why(void **state)
+{
+    (void)state;
+    /* inside the keys' domain but with every damping at 1e-12 (issue #27:
+       it printed every displacement 0 and v5 = 2859 m/s, exit 0): both
+       routes fail their checks, one line names the output and the modes */
+    run_result r = run_rfbi((const char *[]){"sigma", "xi=1e-12", "xi_b=0", "xi_e=1e-12", NULL});
+    assert_int_equal(r.status, 1);
+    assert_non_null(strstr(r.err, "ill-conditioned"));
+    assert_non_null(strstr(r.err, "slowest decay rate"));
+    assert_int_equal(count_lines(r.err), 1);
+    assert_string_equal(r.out, "");
+    run_free(&r);
+}
+
 static void test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow(void **state)
 {
     (void)state;
@@ -697,6 +733,8 @@ int main(void)
         cmocka_unit_test(test_sweep_points_are_the_decimals_written_not_accumulated_sums),
         cmocka_unit_test(test_control_bytes_of_the_input_are_escaped_in_the_message),
         cmocka_unit_test(test_a_numerical_failure_exits_1_saying_why_and_leaks_nothing),
+        cmocka_unit_test(test_a_value_outside_the_checked_domain_exits_2_naming_the_domain),
+        cmocka_unit_test(test_an_ill_conditioned_configuration_exits_1_saying_why),
         cmocka_unit_test(test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow),
         cmocka_unit_test(test_an_option_given_twice_exits_2),
         cmocka_unit_test(test_the_records_folder_comes_from_the_environment_when_it_names_one),

@@ -244,8 +244,13 @@ static void test_the_modal_and_schur_routes_agree_from_1_to_100_stories(void **s
                     model *m;
                     assert_int_equal(model_alloc(Ns[t], p.base, &m), RFBI_OK);
                     assert_int_equal(model_build(m, &p), RFBI_OK);
-                    assert_int_equal(covariance_lyapunov_modal(w, m, &f, v1), RFBI_OK);
-                    assert_int_equal(covariance_lyapunov_schur(w, m, &f, v2), RFBI_OK);
+                    /* the variances are written whether or not the routes' own
+                       checks pass (at N = 100 under white noise the estimate, a
+                       bound, exceeds the tolerance): their agreement is this test */
+                    const int s1 = covariance_lyapunov_modal(w, m, &f, v1);
+                    const int s2 = covariance_lyapunov_schur(w, m, &f, v2);
+                    assert_true(s1 == RFBI_OK || s1 == RFBI_EILLCOND);
+                    assert_true(s2 == RFBI_OK || s2 == RFBI_EILLCOND);
                     for (size_t k = 0; k < m->nq; k++) {
                         char what[96];
                         snprintf(what, sizeof what, "N=%zu base=%zu xi_e=%g input=%d output %zu",
@@ -277,6 +282,73 @@ static void test_an_undamped_base_falls_back_to_the_schur_route(void **state)
     assert_int_equal(covariance_quadrature(C.w, m, &sp, NULL, C.v2, NULL), RFBI_OK);
     for (size_t k = 0; k < m->nq; k++)
         assert_rel(sqrt(C.v1[k]), sqrt(C.v2[k]), 1e-6, "undamped base, Schur vs quadrature");
+    model_free(m);
+}
+
+static void test_a_variance_lost_to_cancellation_is_an_error_never_a_zero(void **state)
+{
+    (void)state;
+    /* issue #27: Tb = 3e5 s, the modal route's y_b came out negative and was
+       clamped to 0, exit 0.  The check flags it (both Lyapunov routes: the
+       modal one's cancellation, then the Schur one's output formed from a
+       covariance 1e9 times larger), the variances stay written, and the
+       quadrature, which integrates |H_yb|^2 with no cancellation, answers
+       through covariance_checked */
+    model_params p = fig_defaults('A');
+    p.Tb = 3e5;
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model *m;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    const size_t kb = model_output_first(m, 'y') + 5;
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_EILLCOND);
+    covariance_check ck;
+    covariance_check_get(C.w, &ck);
+    assert_int_equal(ck.route, COVARIANCE_ROUTE_SCHUR);
+    assert_int_equal(ck.worst, kb);
+    assert_true(ck.est_rel > COVARIANCE_CHECK_RTOL);
+    assert_int_equal(covariance_checked(C.w, m, &sp, &f, 0, NULL, C.v1), RFBI_OK);
+    covariance_check_get(C.w, &ck);
+    assert_int_equal(ck.route, COVARIANCE_ROUTE_QUADRATURE);
+    assert_int_equal(covariance_quadrature(C.w, m, &sp, NULL, C.v2, NULL), RFBI_OK);
+    assert_rel(sqrt(C.v1[kb]), 0.0943317, 1e-6, "sigma_yb, the issue's quadrature value");
+    for (size_t k = 0; k < m->nq; k++)
+        assert_true(C.v1[k] == C.v2[k]);
+    /* and asking for the quadrature gives the same numbers */
+    assert_int_equal(covariance_checked(C.w, m, &sp, &f, 1, NULL, C.v2), RFBI_OK);
+    for (size_t k = 0; k < m->nq; k++)
+        assert_true(C.v1[k] == C.v2[k]);
+    model_free(m);
+}
+
+static void test_the_check_passes_the_paper_s_building_with_room_to_spare(void **state)
+{
+    (void)state;
+    /* the figure defaults: the modal route's estimate is about 1e-10 of each
+       variance (measured 6.6e-11), three orders inside the tolerance, so the
+       check never sends an ordinary configuration to the slow route */
+    model_params p = fig_defaults('A');
+    spectrum_params sp;
+    spectrum_filter f;
+    spectrum_table1("M7.3", &sp);
+    spectrum_filter_init(&sp, &f);
+    model *m;
+    assert_int_equal(model_alloc(5, MODEL_BASE_ISOLATED, &m), RFBI_OK);
+    assert_int_equal(model_build(m, &p), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(C.w, m, &f, C.v1), RFBI_OK);
+    covariance_check ck;
+    covariance_check_get(C.w, &ck);
+    assert_int_equal(ck.route, COVARIANCE_ROUTE_MODAL);
+    assert_true(ck.est_rel < 1e-3 * COVARIANCE_CHECK_RTOL);
+    assert_true(ck.residual < 64.0 * DBL_EPSILON);
+    /* a tolerance tighter than the estimate fails the same solve */
+    assert_int_equal(covariance_workspace_set_rtol(C.w, 0.5 * ck.est_rel), RFBI_OK);
+    assert_int_equal(covariance_lyapunov_modal(C.w, m, &f, C.v1), RFBI_EILLCOND);
+    assert_int_equal(covariance_workspace_set_rtol(C.w, COVARIANCE_CHECK_RTOL), RFBI_OK);
+    assert_int_equal(covariance_workspace_set_rtol(C.w, 0.0), RFBI_EINVAL);
     model_free(m);
 }
 
@@ -434,6 +506,8 @@ int main(void)
         cmocka_unit_test(test_the_modal_and_schur_routes_agree_from_1_to_100_stories),
         cmocka_unit_test(test_an_undamped_base_falls_back_to_the_schur_route),
         cmocka_unit_test(test_an_undamped_structure_is_unstable_not_a_number),
+        cmocka_unit_test(test_a_variance_lost_to_cancellation_is_an_error_never_a_zero),
+        cmocka_unit_test(test_the_check_passes_the_paper_s_building_with_room_to_spare),
         cmocka_unit_test(test_the_quadrature_reports_no_convergence_when_capacity_runs_out),
         cmocka_unit_test(test_a_used_workspace_gives_what_a_fresh_one_gives),
         cmocka_unit_test(test_a_model_of_modes_only_gives_the_full_models_variances),

@@ -5,7 +5,9 @@
  * moving with the ground; PSD rows integrate (trapezoidal rule on a fine
  * grid, an independent third route) to the variances; workspaces survive a
  * change of N; the combined outputs (the shears V, Vb and the roof-to-ground
- * displacement yt) equal the forces that carry them (closed forms).
+ * displacement yt) equal the forces that carry them (closed forms); at the
+ * extreme corners and over the documented domain the two exact routes give
+ * one answer or an error, never two answers (covariance_checked).
  */
 #include "input/config.h"
 #include "core/engine.h"
@@ -13,6 +15,9 @@
 #include "core/frf.h"
 #include "core/model.h"
 #include "core/spectrum.h"
+#include "core/problem.h"
+
+#include <stdint.h>
 
 #include <complex.h>
 #include "core/errors.h"
@@ -333,6 +338,191 @@ static void test_the_roof_to_ground_sigma_is_the_cross_spectral_integral_not_a_s
     engine_free(e);
 }
 
+/* p by both routes (the problem's fields set directly: no domain check).
+   Returns 1 when both succeed, with the largest relative difference of any
+   sigma in *worst; 0 when either fails, whose status must then be an error
+   the documentation names for it, never RFBI_OK with a number that is not
+   finite. */
+static int both_routes(engine *e, problem p, double *worst, int *sl, int *sq)
+{
+    double a[MODEL_NQ_MAX], b[MODEL_NQ_MAX];
+    engine_result ra, rb;
+    p.method = PROBLEM_LYAPUNOV;
+    *sl = engine_sigma(e, &p, &ra, a);
+    p.method = PROBLEM_QUADRATURE;
+    *sq = engine_sigma(e, &p, &rb, b);
+    const int *st[2] = {sl, sq};
+    for (int r = 0; r < 2; r++)
+        if (*st[r] != RFBI_OK && *st[r] != RFBI_EILLCOND && *st[r] != RFBI_EUNSTABLE &&
+            *st[r] != RFBI_ESING)
+            fail_msg("route %d: status %d (%s)", r, *st[r], rfbi_strerror(*st[r]));
+    for (size_t k = 0; *sl == RFBI_OK && k < ra.nq; k++)
+        assert_true(isfinite(a[k]) && a[k] >= 0.0);
+    for (size_t k = 0; *sq == RFBI_OK && k < rb.nq; k++)
+        assert_true(isfinite(b[k]) && b[k] >= 0.0);
+    if (*sl != RFBI_OK || *sq != RFBI_OK)
+        return 0;
+    *worst = 0.0;
+    for (size_t k = 0; k < ra.nq; k++) {
+        const double d = fabs(a[k] - b[k]) / fmax(a[k], b[k]);
+        if (d > *worst)
+            *worst = d;
+    }
+    return 1;
+}
+
+static void test_every_extreme_corner_gives_one_answer_or_a_clear_error(void **state)
+{
+    (void)state;
+    /* the corners of issue #27's attack (xi -> 1e-15, Tb and Ts -> 1e5 and
+       1e-6, xi_b = 0) and their combinations, on both bases and both damping
+       models: where both routes answer they agree to 1e-6 (the promise of
+       the documentation), else one of them says why */
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    const double xis[3] = {1e-15, 1e-12, 0.05}, Tbs[4] = {1e-6, 2.0, 1e5, 3e5};
+    const double Tss[3] = {1e-6, 0.5, 1e5}, xibs[2] = {0.0, 0.1};
+    size_t answered = 0, refused = 0;
+    for (int base = 0; base < 2; base++)
+        for (int damping = 0; damping < 2; damping++)
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 4; j++)
+                    for (int k = 0; k < 3; k++)
+                        for (int l = 0; l < 2; l++) {
+                            problem p = test_problem_default();
+                            p.model.base = base ? MODEL_BASE_FIXED : MODEL_BASE_ISOLATED;
+                            p.model.damping = damping ? MODEL_DAMPING_STORY : MODEL_DAMPING_MODAL;
+                            for (size_t s = 0; s < p.model.n_stories; s++)
+                                p.model.xi[s] = xis[i];
+                            p.model.Tb = Tbs[j];
+                            p.model.Ts = Tss[k];
+                            p.model.xi_b = xibs[l];
+                            p.model.xi_e = xibs[l] == 0.0 ? xis[i] : 0.1;
+                            double worst;
+                            int sl, sq;
+                            if (both_routes(e, p, &worst, &sl, &sq)) {
+                                if (!(worst <= 1e-6))
+                                    fail_msg("base %d damping %d xi %g Tb %g Ts %g xi_b %g: the "
+                                             "routes differ by %.3g", base, damping, xis[i],
+                                             Tbs[j], Tss[k], xibs[l], worst);
+                                answered++;
+                            } else {
+                                refused++;
+                            }
+                        }
+    print_message("corners: %zu answered alike by both routes, %zu refused by one\n", answered,
+                  refused);
+    assert_true(answered > 0 && refused > 0);
+    engine_free(e);
+}
+
+static void test_the_attack_s_wrong_sigmas_are_now_the_quadrature_s(void **state)
+{
+    (void)state;
+    /* issue #27's table: the default route returned ab 0 (xi = 1e-15),
+       yb 0 (Tb = 3e5 s) and d3 0 (Ts = 1e5 s), exit 0; now it returns what
+       the quadrature gives, which the table printed beside them (these
+       inputs lie outside the keys' domain: set here directly) */
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    struct {
+        double xi, Tb, Ts;
+        const char *out;
+        double want; /* the issue's quadrature column, 3 digits */
+        covariance_route route; /* the route that now answers */
+    } cases[3] = {{1e-15, 2.0, 0.5, "ab", 0.393, COVARIANCE_ROUTE_SCHUR},
+                  {0.0, 3e5, 0.5, "yb", 0.0943, COVARIANCE_ROUTE_QUADRATURE},
+                  {0.0, 2.0, 1e5, "d3", 1.76e-3, COVARIANCE_ROUTE_QUADRATURE}};
+    for (int c = 0; c < 3; c++) {
+        problem p = test_problem_default();
+        if (cases[c].xi > 0.0)
+            for (size_t s = 0; s < p.model.n_stories; s++)
+                p.model.xi[s] = cases[c].xi;
+        p.model.Tb = cases[c].Tb;
+        p.model.Ts = cases[c].Ts;
+        double sig[MODEL_NQ_MAX];
+        engine_result r;
+        assert_int_equal(engine_sigma(e, &p, &r, sig), RFBI_OK);
+        size_t k;
+        assert_int_equal(model_output_index(5, MODEL_BASE_ISOLATED, cases[c].out, &k), RFBI_OK);
+        assert_rel(sig[k], cases[c].want, 5e-3, cases[c].out);
+        /* the modal route failed its check (its undamped blocks, or cancellation
+           in the output): the Schur route, or where that fails too, the quadrature */
+        assert_int_equal(r.check.route, cases[c].route);
+    }
+    engine_free(e);
+}
+
+/* uniform in [0, 1) from a 64-bit state (splitmix64: Steele, Lea & Flood 2014) */
+static double unit_rand(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return (double)((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
+
+static double log_uniform(uint64_t *s, double lo, double hi)
+{
+    return lo * exp(unit_rand(s) * log(hi / lo));
+}
+
+static void test_over_the_documented_domain_both_routes_agree_wherever_both_answer(void **state)
+{
+    (void)state;
+    /* 1000 configurations drawn over the domain that problem_param_domain
+       documents (every value set through problem_set, so inside it), seed
+       fixed: both routes' sigmas agree to 1e-6 wherever both succeed */
+    engine *e;
+    assert_int_equal(engine_alloc(&e), RFBI_OK);
+    uint64_t seed = 27;
+    /* N up to 20 here, for the test suite's time (a quadrature at N = 50
+       costs 25 ms where it converges, and a minute where it cannot);
+       the same scan at N = 30 and 50 is in the issue's note */
+    const size_t Ns[8] = {1, 2, 3, 5, 8, 10, 15, 20};
+    const char *inputs[3] = {"M7.3", "M6.7", "M6.0"};
+    size_t both = 0, one = 0;
+    double worst_all = 0.0;
+    for (int i = 0; i < 1000; i++) {
+        problem p = test_problem_default();
+        p.model.n_stories = Ns[(size_t)(unit_rand(&seed) * 8)];
+        const double xi = log_uniform(&seed, 1e-3, 1.0);
+        for (size_t s = 0; s < p.model.n_stories; s++)
+            p.model.xi[s] = xi;
+        spectrum_table1(inputs[(size_t)(unit_rand(&seed) * 3)], &p.spectrum);
+        p.model.damping = unit_rand(&seed) < 0.3 ? MODEL_DAMPING_STORY : MODEL_DAMPING_MODAL;
+        p.model.mref = unit_rand(&seed) < 0.3 ? MODEL_MREF_BASE : MODEL_MREF_TOTAL;
+        p.model.base = unit_rand(&seed) < 0.2 ? MODEL_BASE_FIXED : MODEL_BASE_ISOLATED;
+        assert_int_equal(problem_set(&p, PROBLEM_TS, log_uniform(&seed, 0.01, 10.0)), RFBI_OK);
+        assert_int_equal(problem_set(&p, PROBLEM_TB, log_uniform(&seed, 0.5, 20.0)), RFBI_OK);
+        assert_int_equal(problem_set(&p, PROBLEM_ALPHA, log_uniform(&seed, 0.1, 10.0)), RFBI_OK);
+        const double xb = unit_rand(&seed) < 0.2 ? 0.0 : log_uniform(&seed, 1e-3, 1.0);
+        assert_int_equal(problem_set(&p, PROBLEM_XI_B, xb), RFBI_OK);
+        if (unit_rand(&seed) < 0.4)
+            assert_int_equal(problem_set(&p, PROBLEM_MU, 0.5 * unit_rand(&seed)), RFBI_OK);
+        else
+            assert_int_equal(problem_set(&p, PROBLEM_XI_E, unit_rand(&seed) < 0.2
+                                                               ? 0.0
+                                                               : log_uniform(&seed, 1e-3, 10.0)),
+                             RFBI_OK);
+        double worst;
+        int sl, sq;
+        if (both_routes(e, p, &worst, &sl, &sq)) {
+            if (!(worst <= 1e-6))
+                fail_msg("configuration %d: the routes differ by %.3g", i, worst);
+            if (worst > worst_all)
+                worst_all = worst;
+            both++;
+        } else {
+            one++;
+        }
+    }
+    print_message("domain scan: %zu of 1000 answered by both routes (largest difference %.2g), "
+                  "%zu refused by one\n", both, worst_all, one);
+    assert_true(both >= 980); /* 990 now: 4 undamped isolators, 6 within a few per cent of locking */
+    engine_free(e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -344,6 +534,9 @@ int main(void)
         cmocka_unit_test(test_an_engine_serves_configurations_of_different_N),
         cmocka_unit_test(test_the_engine_s_sigma_equals_the_modules_called_by_hand),
         cmocka_unit_test(test_a_reused_engine_gives_what_a_fresh_engine_gives_for_every_input_key),
+        cmocka_unit_test(test_every_extreme_corner_gives_one_answer_or_a_clear_error),
+        cmocka_unit_test(test_the_attack_s_wrong_sigmas_are_now_the_quadrature_s),
+        cmocka_unit_test(test_over_the_documented_domain_both_routes_agree_wherever_both_answer),
     };
     return cmocka_run_group_tests_name("engine", tests, NULL, NULL);
 }

@@ -72,6 +72,11 @@ static void test_a_rigid_superstructure_reproduces_eq_8_for_both_reference_masse
     (void)state;
     const size_t N = 5;
     fixture *x = fx_new(N);
+    /* Ts = 1e-6 s, far below the domain's 1e-3 s (at 1e-3 the superstructure's
+       flexibility still moves sigma_vb by 1e-5): the covariance check's
+       estimate, eps times a condition of 1e7, is pessimistic there, so it is
+       widened, and Eq. (8)'s closed form to 1e-6 below is this test's check */
+    assert_int_equal(covariance_workspace_set_rtol(x->w, 1e-2), RFBI_OK);
     spectrum_params sp;
     spectrum_filter f;
     white_noise(2e-3, &sp, &f);
@@ -298,7 +303,9 @@ static void test_the_locking_limit_is_the_large_xi_e_limit_of_xi_e_sigma_vb(void
     model_params pf = p;
     pf.base = MODEL_BASE_FIXED;
     assert_int_equal(model_build(x->fixed, &pf), RFBI_OK);
-    p.xi_e = 1e5;
+    p.xi_e = 1e5; /* far outside the domain (xi_e <= 100), where the covariance check's
+                     estimate is pessimistic: the locking limit to 1e-4 below is the check */
+    assert_int_equal(covariance_workspace_set_rtol(x->w, 1e-2), RFBI_OK);
     assert_int_equal(model_build(x->iso, &p), RFBI_OK);
     double vF;
     assert_int_equal(covariance_lock_force(x->w, x->fixed, x->iso->m_b, &f, &vF), RFBI_OK);

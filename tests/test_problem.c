@@ -20,8 +20,10 @@ static void test_every_field_is_found_by_name_and_set_in_its_key_s_units(void **
         assert_int_equal(problem_param_find(name, &back), RFBI_OK);
         assert_int_equal((int)back, k);
         problem p = test_problem_default();
-        assert_int_equal(problem_set(&p, (problem_param)k, 0.375), RFBI_OK);
-        assert_true(problem_get(&p, (problem_param)k) == 0.375);
+        /* 0.375 round-trips S0's unit exactly; Tb's domain starts at 0.5 s */
+        const double v = problem_param_in_domain((problem_param)k, 0.375) ? 0.375 : 0.75;
+        assert_int_equal(problem_set(&p, (problem_param)k, v), RFBI_OK);
+        assert_true(problem_get(&p, (problem_param)k) == v);
     }
     problem p = test_problem_default();
     assert_int_equal(problem_set(&p, PROBLEM_S0, 865.8), RFBI_OK);
@@ -42,6 +44,14 @@ static void test_a_value_outside_its_domain_is_refused_and_changes_nothing(void 
     assert_int_equal(problem_set(&p, PROBLEM_ALPHA, NAN), RFBI_EINVAL);
     assert_int_equal(problem_set(&p, PROBLEM_FG, INFINITY), RFBI_EINVAL);
     assert_int_equal(problem_set(NULL, PROBLEM_TS, 1.0), RFBI_EINVAL);
+    assert_memory_equal(&p, &q, sizeof p);
+    /* the domain's ends (problem_param_domain): Ts 0.01..10 s, mu 0..0.5 */
+    assert_int_equal(problem_set(&p, PROBLEM_TS, 0.01), RFBI_OK);
+    assert_int_equal(problem_set(&p, PROBLEM_TS, 10.0), RFBI_OK);
+    q = p;
+    assert_int_equal(problem_set(&p, PROBLEM_TS, 1e-6), RFBI_EINVAL);
+    assert_int_equal(problem_set(&p, PROBLEM_TS, 10.5), RFBI_EINVAL);
+    assert_int_equal(problem_set(&p, PROBLEM_MU, 0.5000001), RFBI_EINVAL);
     assert_memory_equal(&p, &q, sizeof p);
     /* the non-negative fields take 0 */
     assert_int_equal(problem_set(&p, PROBLEM_XI_B, 0.0), RFBI_OK);
@@ -67,7 +77,7 @@ static void test_the_canonical_text_changes_with_every_field(void **state)
     for (int k = 0; k < PROBLEM_NPARAMS; k++) {
         problem q = p;
         const double v = problem_get(&q, (problem_param)k);
-        assert_int_equal(problem_set(&q, (problem_param)k, (v > 0.0 ? v : 1.0) * (1.0 + 1e-15)),
+        assert_int_equal(problem_set(&q, (problem_param)k, (v > 0.0 ? v : 0.25) * (1.0 + 1e-15)),
                          RFBI_OK);
         sbuf b;
         sbuf_init(&b);

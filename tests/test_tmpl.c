@@ -379,7 +379,25 @@ static void test_each_template_error_names_line_and_column_and_writes_nothing(vo
         strcat(deep, ")");
     strcat(deep, "}}");
     bad(deep, 1, 67, "nests more than 64 deep");
+    /* abs and sqrt recursed outside the count (issue #27: 463 nested abs,
+       1.9 KB, overflowed the stack); now each is a counted level, the 191st
+       of them refused at its column */
+    static char absn[4096];
+    strcpy(absn, "{{");
+    for (int i = 0; i < 500; i++)
+        strcat(absn, "abs ");
+    strcat(absn, "1}}");
+    bad(absn, 1, 3 + 4 * 190, "nests more than 64 deep");
+    strcpy(absn, "{{");
+    for (int i = 0; i < 500; i++)
+        strcat(absn, "sqrt ");
+    strcat(absn, "1}}");
+    bad(absn, 1, 3 + 5 * 190, "nests more than 64 deep");
     bad("{{max S0=100:200:50 (sigma y1)}}", 1, 22, "needs input=cp");
+    /* a number reaches the page as itself or not at all (issue #27) */
+    bad("{{1e19 | %d}}", 1, 10, "beyond what %d prints exactly");
+    bad("{{1e300 | %99.99f}}", 1, 11, "longer than 127 characters");
+    bad("{{1e308 * 10}}", 1, 13, "infinite (an overflow)");
     /* figures print at their definitions' size, within the text width */
     bad("{{figure fig2 width=0.4}}", 1, 15, "no width=");
     bad("{{figure fig2 cols=2}}", 1, 21, "exceed the 16.6 cm text width");

@@ -50,6 +50,37 @@ int cli_fail(const char *fmt, ...)
     return CLI_EXIT_NUMERIC;
 }
 
+void cli_status_text(int status, const engine_result *info, size_t N, model_base base,
+                     char *buf, size_t size)
+{
+    if (status != RFBI_EILLCOND || !info) {
+        snprintf(buf, size, "%s", rfbi_strerror(status));
+        return;
+    }
+    const covariance_check *c = &info->check;
+    char name[16] = "?";
+    model_output_label(N, base, c->worst, name, sizeof name, NULL);
+    char modes[160];
+    snprintf(modes, sizeof modes,
+             "the system's fastest mode (%.3g rad/s) is %.3g times its slowest decay rate "
+             "(%.3g 1/s)", c->omega_max, c->kappa, c->decay_min);
+    if (c->why == COVARIANCE_DISAGREE)
+        snprintf(buf, size,
+                 "ill-conditioned: the Lyapunov and quadrature routes differ by %.2g in the "
+                 "variance of %s, beyond both error estimates; %s", c->disagree, name, modes);
+    else if (c->why == COVARIANCE_CONDITION)
+        snprintf(buf, size,
+                 "ill-conditioned: a mode of damping ratio %.2g, so that no route's sigma is "
+                 "accurate to %.2g in double precision (the Lyapunov route's estimate for %s: "
+                 "%.2g of its value; %s)",
+                 c->zeta_min, 0.5 * COVARIANCE_CHECK_RTOL, name, 0.5 * c->est_rel, modes);
+    else
+        snprintf(buf, size,
+                 "ill-conditioned: the Lyapunov route's error estimate for sigma of %s is %.2g "
+                 "of its value (tolerance %.2g), %s, and the quadrature did not converge",
+                 name, 0.5 * c->est_rel, 0.5 * COVARIANCE_CHECK_RTOL, modes);
+}
+
 /* ---- options -------------------------------------------------------------- */
 
 enum { O_HELP = 'h', O_CONFIG = 'c', O_VERSION = 256, O_FORMAT, O_OUT, O_CACHE, O_TEMPLATE,
@@ -346,9 +377,14 @@ config *cli_config(const cli_command *cmd, const cli_args *a, sweep_axis *axes, 
             cli_die("command line: sweep of '%s': %s", name, err);
         problem p = c->prob;
         const double last = sweep_axis_value(ax, ax->count - 1);
-        if (problem_set(&p, ax->param, last) != RFBI_OK)
-            cli_die("command line: sweep of '%s' ends at %.15g, outside the key's domain", name,
-                    last);
+        if (problem_set(&p, ax->param, last) != RFBI_OK) {
+            double lo, hi;
+            int open;
+            const char *unit;
+            problem_param_domain(ax->param, &lo, &hi, &open, &unit);
+            cli_die("command line: sweep of '%s' ends at %.15g, outside its domain %s%g..%g%s%s",
+                    name, last, open ? "above " : "", lo, hi, unit[0] ? " " : "", unit);
+        }
     }
     return c;
 }

@@ -87,6 +87,16 @@ int cli_fail(const char *fmt, ...)
 #endif
     ;
 
+/*
+ * The message of a status for a computation of N stories on base whose
+ * engine reported info (NULL: none): rfbi_strerror's sentence, and for
+ * RFBI_EILLCOND why (the output whose error estimate is largest, its size,
+ * the system's fastest mode and slowest decay, and what the quadrature
+ * did), into buf.  Never fails (truncates).
+ */
+void cli_status_text(int status, const engine_result *info, size_t N, model_base base,
+                     char *buf, size_t size);
+
 /* Parse argv[1..] (argv[0] is the command's name) by the rules above. */
 void cli_parse(const cli_command *cmd, int argc, char **argv, cli_args *out);
 

@@ -241,15 +241,19 @@ int cmd_sigma(int argc, char **argv)
     int st = sigma && info ? sweep_sigma(&c->prob, ax, nax, c->threads, sigma, info, &bad)
                            : RFBI_ENOMEM;
     int rc = 0;
+    char why[512];
+    if (st != RFBI_OK)
+        cli_status_text(st, info ? &info[nax == 0 ? 0 : bad] : NULL, c->prob.model.n_stories,
+                        c->prob.model.base, why, sizeof why);
     if (st != RFBI_OK && nax == 0) {
-        rc = cli_fail("sigma: %s", rfbi_strerror(st));
+        rc = cli_fail("sigma: %s", why);
     } else if (st != RFBI_OK) {
         double x[SWEEP_AXES_MAX];
         sweep_grid_values(ax, nax, bad, x);
         fprintf(stderr, "rfbi: sigma: at sweep point %zu (", bad + 1);
         for (size_t s = 0; s < nax; s++)
             fprintf(stderr, "%s%s=%.15g", s ? ", " : "", problem_param_name(ax[s].param), x[s]);
-        fprintf(stderr, "): %s\n", rfbi_strerror(st));
+        fprintf(stderr, "): %s\n", why);
         rc = CLI_EXIT_NUMERIC;
     }
 

@@ -12,6 +12,7 @@
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -63,6 +64,10 @@ void covariance_workspace_free(covariance_workspace *w)
     free(w->Yl);
     free(w->Nm);
     free(w->keyB);
+    free(w->scale);
+    free(w->est);
+    free(w->sd);
+    free(w->alt);
     free(w);
 }
 
@@ -124,12 +129,20 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
     w->Yl = malloc(nf * ns * nf * sizeof(double));
     w->Nm = malloc(5 * n * n * sizeof(double));
     w->keyB = malloc(4 * n * sizeof(double));
+    w->scale = malloc(nq * sizeof(double));
+    w->est = malloc(nq * sizeof(double));
+    w->sd = malloc(ns * sizeof(double));
+    w->alt = malloc(nq * sizeof(double));
+    w->check_rtol = COVARIANCE_CHECK_RTOL;
+    w->check_only = SIZE_MAX;
+    w->check.quadrature = -1;
     int st = RFBI_ENOMEM;
     if (!w->T || !w->U || !w->P || !w->X || !w->W || !w->Y || !w->wr || !w->wi || !w->bt ||
         !w->ut || !w->bwork || (w->lswork && !w->swork) || !w->H || !w->fk || !w->gk || !w->vals ||
         !w->errs || !w->iv || !w->tot || !w->etot || !w->brk || !w->Kinv || !w->B || !w->bb ||
         !w->uu || !w->vv || !w->P0 || !w->Tm || !w->rz || !w->ipiv || !w->ipivz || !w->KF ||
-        !w->Y0 || !w->Yl || !w->Nm || !w->keyB)
+        !w->Y0 || !w->Yl || !w->Nm || !w->keyB || !w->scale || !w->est || !w->sd ||
+        !w->alt)
         goto fail;
     st = frf_workspace_alloc(n, nq, &w->frf);
     if (st != RFBI_OK)
@@ -154,6 +167,85 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
 fail:
     covariance_workspace_free(w);
     return st;
+}
+
+int covariance_workspace_set_rtol(covariance_workspace *w, double rtol)
+{
+    if (!w || !(rtol > 0.0) || !isfinite(rtol))
+        return RFBI_EINVAL;
+    w->check_rtol = rtol;
+    return RFBI_OK;
+}
+
+void covariance_check_get(const covariance_workspace *w, covariance_check *out)
+{
+    if (w && out)
+        *out = w->check;
+}
+
+void covariance_block_rates(double a, double b, double *fast, double *slow)
+{
+    const double disc = b * b - 4.0 * a;
+    if (disc < 0.0) { /* a complex pair -b/2 +- i sqrt(a - b^2/4): |lambda| = sqrt(a) */
+        *fast = sqrt(a);
+        *slow = 0.5 * b;
+    } else { /* two real roots; the slow one without cancellation */
+        const double big = 0.5 * (b + sqrt(disc));
+        *fast = big;
+        *slow = a / big;
+    }
+}
+
+int covariance_check_outputs(covariance_workspace *w, size_t nq, size_t ns, double *var,
+                             double rho, double omega_max, double decay_min, double zeta_min,
+                             int route)
+{
+    covariance_check *c = &w->check;
+    c->zeta_min = zeta_min;
+    c->route = (covariance_route)route;
+    c->omega_max = omega_max;
+    c->decay_min = decay_min;
+    c->kappa = decay_min > 0.0 ? omega_max / decay_min : INFINITY;
+    c->residual = rho;
+    c->est_rel = 0.0;
+    c->worst = 0;
+    c->quadrature = -1;
+    c->why = COVARIANCE_PASSED;
+    c->disagree = 0.0;
+    (void)ns;
+    const double r = rho > DBL_EPSILON ? rho : DBL_EPSILON;
+    int st = isfinite(c->kappa) && isfinite(rho) ? RFBI_OK : RFBI_EILLCOND, sel = st;
+    for (size_t k = 0; k < nq; k++) {
+        const double est = COVARIANCE_CHECK_SAFETY * r * c->kappa * w->scale[k];
+        w->est[k] = est;
+        if (w->scale[k] == 0.0 && var[k] == 0.0)
+            continue; /* an output with no terms */
+        const double rel = var[k] > 0.0 ? est / var[k] : INFINITY;
+        if (!(rel <= c->est_rel)) {
+            c->est_rel = rel;
+            c->worst = k;
+        }
+        if (!(est <= w->check_rtol * var[k])) {
+            st = RFBI_EILLCOND;
+            if (k == w->check_only)
+                sel = RFBI_EILLCOND;
+        }
+        if (var[k] < 0.0 && -var[k] <= est)
+            var[k] = 0.0; /* rounding; the check has failed already */
+    }
+    w->check_all = st == RFBI_OK;
+    return w->check_only == SIZE_MAX ? st : sel;
+}
+
+void covariance_workspace_check_only(covariance_workspace *w, size_t k)
+{
+    if (w)
+        w->check_only = k;
+}
+
+int covariance_check_all_passed(const covariance_workspace *w)
+{
+    return w && w->check_all;
 }
 
 int covariance_schur_structure(covariance_workspace *w, const model *mdl, char jobvs)
@@ -210,6 +302,55 @@ static int lyapunov_solve(covariance_workspace *w, const model *mdl, const spect
     return linalg_sylvester_schur_ws(ns, ns, w->T, w->T, w->P, w->swork, w->lswork);
 }
 
+/* The Schur route's check (covariance_check_outputs): the residual of
+   T P + P T' = C in the Schur basis, C = -q bt bt' (white noise) or
+   -(bt ut' + ut bt'), the eigenvalues from the Schur form, the scales from
+   W = L U and the diagonal of P. */
+static int schur_check(covariance_workspace *w, const model *mdl, const spectrum_filter *f,
+                       double *var)
+{
+    const size_t ns = mdl->ns, nq = mdl->nq;
+    const double *T = w->T, *P = w->P;
+    double rr = 0.0, tt = 0.0, pp = 0.0, cc = 0.0;
+    for (size_t j = 0; j < ns; j++)
+        for (size_t i = 0; i < ns; i++) {
+            double m_ij = 0.0, m_ji = 0.0; /* (T P)_ij and (T P)_ji, T quasi-triangular */
+            for (size_t l = i > 0 ? i - 1 : 0; l < ns; l++)
+                m_ij += T[i + l * ns] * P[l + j * ns];
+            for (size_t l = j > 0 ? j - 1 : 0; l < ns; l++)
+                m_ji += T[j + l * ns] * P[l + i * ns];
+            const double c = f->nf == 0 ? -f->q * w->bt[i] * w->bt[j]
+                                        : -(w->bt[i] * w->ut[j] + w->ut[i] * w->bt[j]);
+            const double r = m_ij + m_ji - c;
+            rr += r * r;
+            tt += T[i + j * ns] * T[i + j * ns];
+            pp += P[i + j * ns] * P[i + j * ns];
+            cc += c * c;
+        }
+    const double den = 2.0 * sqrt(tt) * sqrt(pp) + sqrt(cc);
+    const double rho = den > 0.0 ? sqrt(rr) / den : 0.0;
+    double omax = 0.0, dmin = INFINITY, zmin = 1.0;
+    for (size_t i = 0; i < ns; i++) {
+        const double a = hypot(w->wr[i], w->wi[i]);
+        if (a > omax)
+            omax = a;
+        if (-w->wr[i] < dmin)
+            dmin = -w->wr[i];
+        if (a > 0.0 && -w->wr[i] / a < zmin)
+            zmin = -w->wr[i] / a;
+    }
+    for (size_t j = 0; j < ns; j++)
+        w->sd[j] = P[j + j * ns] > 0.0 ? sqrt(P[j + j * ns]) : 0.0;
+    for (size_t k = 0; k < nq; k++) {
+        double s = 0.0;
+        for (size_t j = 0; j < ns; j++)
+            s += fabs(w->W[k + j * nq]) * w->sd[j];
+        w->scale[k] = s * s;
+    }
+    return covariance_check_outputs(w, nq, ns, var, rho, omax, dmin, zmin,
+                                    COVARIANCE_ROUTE_SCHUR);
+}
+
 int covariance_lyapunov_schur(covariance_workspace *w, const model *mdl,
                               const spectrum_filter *f, double *var)
 {
@@ -227,13 +368,10 @@ int covariance_lyapunov_schur(covariance_workspace *w, const model *mdl,
     for (size_t j = 0; j < ns; j++)
         for (size_t k = 0; k < nq; k++)
             var[k] += w->Y[k + j * nq] * w->W[k + j * nq];
-    for (size_t k = 0; k < nq; k++) {
+    for (size_t k = 0; k < nq; k++)
         if (!isfinite(var[k]))
             return RFBI_ESING;
-        if (var[k] < 0.0) /* only rounding can make it negative */
-            var[k] = 0.0;
-    }
-    return RFBI_OK;
+    return schur_check(w, mdl, f, var);
 }
 
 int covariance_lyapunov(covariance_workspace *w, model *mdl, const spectrum_filter *f,
@@ -241,10 +379,25 @@ int covariance_lyapunov(covariance_workspace *w, model *mdl, const spectrum_filt
 {
     if (mdl && mdl->damping == MODEL_DAMPING_MODAL) {
         int st = covariance_lyapunov_modal(w, mdl, f, var);
-        /* an undamped block or a (nearly) singular reduced system: the
-           Schur route needs neither, and tells a truly unstable system */
-        if (st != RFBI_EUNSTABLE && st != RFBI_ESING)
+        /* an undamped block, a (nearly) singular reduced system, or a
+           result that fails its check: the Schur route needs neither block
+           inverses nor the rank-one correction, and tells a truly unstable
+           system */
+        if (st != RFBI_EUNSTABLE && st != RFBI_ESING && st != RFBI_EILLCOND)
             return st;
+        if (st == RFBI_EILLCOND) {
+            /* the Schur route, and where it cannot solve, the modal route's
+               verdict (the caller may take the quadrature) */
+            covariance_check modal = w->check;
+            if ((st = model_build_matrices(mdl)) != RFBI_OK)
+                return st;
+            st = covariance_lyapunov_schur(w, mdl, f, var);
+            if (st == RFBI_EUNSTABLE || st == RFBI_ESING || st == RFBI_ELAPACK) {
+                w->check = modal;
+                return RFBI_EILLCOND;
+            }
+            return st;
+        }
     }
     if (mdl) {
         int st = model_build_matrices(mdl);
@@ -332,3 +485,78 @@ int covariance_lock_force(covariance_workspace *w, model *fixed, double m_b,
     return RFBI_OK;
 }
 
+
+/* Every output that passed the Lyapunov route's check within the check's
+   tolerance of the quadrature's, or within the sum of their estimates
+   (est_k + 4 rtol_q var_k) where that is larger: two answers that differ
+   by more than the documented agreement and than either route's own
+   estimate cannot both be right.  Else COVARIANCE_DISAGREE in w->check. */
+static int routes_agree(covariance_workspace *w, size_t nq, const double *vl, const double *vq,
+                        double rtol_q)
+{
+    for (size_t k = 0; k < nq; k++) {
+        if (!(w->est[k] <= w->check_rtol * vl[k]))
+            continue; /* the Lyapunov route's own check disowns this output */
+        const double d = fabs(vl[k] - vq[k]);
+        const double tol = fmax(w->check_rtol * vq[k], w->est[k] + 4.0 * rtol_q * vq[k]);
+        if (!(d <= tol)) {
+            w->check.why = COVARIANCE_DISAGREE;
+            w->check.worst = k;
+            w->check.disagree = vq[k] > 0.0 ? d / vq[k] : INFINITY;
+            return RFBI_EILLCOND;
+        }
+    }
+    return RFBI_OK;
+}
+
+int covariance_checked(covariance_workspace *w, model *mdl, const spectrum_params *sp,
+                       const spectrum_filter *f, int quadrature,
+                       const covariance_quad_opts *opts, double *var)
+{
+    if (!w || !mdl || !sp || !f || !var)
+        return RFBI_EINVAL;
+    covariance_quad_opts o;
+    covariance_quad_opts_default(&o);
+    if (opts)
+        o = *opts;
+    if (!quadrature && o.max_intervals > COVARIANCE_FALLBACK_INTERVALS)
+        o.max_intervals = COVARIANCE_FALLBACK_INTERVALS;
+    const size_t nq = mdl->nq;
+    /* the Lyapunov route's variances: the answer, or the check of the quadrature's */
+    double *vl = quadrature ? w->alt : var, *vq = quadrature ? var : w->alt;
+    const int sl = covariance_lyapunov(w, mdl, f, vl);
+    w->check.why = COVARIANCE_PASSED;
+    w->check.disagree = 0.0;
+    if (sl != RFBI_OK && sl != RFBI_EILLCOND)
+        return sl;
+    if (sl == RFBI_OK && !quadrature)
+        return RFBI_OK;
+    if (sl == RFBI_EILLCOND && !(DBL_EPSILON <= w->check_rtol * w->check.zeta_min)) {
+        w->check.why = COVARIANCE_CONDITION; /* no quadrature can stand in */
+        return RFBI_EILLCOND;
+    }
+    int st = model_build_matrices(mdl);
+    if (st != RFBI_OK)
+        return st;
+    const int sq = covariance_quadrature(w, mdl, sp, &o, vq, NULL);
+    w->check.quadrature = sq;
+    if (sq == RFBI_ENOCONV && sl == RFBI_OK) { /* asked for, not converged: the Lyapunov's */
+        memcpy(var, vl, nq * sizeof(double));
+        return RFBI_OK;
+    }
+    if (sq == RFBI_ENOCONV) {
+        w->check.why = COVARIANCE_ESTIMATE;
+        return RFBI_EILLCOND;
+    }
+    if (sq != RFBI_OK)
+        return sq;
+    if ((st = routes_agree(w, nq, vl, vq, o.rtol)) != RFBI_OK)
+        return st;
+    if (vq != var)
+        memcpy(var, vq, nq * sizeof(double));
+    w->check.route = quadrature || sl == RFBI_EILLCOND ? COVARIANCE_ROUTE_QUADRATURE
+                                                       : w->check.route;
+    if (w->check.route == COVARIANCE_ROUTE_QUADRATURE)
+        w->check_all = 1; /* every output the quadrature's, and agreeing */
+    return RFBI_OK;
+}

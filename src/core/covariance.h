@@ -46,6 +46,71 @@ typedef struct {
     double rel_err;         /* largest estimated relative error of any output */
 } covariance_quad_info;
 
+/* Which route gave a set of variances. */
+typedef enum {
+    COVARIANCE_ROUTE_MODAL = 1,
+    COVARIANCE_ROUTE_SCHUR,
+    COVARIANCE_ROUTE_QUADRATURE
+} covariance_route;
+
+/* Why covariance_checked found no answer it can stand by. */
+typedef enum {
+    COVARIANCE_PASSED = 0,
+    COVARIANCE_ESTIMATE,    /* the Lyapunov route's estimate exceeds its tolerance and the
+                               quadrature did not converge */
+    COVARIANCE_CONDITION,   /* eps / zeta_min exceeds the tolerance: the frequency
+                               response itself, at the least damped resonance, is no
+                               more accurate */
+    COVARIANCE_DISAGREE     /* the routes differ by more than their error estimates */
+} covariance_why;
+
+/*
+ * The exact routes' own check.  A small residual of the Lyapunov equation
+ * does not bound the error of an output formed with cancellation (a story
+ * drift of a superstructure that moves as one block, the base of a nearly
+ * free isolator), so every output is checked: with rho the relative
+ * residual of the equation solved (|A P + P A' + Q|_F over
+ * 2 |A|_F |P|_F + |Q|_F), kappa = omega_max / decay_min the condition of
+ * the Lyapunov operator of a normal A (Golub & Van Loan, 4th ed., 7.6.3:
+ * sep(A, -A') is twice the slowest decay rate) and scale_k =
+ * (sum_s |w_ks| sqrt(P_ss))^2 >= w_k P w_k' the output without cancellation
+ * (Cauchy-Schwarz, P positive semidefinite), the error estimate of output k
+ * is est_k = COVARIANCE_CHECK_SAFETY max(rho, eps) kappa scale_k.  The route passes when
+ * est_k <= rtol var_k for every k.  The default rtol, 2e-7 on a variance
+ * (1e-7 on sigma), is ten times inside the 1e-6 to which the documentation
+ * promises the routes agree.
+ */
+typedef struct {
+    covariance_route route; /* the route whose variances were returned */
+    double omega_max;       /* fastest |lambda| of the system, rad/s */
+    double decay_min;       /* slowest decay rate -Re(lambda), 1/s */
+    double kappa;           /* omega_max / decay_min */
+    double zeta_min;        /* the smallest damping ratio -Re(lambda) / |lambda| of any mode */
+    double residual;        /* rho */
+    double est_rel;         /* the largest est_k / var_k (inf for var_k <= 0) */
+    size_t worst;           /* its output */
+    int quadrature;         /* the quadrature's status when it ran, else -1 */
+    covariance_why why;     /* why no route passed (RFBI_EILLCOND), else COVARIANCE_PASSED */
+    double disagree;        /* COVARIANCE_DISAGREE: the relative difference of output worst */
+} covariance_check;
+
+#define COVARIANCE_CHECK_RTOL 2e-7
+
+/* The factor est_k carries over the first-order estimate: in scans of
+   random configurations against the quadrature (tolerance 1e-12) the
+   estimate fell short of the error by up to a factor 2.0 (the modal
+   route's absolute acceleration of the base, N = 20, xi = 0.003); 8 leaves
+   room for what the scans did not meet. */
+#define COVARIANCE_CHECK_SAFETY 8.0
+
+/* The quadrature's capacity when it stands in for a Lyapunov route that
+   failed its check (covariance_checked): the stand-ins that converge, near
+   the ends of the domain and beyond, take 50 to 200 subintervals (measured);
+   one that needs more is the slowly decaying isolator that no route
+   resolves, which the default capacity, 20000, would take a minute to
+   give up on at N = 50. */
+#define COVARIANCE_FALLBACK_INTERVALS 2000
+
 /* rtol = 1e-10, max_intervals = 20000. */
 void covariance_quad_opts_default(covariance_quad_opts *o);
 
@@ -59,6 +124,24 @@ int covariance_workspace_alloc(size_t n, size_t nq, size_t max_intervals,
 /* NULL-safe. */
 void covariance_workspace_free(covariance_workspace *w);
 
+/* The check's tolerance on a variance (default COVARIANCE_CHECK_RTOL).
+   Errors: RFBI_EINVAL (w NULL, rtol not a positive number). */
+int covariance_workspace_set_rtol(covariance_workspace *w, double rtol);
+
+/* Let the check decide on output k alone (SIZE_MAX, the default: on every
+   output); the others are still estimated and covariance_check_all_passed
+   says whether they passed.  For an iteration that reads one output (the
+   xi_e solve reads sigma_vb), whose final point is then checked whole. */
+void covariance_workspace_check_only(covariance_workspace *w, size_t k);
+
+/* 1 if every output passed at the last exact solve's check, else 0. */
+int covariance_check_all_passed(const covariance_workspace *w);
+
+/* What the last exact solve's check found (after covariance_lyapunov,
+   covariance_lyapunov_schur, _modal or covariance_checked); never fails
+   for a workspace. */
+void covariance_check_get(const covariance_workspace *w, covariance_check *out);
+
 /*
  * var[k] = variance of output k, k < mdl->nq, by the exact (Lyapunov) route:
  * the modal route below for modal damping, else (story damping, or an
@@ -67,11 +150,38 @@ void covariance_workspace_free(covariance_workspace *w);
  * model_build_modes: the modal route reads nothing else, and when the Schur
  * route is taken the model's matrices are completed first
  * (model_build_matrices), which is why mdl is not const.
+ * Every variance is checked (covariance_check): when the modal route's
+ * check fails the Schur route is taken; when the Schur route's fails the
+ * variances are written and RFBI_EILLCOND is returned.
  * Errors: RFBI_EINVAL, RFBI_EUNSTABLE (an eigenvalue of A with real part
- * >= 0: an undamped mode), RFBI_ESING, RFBI_ELAPACK.
+ * >= 0: an undamped mode), RFBI_ESING, RFBI_ELAPACK, RFBI_EILLCOND.
  */
 int covariance_lyapunov(covariance_workspace *w, model *mdl, const spectrum_filter *f,
                         double *var);
+
+/*
+ * The variances by the route asked for (quadrature != 0: the quadrature
+ * with opts, which may be NULL; else covariance_lyapunov), checked so that
+ * a configuration gets one answer, whichever route is asked, or an error:
+ *  - the Lyapunov route always runs (it costs a few per cent of the
+ *    quadrature) with its check; when it passes and the Lyapunov route was
+ *    asked, its variances are the answer;
+ *  - the quadrature runs when asked, or when the Lyapunov route fails its
+ *    check; where both ran, every output must agree within the sum of the
+ *    two error estimates (est_k and 4 rtol var_k), else COVARIANCE_DISAGREE;
+ *    a quadrature standing in for a failed Lyapunov check must also have
+ *    eps / zeta_min <= rtol (COVARIANCE_CONDITION), since the frequency
+ *    response at a resonance of damping ratio zeta is accurate to about
+ *    eps / zeta only;
+ *  - a quadrature asked for that does not converge gives the Lyapunov
+ *    route's variances when they pass their check.
+ * RFBI_EILLCOND when no route stands (covariance_check_get says why).
+ * mdl's matrices are completed when the quadrature needs them.  Never
+ * allocates.  Errors: those of both routes.
+ */
+int covariance_checked(covariance_workspace *w, model *mdl, const spectrum_params *sp,
+                       const spectrum_filter *f, int quadrature,
+                       const covariance_quad_opts *opts, double *var);
 
 /* The same by Bartels-Stewart on the whole balanced state (any damping);
    RFBI_EINVAL for a model without its matrices (model_build_modes). */

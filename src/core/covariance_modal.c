@@ -634,6 +634,130 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
     return RFBI_OK;
 }
 
+/* out = A p for the modal A = A1 + u v' of the comment above: B_a p_a on
+   the diagonal blocks, F_j p_0 = gamma_j e (h' p_0) below the base's, and
+   u (v' p). */
+static void modal_apply(const covariance_workspace *w, const model *mdl, const double *h,
+                        const double *p, double *out)
+{
+    const int iso = mdl->base == MODEL_BASE_ISOLATED;
+    const size_t nb = mdl->n, ns = mdl->ns;
+    double s = 0.0;
+    for (size_t i = 0; i < ns; i++)
+        s += w->vv[i] * p[i];
+    const double hp = iso ? h[0] * p[0] + h[1] * p[1] : 0.0;
+    for (size_t a = 0; a < nb; a++) {
+        const double *B = w->B + 4 * a, x0 = p[2 * a], x1 = p[2 * a + 1];
+        out[2 * a] = B[0] * x0 + B[2] * x1 + w->uu[2 * a] * s;
+        out[2 * a + 1] = B[1] * x0 + B[3] * x1 + w->uu[2 * a + 1] * s;
+        if (iso && a > 0)
+            out[2 * a + 1] += mdl->gamma[a - 1] * hp;
+    }
+}
+
+/* The modal route's check (covariance_check_outputs): the residual of
+   A P + P A' + (b c' + c b') = 0 in modal coordinates (O(ns^2): A is
+   block-sparse plus rank one), the blocks' rates for the condition (the
+   coupling moves the eigenvalues little where the check passes; where it
+   does not, the Schur route, with the exact eigenvalues, decides), and each
+   output's scale from its weights on the modal states. */
+static int modal_check(covariance_workspace *w, const model *mdl, const double *cv,
+                       double *var)
+{
+    const int iso = mdl->base == MODEL_BASE_ISOLATED;
+    const size_t N = mdl->N, nb = mdl->n, ns = mdl->ns, o = iso ? 1 : 0;
+    const double *P = w->P;
+    const double h[2] = {iso ? mdl->k_b / mdl->m_b : 0.0,
+                         iso ? (mdl->c_b + mdl->c_e) / mdl->m_b : 0.0};
+    double *M = w->Tm; /* A P, column by column */
+    for (size_t j = 0; j < ns; j++)
+        modal_apply(w, mdl, h, P + j * ns, M + j * ns);
+    double rr = 0.0, pp = 0.0, cc = 0.0;
+    for (size_t j = 0; j < ns; j++)
+        for (size_t i = 0; i < ns; i++) {
+            const double c = w->bb[i] * cv[j] + cv[i] * w->bb[j];
+            const double r = M[i + j * ns] + M[j + i * ns] + c;
+            rr += r * r;
+            pp += P[i + j * ns] * P[i + j * ns];
+            cc += c * c;
+        }
+    double aa = 0.0, uu = 0.0, vv = 0.0, omax = 0.0, dmin = INFINITY, zmin = 1.0;
+    for (size_t a = 0; a < nb; a++) {
+        const double *B = w->B + 4 * a;
+        aa += B[0] * B[0] + B[1] * B[1] + B[2] * B[2] + B[3] * B[3];
+        if (iso && a > 0)
+            aa += mdl->gamma[a - 1] * mdl->gamma[a - 1] * (h[0] * h[0] + h[1] * h[1]);
+        /* the block's scale is its natural frequency sqrt(a) = |lambda1 lambda2|^(1/2),
+           not an overdamped block's fast root: the route inverts each block in
+           closed form from its own entries, so a block's heavy damping is no
+           perturbation of the others (a normwise Schur form's would be) */
+        double fast, slow;
+        covariance_block_rates(-B[1], -B[3], &fast, &slow);
+        fast = sqrt(-B[1]);
+        if (fast > omax)
+            omax = fast;
+        if (slow < dmin)
+            dmin = slow;
+        const double zeta = -B[3] / (2.0 * fast); /* b / (2 sqrt(a)); 1 and above: real roots */
+        if (zeta < zmin)
+            zmin = zeta;
+    }
+    for (size_t i = 0; i < ns; i++) {
+        uu += w->uu[i] * w->uu[i];
+        vv += w->vv[i] * w->vv[i];
+    }
+    const double den = 2.0 * (sqrt(aa) + sqrt(uu) * sqrt(vv)) * sqrt(pp) + sqrt(cc);
+    const double rho = den > 0.0 ? sqrt(rr) / den : 0.0;
+
+    /* scales: each output's weights on the states times their sigmas */
+    double *sd = w->sd;
+    for (size_t i = 0; i < ns; i++)
+        sd[i] = P[i + i * ns] > 0.0 ? sqrt(P[i + i * ns]) : 0.0;
+    const size_t fy = model_output_first(mdl, 'y'), fv = model_output_first(mdl, 'v');
+    const size_t fa = model_output_first(mdl, 'a'), fd = model_output_first(mdl, 'd');
+    const size_t fx = model_output_first(mdl, 'x');
+    double *S = w->scale;
+    for (size_t i = 0; i < N; i++) {
+        double y = 0.0, v = 0.0, acc = 0.0, d = 0.0;
+        for (size_t j = 0; j < N; j++) {
+            const double ph = fabs(mdl->phi[i + j * N]);
+            const double q = fabs(mdl->phi[i + j * N] - (i > 0 ? mdl->phi[(i - 1) + j * N] : 0.0));
+            const double se = sd[2 * (o + j)], sv = sd[2 * (o + j) + 1];
+            const double wj = mdl->omega[j];
+            y += ph * se;
+            v += ph * sv;
+            acc += ph * (wj * wj * se + 2.0 * mdl->xi[j] * wj * sv);
+            d += q * se;
+        }
+        S[fy + i] = y * y;
+        S[fv + i] = v * v;
+        S[fa + i] = acc * acc;
+        S[fd + i] = d * d;
+    }
+    double V = 0.0, yt = iso ? sd[0] : 0.0;
+    for (size_t j = 0; j < N; j++) {
+        const double wj = mdl->omega[j];
+        V += fabs(mdl->gamma[j]) * (wj * wj * sd[2 * (o + j)] + 2.0 * mdl->xi[j] * wj * sd[2 * (o + j) + 1]);
+        yt += fabs(mdl->phi[(N - 1) + j * N]) * sd[2 * (o + j)];
+    }
+    S[fx] = V * V;
+    if (iso) {
+        S[fy + N] = P[0];
+        S[fv + N] = P[1 + ns];
+        double ab = h[0] * sd[0] + h[1] * sd[1];
+        for (size_t i = 0; i < ns; i++)
+            ab += fabs(w->vv[i]) * sd[i];
+        S[fa + N] = ab * ab;
+        const double vb = mdl->k_b * sd[0] + (mdl->c_b + mdl->c_e) * sd[1];
+        S[fx + 1] = vb * vb;
+        S[fx + 2] = yt * yt;
+    } else {
+        S[fx + 1] = yt * yt;
+    }
+    return covariance_check_outputs(w, mdl->nq, ns, var, rho, omax, dmin, zmin,
+                                    COVARIANCE_ROUTE_MODAL);
+}
+
 int covariance_lyapunov_modal(covariance_workspace *w, const model *mdl,
                               const spectrum_filter *f, double *var)
 {
@@ -712,12 +836,9 @@ int covariance_lyapunov_modal(covariance_workspace *w, const model *mdl,
     } else {
         var[fx + 1] = yt;
     }
-    for (size_t k = 0; k < mdl->nq; k++) {
+    for (size_t k = 0; k < mdl->nq; k++)
         if (!isfinite(var[k]))
             return RFBI_ESING;
-        if (var[k] < 0.0)
-            var[k] = 0.0;
-    }
-    return RFBI_OK;
+    return modal_check(w, mdl, w->ut, var); /* w->ut: the cross-covariance c */
 }
 

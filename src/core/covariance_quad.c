@@ -30,6 +30,12 @@ static const double wg[4] = {
     0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
     0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
 
+/* Rounds of bisection without the worst relative error halving after
+   which the quadrature stops (ENOCONV): a rule that converges halves it in
+   one or two rounds; 16 allows for the rounds that split a peak's
+   neighbourhood before its own intervals. */
+#define QUAD_STALL_ROUNDS 64
+
 typedef struct {
     covariance_workspace *w;
     const model *mdl;
@@ -143,7 +149,8 @@ int covariance_quadrature(covariance_workspace *w, const model *mdl,
         if ((st = quad_rule(&c, i)) != RFBI_OK)
             return st;
 
-    double worst = INFINITY;
+    double worst = INFINITY, best = INFINITY;
+    size_t stalled = 0; /* rounds since the worst error last halved */
     for (;;) {
         memset(w->tot, 0, nq * sizeof(double));
         memset(w->etot, 0, nq * sizeof(double));
@@ -160,6 +167,18 @@ int covariance_quadrature(covariance_workspace *w, const model *mdl,
         }
         if (worst <= o.rtol)
             break;
+        /* Rounding-limited: the error estimate of a converging rule falls by
+           orders of magnitude per bisection of the worst intervals; when it
+           has not halved in QUAD_STALL_ROUNDS rounds, the frequency
+           response's own rounding (near a resonance of decay rate 1e-10 of
+           its frequency, say) is what it measures, and more intervals
+           cannot help (QUADPACK's roundoff detection, ier = 2, does the same) */
+        if (worst <= 0.5 * best) {
+            best = worst;
+            stalled = 0;
+        } else if (++stalled >= QUAD_STALL_ROUNDS) {
+            return RFBI_ENOCONV;
+        }
         /* Bisect every interval whose score is within a factor 8 of the worst. */
         double smax = 0.0;
         for (size_t i = 0; i < ni; i++) {

@@ -55,6 +55,14 @@ struct covariance_workspace {
                                blocks (covariance_modal.c, kf_factor()) */
     double *Y0, *Yl;        /* [ns x nf], [nf x ns x nf] */
     double *Nm;             /* [5 x N x N] output scratch */
+    /* the exact routes' own check (covariance_check) */
+    double *scale, *est;    /* [nq] each output without cancellation; its error estimate */
+    double *sd;             /* [ns] square roots of the covariance's diagonal */
+    double *alt;            /* [nq] the other route's variances (covariance_checked) */
+    double check_rtol;      /* the check's tolerance on a variance */
+    size_t check_only;      /* the one output the check decides on (SIZE_MAX: all) */
+    int check_all;          /* every output passed at the last check */
+    covariance_check check; /* what the last exact solve's check found */
     /* what Kinv's mode pairs and KF's mode blocks were computed for */
     int key_ok, key_filter; /* mode pairs valid; and the mode blocks of KF */
     size_t keyN, key_nf;
@@ -79,5 +87,25 @@ int covariance_modal_solve(covariance_workspace *w, const model *mdl, const spec
    w->U), the eigenvalues into w->wr, w->wi.  Errors: RFBI_ELAPACK,
    RFBI_EUNSTABLE (an eigenvalue not in the open left half-plane). */
 int covariance_schur_structure(covariance_workspace *w, const model *mdl, char jobvs);
+
+/*
+ * The exact routes' own check (covariance.h, covariance_check), shared by the
+ * modal and the Schur routes: given each output's variance var[k] and its
+ * scale w->scale[k] (the variance its terms would add up to without
+ * cancellation), the relative residual rho of the Lyapunov equation solved,
+ * the fastest |lambda|, the slowest decay rate and the smallest damping
+ * ratio of the system's modes, sets
+ *     est_k = COVARIANCE_CHECK_SAFETY max(rho, eps) (omega_max / decay_min) scale_k
+ * and w->check; clamps a negative var[k] of |var[k]| <= est_k to 0.
+ * Returns RFBI_OK when every est_k <= check_rtol var[k] (an output of scale
+ * 0 is exactly 0), else RFBI_EILLCOND (var is written either way).
+ */
+int covariance_check_outputs(covariance_workspace *w, size_t nq, size_t ns, double *var,
+                             double rho, double omega_max, double decay_min, double zeta_min,
+                             int route);
+
+/* The fastest |lambda| and the slowest decay rate -Re(lambda) of the 2 x 2
+   block [0 1; -a -b], a > 0, b > 0, into *fast and *slow. */
+void covariance_block_rates(double a, double b, double *fast, double *slow);
 
 #endif

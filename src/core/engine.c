@@ -28,6 +28,7 @@ struct engine {
     int psd_locked;
     size_t psd_nq;
     double psd_mb;       /* base mass of a locked isolator's PSD rows */
+    double check_rtol;   /* the covariance check's tolerance (0: its default) */
 };
 
 int engine_alloc(engine **out)
@@ -111,7 +112,17 @@ static int engine_size(engine *e, size_t N)
         return st;
     }
     e->N = N;
-    return RFBI_OK;
+    return covariance_workspace_set_rtol(e->cw,
+                                         e->check_rtol > 0.0 ? e->check_rtol : COVARIANCE_CHECK_RTOL);
+}
+
+int engine_set_check_rtol(engine *e, double rtol)
+{
+    if (!e || !(rtol >= 0.0) || !isfinite(rtol))
+        return RFBI_EINVAL;
+    e->check_rtol = rtol;
+    return e->cw ? covariance_workspace_set_rtol(e->cw, rtol > 0.0 ? rtol : COVARIANCE_CHECK_RTOL)
+                 : RFBI_OK;
 }
 
 static int engine_filter(engine *e, const spectrum_params *sp)
@@ -129,9 +140,9 @@ static int engine_filter(engine *e, const spectrum_params *sp)
 
 static int variances(engine *e, const problem *c, model *m, double *var)
 {
-    if (c->method == PROBLEM_QUADRATURE)
-        return covariance_quadrature(e->cw, m, &e->sp, NULL, var, NULL);
-    return covariance_lyapunov(e->cw, m, &e->filt, var);
+    /* the route asked for, checked; the other where it fails its check */
+    return covariance_checked(e->cw, m, &e->sp, &e->filt, c->method == PROBLEM_QUADRATURE, NULL,
+                              var);
 }
 
 /* Build m for p: the modal description only when the variances come by the
@@ -239,6 +250,8 @@ int engine_sigma(engine *e, const problem *p, engine_result *info, double *sigma
     if (!e || !p || !info || !sigma)
         return RFBI_EINVAL;
     int st = engine_setup(e, p, info, sigma);
+    if (e->cw)
+        covariance_check_get(e->cw, &info->check);
     if (st != RFBI_OK)
         return st;
     for (size_t k = 0; k < info->nq; k++)

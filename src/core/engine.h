@@ -12,6 +12,7 @@
 
 #include "core/problem.h"
 #include "core/model.h"
+#include "core/covariance.h"
 
 #include <stddef.h>
 
@@ -27,10 +28,18 @@ typedef struct {
     double mu_lock;            /* locking threshold (INFINITY: never) */
     double sigma_g;            /* RMS ground acceleration, m/s^2 (INFINITY: white) */
     double mu;                 /* the friction coefficient mu' when have_mu (else 0) */
+    covariance_check check;    /* the last variance solve's check (covariance.h): the
+                                  route that answered, or why none passed */
 } engine_result;
 
 /* Errors: RFBI_ENOMEM. */
 int engine_alloc(engine **out);
+
+/* The tolerance of the covariance check (covariance.h, covariance_check) for
+   every later computation of e; 0 restores COVARIANCE_CHECK_RTOL.  Only a
+   caller with a check of its own widens it (the Eq. (8) query, whose
+   closed form is its check, outside the domain).  Errors: RFBI_EINVAL. */
+int engine_set_check_rtol(engine *e, double rtol);
 /* NULL-safe. */
 void engine_free(engine *e);
 

@@ -19,6 +19,8 @@ typedef enum {
     RFBI_ELAPACK,     /* LAPACK reported an illegal argument or a failure */
     RFBI_EIO,         /* a file could not be read or written */
     RFBI_EFORMAT,     /* input text is malformed (config, record, template) */
+    RFBI_EILLCOND,    /* a result's own error estimate exceeds its tolerance, and no
+                         other route passed its check */
     RFBI_NSTATUS      /* number of codes; not a status */
 } rfbi_status;
 

@@ -6,6 +6,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 void linearize_opts_default(linearize_opts *o)
@@ -39,10 +40,14 @@ static int h_eval(h_ctx *c, double x, double *g)
                                                   : model_build_modes(c->iso, &c->p);
     if (st != RFBI_OK)
         return st;
-    if (c->o->method == LINEARIZE_QUADRATURE)
-        st = covariance_quadrature(c->w, c->iso, c->sp, &c->o->quad, c->var, NULL);
-    else
-        st = covariance_lyapunov(c->w, c->iso, c->f, c->var);
+    /* either route, checked on sigma_vb, the one output the solve reads (the
+       others, at a heavily damped trial point, may fail a check they need
+       not pass: the root is checked whole, linearize_solve), the other
+       route where the first fails */
+    covariance_workspace_check_only(c->w, model_output_first(c->iso, 'v') + c->iso->N);
+    st = covariance_checked(c->w, c->iso, c->sp, c->f, c->o->method == LINEARIZE_QUADRATURE,
+                            &c->o->quad, c->var);
+    covariance_workspace_check_only(c->w, SIZE_MAX);
     if (st != RFBI_OK)
         return st;
     c->evals++;
@@ -176,6 +181,23 @@ static int root_solve(h_ctx *c, const spectrum_params *sp, double *root)
     return RFBI_OK;
 }
 
+/* The root's variances checked whole: when an output other than sigma_vb
+   failed its check at the last evaluation (which was at x), x's variances
+   again with every output checked (covariance_checked: the other route, or
+   RFBI_EILLCOND). */
+static int root_check(h_ctx *c, double x)
+{
+    if (covariance_check_all_passed(c->w))
+        return RFBI_OK;
+    c->p.xi_e = x;
+    int st = c->o->method == LINEARIZE_QUADRATURE ? model_build(c->iso, &c->p)
+                                                  : model_build_modes(c->iso, &c->p);
+    if (st == RFBI_OK)
+        st = covariance_checked(c->w, c->iso, c->sp, c->f, c->o->method == LINEARIZE_QUADRATURE,
+                                &c->o->quad, c->var);
+    return st;
+}
+
 int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const model_params *p,
                     const spectrum_params *sp, const spectrum_filter *f, double mu,
                     const linearize_opts *opts, double *var, linearize_result *out)
@@ -217,6 +239,8 @@ int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const mod
     if (mu == 0.0) { /* xi_e = 0 exactly */
         double g;
         st = h_eval(&c, 0.0, &g);
+        if (st == RFBI_OK)
+            st = root_check(&c, 0.0);
         if (st == RFBI_OK) {
             out->xi_e = 0.0;
             out->sigma_vb = c.sigma_vb;
@@ -232,6 +256,8 @@ int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const mod
 
     double x = 0.0;
     if ((st = root_solve(&c, sp, &x)) != RFBI_OK)
+        goto done;
+    if ((st = root_check(&c, x)) != RFBI_OK)
         goto done;
     out->xi_e = x;
     out->sigma_vb = c.sigma_vb;

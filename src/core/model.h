@@ -196,6 +196,11 @@ void model_state_outputs(const model *mdl, const double *q, const double *v, con
 /* Index of the first output of each kind in the output order above. */
 size_t model_output_first(const model *mdl, char kind /* 'y','v','a','d'; 'x': V, Vb, yt */);
 
+/* The largest superstructure damping ratio the configuration accepts (a
+   critically damped mode; the domain of problem.h's keys, for the ratios
+   that are not one of its fields). */
+#define MODEL_XI_MAX 1.0
+
 /* Fill p with MODEL.md's figure defaults (N = 5, set A, Ts = 0.5 s,
    Tb = 2 s, xi_b = xi_e = 0.10, alpha = 1, modal, total, isolated). */
 void model_params_default(model_params *p);

@@ -10,21 +10,63 @@
 /* S0 is keyed in Table 1's cm^2/s^3; the spectrum holds m^2/s^3 */
 #define CM2_TO_M2 1e-4
 
-enum { POS, NONNEG };
-
+/* The domain of each field: lo < x (lo_open) or lo <= x, and x <= hi.  The
+   bounds are where rfbi's sigma is checked (covariance.h, covariance_check:
+   every answer inside is accurate to its tolerance or an ill-conditioned
+   error), with room around the paper's ranges (Ts 0.05-5 s, Tb 1-6 s, xi_b
+   0-0.5, mu' 0-0.3, alpha 0.2-5, Table 1's spectra) for studies beyond it;
+   the ends are round numbers inside which a scan of the whole domain
+   (tests/test_engine.c) finds both routes answering alike but for the
+   isolator without damping; a wider first choice (Ts from 1e-3 s, Tb to
+   1000 s, alpha 0.01 to 100) met refusals at its ends (an isolator period
+   of minutes under a building of 100 times its mass), where the model no
+   longer describes a building on an isolator. */
 static const struct {
     const char *name;
-    int domain;
+    double lo, hi;
+    int lo_open;
+    const char *unit;
 } params[PROBLEM_NPARAMS] = {
-    [PROBLEM_TS] = {"Ts", POS},       [PROBLEM_TB] = {"Tb", POS},
-    [PROBLEM_XI_B] = {"xi_b", NONNEG}, [PROBLEM_XI_E] = {"xi_e", NONNEG},
-    [PROBLEM_MU] = {"mu", NONNEG},    [PROBLEM_ALPHA] = {"alpha", POS},
-    [PROBLEM_G0] = {"G0", POS},       [PROBLEM_S0] = {"S0", POS},
-    [PROBLEM_FC] = {"fc", POS},       [PROBLEM_XI_C] = {"xi_c", POS},
-    [PROBLEM_FG] = {"fg", POS},       [PROBLEM_XI_G] = {"xi_g", NONNEG},
-    [PROBLEM_FM] = {"fm", POS},       [PROBLEM_XI_M] = {"xi_m", POS},
-    [PROBLEM_MU_NORM] = {"mu_norm", NONNEG},
+    [PROBLEM_TS] = {"Ts", 0.01, 10.0, 0, "s"},
+    [PROBLEM_TB] = {"Tb", 0.5, 20.0, 0, "s"},
+    [PROBLEM_XI_B] = {"xi_b", 0.0, 1.0, 0, ""},
+    [PROBLEM_XI_E] = {"xi_e", 0.0, 10.0, 0, ""},
+    [PROBLEM_MU] = {"mu", 0.0, 0.5, 0, ""},
+    [PROBLEM_ALPHA] = {"alpha", 0.1, 10.0, 0, ""},
+    [PROBLEM_G0] = {"G0", 0.0, 1e6, 1, "m^2/s^3"},
+    [PROBLEM_S0] = {"S0", 0.0, 1e8, 1, "cm^2/s^3"},
+    [PROBLEM_FC] = {"fc", 1e-3, 100.0, 0, "Hz"},
+    [PROBLEM_XI_C] = {"xi_c", 1e-3, 10.0, 0, ""},
+    [PROBLEM_FG] = {"fg", 1e-3, 100.0, 0, "Hz"},
+    [PROBLEM_XI_G] = {"xi_g", 0.0, 10.0, 0, ""},
+    [PROBLEM_FM] = {"fm", 1e-3, 100.0, 0, "Hz"},
+    [PROBLEM_XI_M] = {"xi_m", 1e-3, 10.0, 0, ""},
+    [PROBLEM_MU_NORM] = {"mu_norm", 0.0, 100.0, 0, ""},
 };
+
+int problem_param_domain(problem_param param, double *lo, double *hi, int *lo_open,
+                         const char **unit)
+{
+    if ((unsigned)param >= PROBLEM_NPARAMS)
+        return RFBI_EINVAL;
+    if (lo)
+        *lo = params[param].lo;
+    if (hi)
+        *hi = params[param].hi;
+    if (lo_open)
+        *lo_open = params[param].lo_open;
+    if (unit)
+        *unit = params[param].unit;
+    return RFBI_OK;
+}
+
+int problem_param_in_domain(problem_param param, double value)
+{
+    if ((unsigned)param >= PROBLEM_NPARAMS || !isfinite(value))
+        return 0;
+    const double lo = params[param].lo;
+    return (params[param].lo_open ? value > lo : value >= lo) && value <= params[param].hi;
+}
 
 const char *problem_param_name(problem_param param)
 {
@@ -82,7 +124,7 @@ int problem_set(problem *p, problem_param param, double value)
 {
     if (p && param == PROBLEM_MU_NORM) {
         double sg;
-        if (!isfinite(value) || !(value >= 0.0))
+        if (!problem_param_in_domain(param, value))
             return RFBI_EINVAL;
         const int st = sigma_ag(p, &sg);
         if (st != RFBI_OK)
@@ -92,9 +134,7 @@ int problem_set(problem *p, problem_param param, double value)
         return RFBI_OK;
     }
     double *f = p ? field(p, param) : NULL;
-    if (!f || !isfinite(value))
-        return RFBI_EINVAL;
-    if (params[param].domain == POS ? !(value > 0.0) : !(value >= 0.0))
+    if (!f || !problem_param_in_domain(param, value))
         return RFBI_EINVAL;
     *f = param == PROBLEM_S0 ? value * CM2_TO_M2 : value;
     if (param == PROBLEM_MU)

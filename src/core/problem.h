@@ -45,8 +45,24 @@ const char *problem_param_name(problem_param param);
 int problem_param_find(const char *name, problem_param *out);
 
 /*
- * Set param to value (units of its key, above): Ts, Tb, alpha, G0, S0, fc,
- * xi_c, fm, xi_m must be > 0; xi_b, xi_e, mu, xi_g, mu_norm >= 0.  Setting
+ * The domain of param (units of its key): lo < value (lo_open) or
+ * lo <= value, and value <= hi; unit "" for a ratio.  Each output may be
+ * NULL.  Inside it every sigma is checked (covariance.h): accurate to the
+ * check's tolerance, or an ill-conditioned error.  Ts 0.01..10 s,
+ * Tb 0.5..20 s, xi_b 0..1, xi_e 0..10, mu 0..0.5, alpha 0.1..10,
+ * G0 (0, 1e6] m^2/s^3, S0 (0, 1e8] cm^2/s^3, fc fg fm 0.001..100 Hz,
+ * xi_c xi_m 0.001..10, xi_g 0..10, mu_norm 0..100.
+ * Errors: RFBI_EINVAL (no such param).
+ */
+int problem_param_domain(problem_param param, double *lo, double *hi, int *lo_open,
+                         const char **unit);
+
+/* 1 if value is finite and inside param's domain, else 0. */
+int problem_param_in_domain(problem_param param, double value);
+
+/*
+ * Set param to value (units of its key, above), inside its domain
+ * (problem_param_domain).  Setting
  * mu sets have_mu.  mu_norm is the normalized friction mu' g / sigma_ag
  * (MODEL.md, "Intensity"): it sets mu = mu_norm sigma_ag / g with sigma_ag
  * the RMS ground acceleration of p's spectrum as it stands (so set the

@@ -117,8 +117,8 @@ static int sweep_task(void *ctx, void *ws, size_t i)
     int st = sweep_grid_problem(j->base, j->axes, j->n, k, &p, NULL);
     if (st == RFBI_OK)
         st = engine_sigma(ws, &p, &r, j->sigma + k * j->nq);
-    if (st == RFBI_OK && j->info)
-        j->info[k] = r;
+    if (j->info && (st == RFBI_OK || st == RFBI_EILLCOND))
+        j->info[k] = r; /* an ill-conditioned point's check says why */
     return st;
 }
 

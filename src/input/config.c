@@ -35,7 +35,7 @@ static const struct {
     [K_TS] = {"Ts", 1, "fixed-base fundamental period, s (default 0.5)"},
     [K_TB] = {"Tb", 1, "isolator period 2 pi / w_b, s (default 2.0)"},
     [K_XI] = {"xi", 0, "superstructure damping: A, B (Table 2) or a comma list of N ratios, "
-                       "or one ratio for all (default A)"},
+                       "or one ratio for all (default A) [domain 0..1]"},
     [K_XI_B] = {"xi_b", 1, "rubber damping ratio (default 0.10)"},
     [K_XI_E] = {"xi_e", 1, "equivalent friction damping ratio (default 0.10; exclusive with mu)"},
     [K_MU] = {"mu", 1, "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
@@ -119,7 +119,8 @@ const char *config_help(void)
         return buf;
     size_t off = 0;
     for (int i = 0; i < K_COUNT && off < sizeof buf; i++) {
-        int w = snprintf(buf + off, sizeof buf - off, "  %-8s %s\n", keys[i].name, keys[i].help);
+        int w = snprintf(buf + off, sizeof buf - off, "  %-8s %s\n", keys[i].name,
+                         config_key_help(keys[i].name));
         if (w < 0)
             break;
         off += (size_t)w;
@@ -129,8 +130,21 @@ const char *config_help(void)
 
 const char *config_key_help(const char *key)
 {
+    static char with_domain[K_COUNT][320];
     const int i = key ? key_index(key) : -1;
-    return i >= 0 ? keys[i].help : NULL;
+    if (i < 0)
+        return NULL;
+    problem_param pp;
+    double lo, hi;
+    int open;
+    const char *unit;
+    if (problem_param_find(key, &pp) != RFBI_OK ||
+        problem_param_domain(pp, &lo, &hi, &open, &unit) != RFBI_OK)
+        return keys[i].help;
+    if (!with_domain[i][0])
+        snprintf(with_domain[i], sizeof with_domain[i], "%s [domain %s%g..%g%s%s]", keys[i].help,
+                 open ? "above " : "", lo, hi, unit[0] ? " " : "", unit);
+    return with_domain[i];
 }
 
 void config_default(config *c)
@@ -205,6 +219,17 @@ static int num(const char *key, const char *value, int domain, double *out, char
     double x;
     if (!parse_double(value, &x))
         return fail(err, errlen, "key '%s': value '%s' is not a number", key, value);
+    problem_param pp;
+    if (problem_param_find(key, &pp) == RFBI_OK && !problem_param_in_domain(pp, x)) {
+        double lo, hi;
+        int open;
+        const char *unit;
+        problem_param_domain(pp, &lo, &hi, &open, &unit);
+        return fail(err, errlen,
+                    "key '%s': value '%s' is outside its domain %s%g..%g%s%s (where rfbi's "
+                    "sigma is checked accurate)",
+                    key, value, open ? "above " : "", lo, hi, unit[0] ? " " : "", unit);
+    }
     if (domain == POS && !(x > 0.0))
         return fail(err, errlen, "key '%s': value '%s' must be > 0", key, value);
     if (domain == NONNEG && !(x >= 0.0))
@@ -249,8 +274,11 @@ static int parse_xi(config *c, const char *value, char *err, size_t errlen)
         double x;
         if (!parse_double(tok, &x))
             return fail(err, errlen, "key 'xi': '%s' is not a number", tok);
-        if (!(x >= 0.0))
-            return fail(err, errlen, "key 'xi': damping ratio '%s' must be >= 0", tok);
+        if (!(x >= 0.0) || !(x <= MODEL_XI_MAX))
+            return fail(err, errlen,
+                        "key 'xi': damping ratio '%s' is outside its domain 0..%g (where rfbi's "
+                        "sigma is checked accurate)",
+                        tok, MODEL_XI_MAX);
         if (n >= MODEL_N_MAX)
             return fail(err, errlen, "key 'xi': more than %d ratios", MODEL_N_MAX);
         c->xi_list[n++] = x;

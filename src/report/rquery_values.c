@@ -74,14 +74,21 @@ int rquery_psd_entry(rquery *q, const char *name, const char *keys, const double
 /* Eq. (8) (MODEL.md): with a white input of two-sided intensity G0 the
    linearized base velocity has the closed form
      sigma_vb = (sqrt((2/pi) b^2 mu^2 g^2 + 8 xi_b w_b pi b G0) - sqrt(2/pi) b mu g) / (4 xi_b w_b),
-   b = M_t / m_ref; the relative difference of the general solver's (Lyapunov)
-   sigma_vb from it. */
+   b = M_t / m_ref, for a rigid superstructure; the relative difference of
+   the general solver's (Lyapunov) sigma_vb from it.  The superstructure is
+   made rigid here, Ts = 1e-6 s, far below the keys' domain (at its 1e-3 s
+   the flexibility still moves sigma_vb by 1e-5), with the covariance
+   check's tolerance widened for this one computation: the closed form is
+   its check. */
+#define EQ8_TS 1e-6
+#define EQ8_CHECK_RTOL 1e-2
 int rquery_eq8(rquery *q, const char *keys, double *out, char *err, size_t errlen)
 {
     int st = rquery_make_config(q->c, keys, q->pt, err, errlen);
     if (st != RFBI_OK)
         return st;
-    const config *c = q->c;
+    config *c = q->c;
+    c->prob.model.Ts = EQ8_TS;
     if (c->prob.spectrum.kind != SPECTRUM_WHITE || !c->prob.have_mu || c->prob.model.base != MODEL_BASE_ISOLATED) {
         snprintf(err, errlen, "needs input=white, mu= and the isolated base");
         return RFBI_EINVAL;
@@ -90,7 +97,11 @@ int rquery_eq8(rquery *q, const char *keys, double *out, char *err, size_t errle
     double *sigma = malloc(rquery_nq_of(c) * sizeof *sigma);
     if (!sigma)
         return RFBI_ENOMEM;
-    if ((st = engine_sigma(q->e, &c->prob, &r, sigma)) == RFBI_OK) {
+    st = engine_set_check_rtol(q->e, EQ8_CHECK_RTOL);
+    if (st == RFBI_OK)
+        st = engine_sigma(q->e, &c->prob, &r, sigma);
+    engine_set_check_rtol(q->e, 0.0);
+    if (st == RFBI_OK) {
         const long k = rquery_output_index(c, "vb");
         const double mb = 1.0 / c->prob.model.alpha, Mt = mb + (double)c->prob.model.n_stories;
         const double b = c->prob.model.mref == MODEL_MREF_TOTAL ? 1.0 : Mt / mb;

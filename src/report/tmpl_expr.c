@@ -286,7 +286,10 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
     return RFBI_OK;
 }
 
-static int parse_primary(ev *e, val *out)
+static int parse_primary(ev *e, val *out);
+
+/* A primary, uncounted: parse_primary counts it. */
+static int primary_body(ev *e, val *out)
 {
     const tok *k = peek(e);
     const size_t off = k->off;
@@ -381,6 +384,23 @@ static int parse_primary(ev *e, val *out)
     return tmpl_fail(e, RFBI_EINVAL, off, "unknown function or name '%s'", name);
 }
 
+/* primary_body with the nesting counted, as parse_unary and parse_not are:
+   every recursive form (abs, sqrt, parentheses, maxof, a call's or an
+   aggregate's arguments) passes through here, so no nest of them, however
+   written, goes deeper than TMPL_DEPTH_MAX frames (issue #27: 463 nested
+   abs overflowed the stack). */
+static int parse_primary(ev *e, val *out)
+{
+    if (++e->depth > TMPL_DEPTH_MAX) {
+        e->depth--;
+        return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
+                         TMPL_DEPTH_MAX / 3);
+    }
+    const int st = primary_body(e, out);
+    e->depth--;
+    return st;
+}
+
 static int parse_unary(ev *e, val *out);
 
 static int unary_body(ev *e, val *out)
@@ -409,7 +429,7 @@ static int parse_unary(ev *e, val *out)
     if (++e->depth > TMPL_DEPTH_MAX) {
         e->depth--;
         return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
-                         TMPL_DEPTH_MAX / 2);
+                         TMPL_DEPTH_MAX / 3);
     }
     const int st = unary_body(e, out);
     e->depth--;
@@ -532,7 +552,7 @@ static int parse_not(ev *e, val *out)
     if (++e->depth > TMPL_DEPTH_MAX) {
         e->depth--;
         return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
-                         TMPL_DEPTH_MAX / 2);
+                         TMPL_DEPTH_MAX / 3);
     }
     const int st = not_body(e, out);
     e->depth--;

@@ -32,7 +32,9 @@
 #define TMPL_NAME_MAX 64
 #define TMPL_SWEEP_MAX 100000
 #define TMPL_TABLE_COLS 24
-#define TMPL_DEPTH_MAX 128 /* nested unary and not levels: two a parenthesis */
+#define TMPL_NUMBER_MAX 128 /* a formatted number's characters, and one more: refused */
+#define TMPL_INT_MAX 9007199254740992.0 /* 2^53: the doubles %d prints exactly */
+#define TMPL_DEPTH_MAX 192 /* nested not, unary and primary levels: three a parenthesis, one an abs */
 
 typedef enum { T_END = 0, T_NUM, T_ID, T_KV, T_SET, T_STR, T_OP, T_PIPE, T_FMT } ttype;
 

@@ -206,7 +206,7 @@ int tmpl_fmt_ok(const char *f)
    else 4 significant digits); a true minus sign, and no "-0". */
 void tmpl_fmt_number(double v, const char *f, char *out, size_t size)
 {
-    char buf[128];
+    char buf[TMPL_NUMBER_MAX + 1];
     if (f && f[strlen(f) - 1] == 'd') {
         char ff[32];
         snprintf(ff, sizeof ff, "%.*slld", (int)(strlen(f) - 1), f);
@@ -395,6 +395,7 @@ int tmpl_apply_filters(ev *e, val *v, char *out, size_t size)
     const char *fmt = NULL;
     char fbuf[32], suffix[TMPL_SHOWN_MAX] = "";
     int changed = 0;
+    size_t fmt_off = peek(e)->off;
     while (peek(e)->t == T_PIPE) {
         e->pos++;
         changed = changed || peek(e)->t != T_STR;
@@ -408,6 +409,7 @@ int tmpl_apply_filters(ev *e, val *v, char *out, size_t size)
         } else if (v->str) {
             return tmpl_fail(e, RFBI_EINVAL, k->off, "filter '%s' on a text value", t);
         } else if (k->t == T_FMT) {
+            fmt_off = k->off;
             if (!tmpl_fmt_ok(t) || strlen(t) >= sizeof fbuf)
                 return tmpl_fail(e, RFBI_EFORMAT, k->off,
                             "bad format '%s' (one of %%[flags][width][.prec]f, e, g, E, G or d)",
@@ -435,12 +437,26 @@ int tmpl_apply_filters(ev *e, val *v, char *out, size_t size)
     if (peek(e)->t != T_END)
         return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "unexpected '%.*s'", (int)peek(e)->n,
                     peek(e)->s);
-    if (v->str)
+    if (v->str) {
         snprintf(out, size, "%s%s", v->text, suffix);
-    else if (v->disp && !fmt && !changed)
+    } else if (v->disp && !fmt && !changed) {
         snprintf(out, size, "%s%s", v->shown, suffix);
-    else {
+    } else {
+        /* a number reaches the page whole and as itself, or the template
+           says why (issue #27: 1e19 | %d printed -9223372036854775808, 1e300
+           | %99.99f was cut, 1e308*10 printed inf) */
+        if (!isfinite(v->v))
+            return tmpl_fail(e, RFBI_EINVAL, fmt_off, "the value is %s, not a number to print",
+                             isnan(v->v) ? "not defined (NaN)" : "infinite (an overflow)");
+        if (fmt && fmt[strlen(fmt) - 1] == 'd' && !(fabs(v->v) <= TMPL_INT_MAX))
+            return tmpl_fail(e, RFBI_EINVAL, fmt_off,
+                             "%.6g is beyond what %s prints exactly (|value| up to 2^53)", v->v,
+                             fmt);
         tmpl_fmt_number(v->v, fmt, out, size);
+        if (strlen(out) >= TMPL_NUMBER_MAX)
+            return tmpl_fail(e, RFBI_EINVAL, fmt_off,
+                             "the number printed with %s is longer than %d characters", fmt ? fmt : "the default format",
+                             TMPL_NUMBER_MAX - 1);
         snprintf(out + strlen(out), size - strlen(out), "%s", suffix);
     }
     return RFBI_OK;
