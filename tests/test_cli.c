@@ -9,6 +9,8 @@
  */
 #include "testutil.h"
 
+#include <sys/stat.h>
+
 static const char *tmp_ini(const char *text)
 {
     static char path[64];
@@ -643,6 +645,83 @@ static void test_an_ill_conditioned_configuration_exits_1_saying_why(void **stat
     run_free(&r);
 }
 
+static void test_the_report_writes_regular_files_standard_output_or_nothing(void **state)
+{
+    (void)state;
+    /* issue #27: --out NODE replaced a device node or a link with a regular
+       file; now '-' is standard output, a link is written through to its
+       target (and stays a link), and a device, FIFO or directory is refused
+       before any work, exit 2, the node untouched */
+    const char *tmpl = "/tmp/rfbi-out-test.md.in";
+    FILE *f = fopen(tmpl, "w");
+    assert_non_null(f);
+    fputs("Two is {{1 + 1}}.\n", f);
+    fclose(f);
+    run_result r = run_rfbi((const char *[]){"report", "--template", tmpl, "--out", "-",
+                                             "figures/fig2.ini", NULL});
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "Two is 2.\n");
+    run_free(&r);
+    const char *fifo = "/tmp/rfbi-out-test.fifo";
+    remove(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    const char *nodes[3] = {"/dev/null", fifo, "/tmp"};
+    for (int i = 0; i < 3; i++) {
+        expect_input_error((const char *[]){"report", "--template", tmpl, "--out", nodes[i],
+                                            "figures/fig2.ini", NULL},
+                           "not a regular file", nodes[i]);
+        struct stat st;
+        assert_int_equal(stat(nodes[i], &st), 0);
+        assert_false(S_ISREG(st.st_mode));
+    }
+    remove(fifo);
+    const char *target = "/tmp/rfbi-out-test-target.md", *link = "/tmp/rfbi-out-test-link.md";
+    remove(link);
+    f = fopen(target, "w");
+    assert_non_null(f);
+    fputs("old\n", f);
+    fclose(f);
+    assert_int_equal(symlink(target, link), 0);
+    r = run_rfbi((const char *[]){"report", "--template", tmpl, "--out", link,
+                                  "figures/fig2.ini", NULL});
+    assert_int_equal(r.status, 0);
+    run_free(&r);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    char buf[64] = "";
+    f = fopen(target, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(buf, sizeof buf, f));
+    fclose(f);
+    assert_string_equal(buf, "Two is 2.\n");
+    remove(link);
+    remove(target);
+    remove(tmpl);
+}
+
+static void test_help_and_version_to_a_full_device_exit_1_saying_so(void **state)
+{
+    (void)state;
+    /* issue #27: --help, --version and sigma --help to /dev/full exited 0 */
+    const char *bin = getenv("RFBI_BIN") ? getenv("RFBI_BIN") : "build/rfbi";
+    const char *args[3] = {"--help", "--version", "sigma --help"};
+    for (int i = 0; i < 3; i++) {
+        char sh[512];
+        snprintf(sh, sizeof sh, "%s %s > /dev/full 2> /tmp/rfbi-full.err", bin, args[i]);
+        const int st = system(sh);
+        assert_true(WIFEXITED(st));
+        assert_int_equal(WEXITSTATUS(st), 1);
+        FILE *f = fopen("/tmp/rfbi-full.err", "r");
+        char line[256] = "";
+        assert_non_null(f);
+        assert_non_null(fgets(line, sizeof line, f));
+        fclose(f);
+        assert_non_null(strstr(line, "cannot write to standard output"));
+    }
+    remove("/tmp/rfbi-full.err");
+}
+
 static void test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow(void **state)
 {
     (void)state;
@@ -735,6 +814,8 @@ int main(void)
         cmocka_unit_test(test_a_numerical_failure_exits_1_saying_why_and_leaks_nothing),
         cmocka_unit_test(test_a_value_outside_the_checked_domain_exits_2_naming_the_domain),
         cmocka_unit_test(test_an_ill_conditioned_configuration_exits_1_saying_why),
+        cmocka_unit_test(test_the_report_writes_regular_files_standard_output_or_nothing),
+        cmocka_unit_test(test_help_and_version_to_a_full_device_exit_1_saying_so),
         cmocka_unit_test(test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow),
         cmocka_unit_test(test_an_option_given_twice_exits_2),
         cmocka_unit_test(test_the_records_folder_comes_from_the_environment_when_it_names_one),

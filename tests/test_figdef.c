@@ -89,6 +89,18 @@ static void test_bad_definitions_name_the_line_and_the_key(void **state)
     expect_bad("[figure]\nid = f\n[p]\ntol_data = x\n", RFBI_EFORMAT, 4, "'tol_data'");
     expect_bad("[figure]\nid = f\nthis is not ini\n", RFBI_EFORMAT, 3, "malformed");
     expect_bad("[p]\nkind = psd\n", RFBI_EFORMAT, 0, "id");
+    /* at load, at their line, not after the computation (issue #27) */
+    const struct {
+        const char *line, *why;
+    } late[] = {{"curve = Ts=1 | see {/x}", "font change"},
+                {"curve = Ts=1 | a @ b", "operators"},
+                {"title = x_{open", "left open"},
+                {"ylabel = a } b", "closes nothing"},
+                {"over = nosuch", "'over'"}};
+    for (size_t i = 0; i < sizeof late / sizeof late[0]; i++) {
+        snprintf(text, sizeof text, "%s%s\n", head, late[i].line);
+        expect_bad(text, RFBI_EFORMAT, 9, late[i].why);
+    }
     figdef_file *f = malloc(sizeof *f);
     int line;
     assert_int_equal(figdef_load("/nonexistent/fig.ini", f, &line, err, sizeof err), RFBI_EIO);

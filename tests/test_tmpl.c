@@ -10,6 +10,8 @@
  * text with no change to C, twice, byte for byte.
  */
 #include "core/spectrum.h"
+#include "core/sbuf.h"
+#include "report/tmpl.h"
 #include "testutil.h"
 
 #include <sys/stat.h>
@@ -625,6 +627,94 @@ static void test_the_inputs_the_fuzzer_found_are_errors_not_crashes(void **state
     run_free(&r);
 }
 
+/* s through Debian's pandoc from Markdown to format (latex, gfm, plain) */
+static char *pandoc_to(const char *md, const char *format)
+{
+    const char *in = "/tmp/rfbi-caption-test.md";
+    FILE *f = fopen(in, "w");
+    assert_non_null(f);
+    fputs(md, f);
+    fclose(f);
+    char cmd[256];
+    snprintf(cmd, sizeof cmd, "pandoc -f markdown -t %s %s", format, in);
+    FILE *pp = popen(cmd, "r");
+    assert_non_null(pp);
+    size_t cap = 1 << 16, len = 0;
+    char *out = malloc(cap);
+    assert_non_null(out);
+    size_t n;
+    while ((n = fread(out + len, 1, cap - 1 - len, pp)) > 0)
+        len += n;
+    out[len] = '\0';
+    assert_int_equal(pclose(pp), 0);
+    return out;
+}
+
+/* 1 if s holds pat not preceded by a backslash (GFM's escape): markup */
+static int has_unescaped(const char *s, const char *pat)
+{
+    for (const char *p = strstr(s, pat); p; p = strstr(p + 1, pat))
+        if (p == s || p[-1] != '\\')
+            return 1;
+    return 0;
+}
+
+static void test_a_hostile_caption_reaches_latex_and_gfm_as_text_only(void **state)
+{
+    (void)state;
+    /* issue #27: a figure title reached the LaTeX raw (\protect\input{FILE}
+       printed FILE) and broke out of its image link in the GFM report; each
+       hostile title below, through tmpl_caption and Debian's pandoc, leaves
+       no command, link, image or HTML, and its text reads as written */
+    const char *hostile[] = {
+        "a \\protect\\input{/etc/hostname} b",
+        "second ](https://example.org/x.png){#id width=100%} third",
+        "$\\input{/etc/hostname}$ and $$x$$",
+        "\u03c3_{\\input{/etc/hostname}} of the base",
+        "<img src=x onerror=alert(1)> &lt;b&gt;",
+        "[link](http://example.org) ![image](x.png)",
+        "\\write18{ls} \\iffalse 50 % \\fi",
+        "*emph* __strong__ `code` ~~gone~~ ^sup^ x_{y}^{2}",
+        "}{ {{sigma y5}} # heading | a | b |",
+    };
+    for (size_t i = 0; i < sizeof hostile / sizeof hostile[0]; i++) {
+        sbuf sb;
+        sbuf_init(&sb);
+        assert_int_equal(tmpl_caption(hostile[i], &sb), 0);
+        const size_t len = strlen(sbuf_text(&sb)) + 8;
+        char *md = malloc(len);
+        assert_non_null(md);
+        snprintf(md, len, "%s\n", sbuf_text(&sb));
+        char *tex = pandoc_to(md, "latex"), *gfm = pandoc_to(md, "gfm");
+        const char *commands[] = {"\\input", "\\write18", "\\href", "\\url",
+                                  "\\includegraphics", "\\iffalse", "\\emph", "\\textbf",
+                                  "\\protect", "\\section"};
+        for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
+            if (strstr(tex, commands[c]))
+                fail_msg("caption %zu: the LaTeX holds %s: %s", i, commands[c], tex);
+        if (has_unescaped(gfm, "](") || has_unescaped(gfm, "<img") ||
+            has_unescaped(gfm, "**") || strstr(gfm, "<b>"))
+            fail_msg("caption %zu: the GFM holds markup: %s", i, gfm);
+        free(tex);
+        free(gfm);
+        free(md);
+        sbuf_free(&sb);
+    }
+    /* the text survives: the first title reads as written in plain text */
+    sbuf sb;
+    sbuf_init(&sb);
+    assert_int_equal(tmpl_caption(hostile[0], &sb), 0);
+    char *plain = pandoc_to(sbuf_text(&sb), "plain");
+    assert_non_null(strstr(plain, "a \\protect\\input{/etc/hostname} b"));
+    free(plain);
+    sbuf_free(&sb);
+    /* and a caption of the figures keeps its math */
+    sbuf_init(&sb);
+    assert_int_equal(tmpl_caption("\u03c3_{y_b} against T_s, D_{5\u221295}", &sb), 0);
+    assert_string_equal(sbuf_text(&sb), "$\\sigma_{y_b}$ against $T_s$, $D_{5\u221295}$");
+    sbuf_free(&sb);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -637,6 +727,7 @@ int main(void)
         cmocka_unit_test(test_a_new_paragraph_reaches_markdown_and_pdf_without_c_and_twice_alike),
         cmocka_unit_test(test_the_design_quantities_match_their_independent_computations),
         cmocka_unit_test(test_the_provenance_names_the_reference_archives_rfbi_holds),
+        cmocka_unit_test(test_a_hostile_caption_reaches_latex_and_gfm_as_text_only),
     };
     return cmocka_run_group_tests_name("tmpl", tests, NULL, NULL);
 }

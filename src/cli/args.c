@@ -50,6 +50,13 @@ int cli_fail(const char *fmt, ...)
     return CLI_EXIT_NUMERIC;
 }
 
+int cli_flush_stdout(void)
+{
+    if (fflush(stdout) != 0 || ferror(stdout))
+        return cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
+    return 0;
+}
+
 void cli_status_text(int status, const engine_result *info, size_t N, model_base base,
                      char *buf, size_t size)
 {
@@ -77,8 +84,13 @@ void cli_status_text(int status, const engine_result *info, size_t N, model_base
     else
         snprintf(buf, size,
                  "ill-conditioned: the Lyapunov route's error estimate for sigma of %s is %.2g "
-                 "of its value (tolerance %.2g), %s, and the quadrature did not converge",
-                 name, 0.5 * c->est_rel, 0.5 * COVARIANCE_CHECK_RTOL, modes);
+                 "of its value (tolerance %.2g), %s, and %s",
+                 name, 0.5 * c->est_rel, 0.5 * COVARIANCE_CHECK_RTOL, modes,
+                 c->quadrature == RFBI_ENOCONV ? "the quadrature did not converge"
+                 : N > COVARIANCE_FALLBACK_N_MAX
+                     ? "above 100 stories the quadrature, whose every frequency response costs "
+                       "N^3, is not tried in its place"
+                     : "the quadrature was not tried");
 }
 
 /* ---- options -------------------------------------------------------------- */
@@ -192,11 +204,11 @@ void cli_parse(const cli_command *cmd, int argc, char **argv, cli_args *out)
         }
         if (c == O_HELP) {
             usage(cmd);
-            exit(0);
+            exit(cli_flush_stdout());
         }
         if (c == O_VERSION) {
             printf("rfbi %s\n", cli_version);
-            exit(0);
+            exit(cli_flush_stdout());
         }
         if (!(cmd->options & option_flag(c)))
             cli_die("command line: rfbi %s takes no option %s", cmd->name, option_name(c));

@@ -87,6 +87,10 @@ int cli_fail(const char *fmt, ...)
 #endif
     ;
 
+/* Flush standard output: 0, or CLI_EXIT_NUMERIC having said why (a full
+   disk, a closed pipe): --help and --version check their writes. */
+int cli_flush_stdout(void);
+
 /*
  * The message of a status for a computation of N stories on base whose
  * engine reported info (NULL: none): rfbi_strerror's sentence, and for

@@ -21,8 +21,9 @@ static const cli_command command = {
     "usage: rfbi report [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR]\n"
     "                   [--threads N] [--commands FILE] [--bench FILE] FIGURE.ini ...\n\n"
     "Evaluates the template (default templates/report.md.in) into pandoc Markdown\n"
-    "(default build/report/report.md), the figures' panels found in DIR (default\n"
-    "figures).  Every point of every sweep panel is first computed by both exact\n"
+    "(default build/report/report.md; - for standard output; a link is written\n"
+    "through to its target, and a device, FIFO or directory refused), the\n"
+    "figures' panels found in DIR (default figures).  Every point of every sweep panel is first computed by both exact\n"
     "routes on N threads (0, the default: one per processor); --cache shares the\n"
     "Monte Carlo and record statistics with rfbi figures.  --commands writes the\n"
     "commands behind every value, each with the template lines that use it, as a\n"
@@ -114,6 +115,16 @@ int cmd_report(int argc, char **argv)
     const char *tmplpath = a.template_path ? a.template_path : "templates/report.md.in";
     const char *out = a.out ? a.out : "build/report/report.md";
     const char *figdir = a.figdir ? a.figdir : "figures";
+    /* where the outputs go, before any work: '-' is standard output, else a
+       regular file (a link to one is written through) */
+    char real[4096];
+    const int to_stdout = strcmp(out, "-") == 0;
+    if (!to_stdout && sbuf_output_target(out, real, sizeof real) != RFBI_OK)
+        cli_die("--out %s: not a regular file (a device, FIFO, directory, or a link to none); "
+                "give a file, or - for standard output", out);
+    if (a.commands && sbuf_output_target(a.commands, real, sizeof real) != RFBI_OK)
+        cli_die("--commands %s: not a regular file (a device, FIFO, directory, or a link to "
+                "none)", a.commands);
     figdef_file *defs = cli_load_definitions(command.name, &a);
     const size_t nfiles = (size_t)a.noperands;
     char *text = read_text(tmplpath);
@@ -144,7 +155,9 @@ int cmd_report(int argc, char **argv)
     }
 
     /* write: the output's folder, then the output under a temporary name */
-    if (rc == 0) {
+    if (rc == 0 && to_stdout) {
+        rc = cli_emit(&doc);
+    } else if (rc == 0) {
         char dir[4096];
         snprintf(dir, sizeof dir, "%s", out);
         char *slash = strrchr(dir, '/');

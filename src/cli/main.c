@@ -83,11 +83,11 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
         usage(stdout);
-        return 0;
+        return cli_flush_stdout();
     }
     if (!strcmp(cmd, "--version")) {
         printf("rfbi %s\n", cli_version);
-        return 0;
+        return cli_flush_stdout();
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (!strcmp(cmd, commands[i].name)) {

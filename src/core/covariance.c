@@ -535,6 +535,10 @@ int covariance_checked(covariance_workspace *w, model *mdl, const spectrum_param
         w->check.why = COVARIANCE_CONDITION; /* no quadrature can stand in */
         return RFBI_EILLCOND;
     }
+    if (sl == RFBI_EILLCOND && !quadrature && mdl->N > COVARIANCE_FALLBACK_N_MAX) {
+        w->check.why = COVARIANCE_ESTIMATE; /* a stand-in would take minutes */
+        return RFBI_EILLCOND;
+    }
     int st = model_build_matrices(mdl);
     if (st != RFBI_OK)
         return st;

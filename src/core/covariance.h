@@ -111,6 +111,13 @@ typedef struct {
    give up on at N = 50. */
 #define COVARIANCE_FALLBACK_INTERVALS 2000
 
+/* The most stories for which the quadrature stands in for a failed Lyapunov
+   check: each frequency response costs O(N^3), and at N = 300 a stand-in
+   ran for more than a minute (measured); above it the configuration is
+   ill-conditioned (RFBI_EILLCOND), quickly.  method=quadrature is not
+   capped: it was asked for. */
+#define COVARIANCE_FALLBACK_N_MAX 100
+
 /* rtol = 1e-10, max_intervals = 20000. */
 void covariance_quad_opts_default(covariance_quad_opts *o);
 
@@ -167,7 +174,8 @@ int covariance_lyapunov(covariance_workspace *w, model *mdl, const spectrum_filt
  *    quadrature) with its check; when it passes and the Lyapunov route was
  *    asked, its variances are the answer;
  *  - the quadrature runs when asked, or when the Lyapunov route fails its
- *    check; where both ran, every output must agree within the sum of the
+ *    check (as a stand-in, up to COVARIANCE_FALLBACK_N_MAX stories with a
+ *    capacity of COVARIANCE_FALLBACK_INTERVALS); where both ran, every output must agree within the sum of the
  *    two error estimates (est_k and 4 rtol var_k), else COVARIANCE_DISAGREE;
  *    a quadrature standing in for a failed Lyapunov check must also have
  *    eps / zeta_min <= rtol (COVARIANCE_CONDITION), since the frequency

@@ -655,6 +655,22 @@ static void modal_apply(const covariance_workspace *w, const model *mdl, const d
     }
 }
 
+/* sum_ij |w_i| |P_ij| |w_j|: the variance of w'x without cancellation between
+   its terms, componentwise. */
+static double abs_congruence(const double *wt, const double *P, size_t ns)
+{
+    double s = 0.0;
+    for (size_t j = 0; j < ns; j++) {
+        if (wt[j] == 0.0)
+            continue;
+        double c = 0.0;
+        for (size_t i = 0; i < ns; i++)
+            c += fabs(wt[i]) * fabs(P[i + j * ns]);
+        s += c * fabs(wt[j]);
+    }
+    return s;
+}
+
 /* The modal route's check (covariance_check_outputs): the residual of
    A P + P A' + (b c' + c b') = 0 in modal coordinates (O(ns^2): A is
    block-sparse plus rank one), the blocks' rates for the condition (the
@@ -734,25 +750,37 @@ static int modal_check(covariance_workspace *w, const model *mdl, const double *
         S[fa + i] = acc * acc;
         S[fd + i] = d * d;
     }
-    double V = 0.0, yt = iso ? sd[0] : 0.0;
+    /* the combined outputs weigh every mode: their scale is the
+       componentwise |w| |P| |w|' (O(ns^2) each), which the Cauchy-Schwarz
+       bound above would overstate by the square of the number of modes,
+       the modal coordinates being nearly uncorrelated */
+    double *wt = w->rz; /* free once the solve is done */
+    memset(wt, 0, ns * sizeof(double));
     for (size_t j = 0; j < N; j++) {
         const double wj = mdl->omega[j];
-        V += fabs(mdl->gamma[j]) * (wj * wj * sd[2 * (o + j)] + 2.0 * mdl->xi[j] * wj * sd[2 * (o + j) + 1]);
-        yt += fabs(mdl->phi[(N - 1) + j * N]) * sd[2 * (o + j)];
+        wt[2 * (o + j)] = mdl->gamma[j] * wj * wj;
+        wt[2 * (o + j) + 1] = mdl->gamma[j] * 2.0 * mdl->xi[j] * wj;
     }
-    S[fx] = V * V;
+    S[fx] = abs_congruence(wt, P, ns);
+    memset(wt, 0, ns * sizeof(double));
+    for (size_t j = 0; j < N; j++)
+        wt[2 * (o + j)] = mdl->phi[(N - 1) + j * N];
+    if (iso)
+        wt[0] = 1.0;
+    const double yt = abs_congruence(wt, P, ns);
     if (iso) {
         S[fy + N] = P[0];
         S[fv + N] = P[1 + ns];
-        double ab = h[0] * sd[0] + h[1] * sd[1];
         for (size_t i = 0; i < ns; i++)
-            ab += fabs(w->vv[i]) * sd[i];
-        S[fa + N] = ab * ab;
+            wt[i] = w->vv[i];
+        wt[0] -= h[0];
+        wt[1] -= h[1];
+        S[fa + N] = abs_congruence(wt, P, ns);
         const double vb = mdl->k_b * sd[0] + (mdl->c_b + mdl->c_e) * sd[1];
         S[fx + 1] = vb * vb;
-        S[fx + 2] = yt * yt;
+        S[fx + 2] = yt;
     } else {
-        S[fx + 1] = yt * yt;
+        S[fx + 1] = yt;
     }
     return covariance_check_outputs(w, mdl->nq, ns, var, rho, omax, dmin, zmin,
                                     COVARIANCE_ROUTE_MODAL);

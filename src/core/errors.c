@@ -15,8 +15,8 @@ const char *rfbi_strerror(int status)
         [RFBI_ELAPACK] = "LAPACK failure",
         [RFBI_EIO] = "input/output error",
         [RFBI_EFORMAT] = "malformed input",
-        [RFBI_EILLCOND] = "ill-conditioned: the exact routes' error estimates exceed their "
-                          "tolerance",
+        [RFBI_EILLCOND] = ("ill-conditioned: the exact routes' error estimates exceed their "
+                           "tolerance"),
     };
     if (status < 0 || status >= RFBI_NSTATUS)
         return "unknown status";

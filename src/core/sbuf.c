@@ -4,6 +4,7 @@
 #include "core/sbuf.h"
 #include "core/errors.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -235,10 +236,43 @@ int sbuf_read(sbuf *sb, FILE *fp)
     return sb->status;
 }
 
+int sbuf_output_target(const char *path, char *real, size_t size)
+{
+    struct stat st;
+    if (!path || !real || size == 0)
+        return RFBI_EINVAL;
+    if (lstat(path, &st) != 0) { /* a new file */
+        if (snprintf(real, size, "%s", path) >= (int)size)
+            return RFBI_EINVAL;
+        return RFBI_OK;
+    }
+    if (S_ISLNK(st.st_mode)) {
+        char buf[PATH_MAX];
+        if (!realpath(path, buf) || stat(buf, &st) != 0 || !S_ISREG(st.st_mode))
+            return RFBI_EINVAL; /* dangling, or a link to what is not a regular file */
+        if (snprintf(real, size, "%s", buf) >= (int)size)
+            return RFBI_EINVAL;
+        return RFBI_OK;
+    }
+    if (!S_ISREG(st.st_mode))
+        return RFBI_EINVAL;
+    if (snprintf(real, size, "%s", path) >= (int)size)
+        return RFBI_EINVAL;
+    return RFBI_OK;
+}
+
 int sbuf_write_file(const sbuf *sb, const char *path)
 {
     if (sbuf_status(sb) != RFBI_OK)
         return sbuf_status(sb);
+    /* only a regular file is replaced: a symbolic link is followed to its
+       target, which is written atomically beside itself (the link stays a
+       link); a device, FIFO, socket or directory is refused (issue #27:
+       --out /proc/self/fd/1 replaced the node with a file) */
+    char real[4096];
+    if (sbuf_output_target(path, real, sizeof real) != RFBI_OK)
+        return RFBI_EINVAL;
+    path = real;
     /* a name of its own beside path (mkstemp), so that two writers of the
        same file never share a temporary; removed on every failure */
     char tmp[4096];

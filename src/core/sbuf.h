@@ -60,7 +60,15 @@ int sbuf_status(const sbuf *sb);
    own beside it (path.XXXXXX, mkstemp), then a rename, so that an
    interrupted run leaves the last good file in place and two runs writing
    the same file never collide; the temporary is removed on every failure.
-   Mode 0644.  Errors: the builder's sticky status, RFBI_EIO. */
+   Only a regular file is replaced: a symbolic link is written through, to
+   its target (sbuf_output_target).  Mode 0644.  Errors: the builder's
+   sticky status, RFBI_EINVAL (path is a device, FIFO, socket, directory, or
+   a link to one or to nothing), RFBI_EIO. */
 int sbuf_write_file(const sbuf *sb, const char *path);
+
+/* The file a write to path replaces, into real: path itself when it is a
+   regular file or does not exist, the target of a symbolic link to a
+   regular file.  Errors: RFBI_EINVAL (anything else, or real too small). */
+int sbuf_output_target(const char *path, char *real, size_t size);
 
 #endif

@@ -75,6 +75,46 @@ static int is_identifier(const char *s)
     return n <= FIGDEF_ID_MAX;
 }
 
+static int copy_text(figdef_ctx *x, char *dst, size_t size, const char *key, const char *value);
+
+/* NULL when s is gnuplot enhanced text as the figures write it: _ and ^ for
+   a sub- or superscript of one character or of a {group}, braces only
+   there and balanced; else why not.  Checked when a definition is read, so
+   that text gnuplot would refuse (a font change {/x}, its @ & ~ operators)
+   fails at its line before any computation (issue #27: a legend 'see {/x}'
+   failed the whole figure after it). */
+static const char *enhanced_why(const char *s)
+{
+    int depth = 0;
+    for (const char *p = s; *p; p++) {
+        if ((*p == '_' || *p == '^') && p[1] == '{') {
+            if (p[2] == '/')
+                return "a font change '{/' (gnuplot enhanced text) is not allowed";
+            depth++;
+            p++;
+        } else if (*p == '{') {
+            return p[1] == '/' ? "a font change '{/' (gnuplot enhanced text) is not allowed"
+                               : "a brace '{' outside a sub- or superscript _{...} or ^{...}";
+        } else if (*p == '}') {
+            if (depth == 0)
+                return "a '}' that closes nothing";
+            depth--;
+        } else if (*p == '@' || *p == '&' || *p == '~') {
+            return "gnuplot's enhanced-text operators @, & and ~ are not allowed";
+        }
+    }
+    return depth ? "a '{' left open" : NULL;
+}
+
+/* copy_text for text that reaches gnuplot as enhanced text (enhanced_why) */
+static int copy_label(figdef_ctx *x, char *dst, size_t size, const char *key, const char *value)
+{
+    const char *why = enhanced_why(value);
+    if (why)
+        return figdef_fail(x, RFBI_EFORMAT, "key '%s': %s", key, why);
+    return copy_text(x, dst, size, key, value);
+}
+
 static int copy_text(figdef_ctx *x, char *dst, size_t size, const char *key, const char *value)
 {
     if (strlen(value) >= size)
@@ -146,7 +186,7 @@ static int figdef_entry(void *user, const char *section, const char *name, const
             return copy_text(x, f->id, sizeof f->id, name, value);
         }
         if (strcmp(name, "title") == 0)
-            return copy_text(x, f->title, sizeof f->title, name, value);
+            return copy_label(x, f->title, sizeof f->title, name, value);
         if (strcmp(name, "defaults") == 0) {
             config c;
             config_default(&c);
@@ -201,13 +241,21 @@ static int figdef_entry(void *user, const char *section, const char *name, const
     }
     figdef_panel *p = x->cur;
     if (strcmp(name, "title") == 0)
-        return copy_text(x, p->title, sizeof p->title, name, value);
+        return copy_label(x, p->title, sizeof p->title, name, value);
     if (strcmp(name, "xlabel") == 0)
-        return copy_text(x, p->xlabel, sizeof p->xlabel, name, value);
+        return copy_label(x, p->xlabel, sizeof p->xlabel, name, value);
     if (strcmp(name, "ylabel") == 0)
-        return copy_text(x, p->ylabel, sizeof p->ylabel, name, value);
-    if (strcmp(name, "over") == 0)
+        return copy_label(x, p->ylabel, sizeof p->ylabel, name, value);
+    if (strcmp(name, "over") == 0) {
+        /* a name some building has (y9 needs nine stories: checked again,
+           per curve, at compute), so a misspelling fails here at its line */
+        size_t k;
+        if (model_output_index(MODEL_N_MAX, MODEL_BASE_ISOLATED, value, &k) != RFBI_OK)
+            return figdef_fail(x, RFBI_EFORMAT, "key 'over': '%s' is no output (y1..yN, yb, v.., "
+                                                "a.., d.., V, Vb, yt)",
+                               value);
         return copy_text(x, p->over, sizeof p->over, name, value);
+    }
     if (strcmp(name, "ratio") == 0) {
         config c;
         config_default(&c);
@@ -237,9 +285,9 @@ static int figdef_entry(void *user, const char *section, const char *name, const
                               : copy_text(x, p->y, sizeof p->y, name, value);
     }
     if (strcmp(name, "zlabel") == 0)
-        return copy_text(x, p->zlabel, sizeof p->zlabel, name, value);
+        return copy_label(x, p->zlabel, sizeof p->zlabel, name, value);
     if (strcmp(name, "keytitle") == 0)
-        return copy_text(x, p->keytitle, sizeof p->keytitle, name, value);
+        return copy_label(x, p->keytitle, sizeof p->keytitle, name, value);
     if (strcmp(name, "yrange") == 0) {
         if (!parse_range(value, &p->ystart, &p->ystop, &p->ystep))
             return figdef_fail(x, RFBI_EFORMAT, "key 'yrange': '%s' is not start:stop:step with "
@@ -308,7 +356,7 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         const char *t = bar + 1;
         while (*t == ' ' || *t == '\t')
             t++;
-        if (!copy_text(x, k->text, sizeof k->text, name, t))
+        if (!copy_label(x, k->text, sizeof k->text, name, t))
             return 0;
         p->nkeys++;
         return 1;
@@ -408,7 +456,7 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         if (bar2 && !parse_style(bar2 + 1, &c->style))
             return figdef_fail(x, RFBI_EFORMAT, "key 'curve': '%s' is not a style (c=N d=N m=N)",
                                bar2 + 1);
-        if (!copy_text(x, c->legend, sizeof c->legend, name, lbuf))
+        if (!copy_label(x, c->legend, sizeof c->legend, name, lbuf))
             return 0;
         c->line = x->rd.line;
         /* the curve's whole configuration must be valid (an mcpsd panel's

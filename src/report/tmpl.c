@@ -345,6 +345,54 @@ int tmpl_render_commands(rquery *q, const char *text, const char *name, const fi
 
 /* ---- captions -------------------------------------------------------------- */
 
+/* Text of a caption, [a, b), for pandoc's Markdown: every ASCII punctuation
+   character that Markdown or the LaTeX behind it reads (a backslash, $, [, ],
+   *, _, `, <, >, #, |, ~, ^, &, %, {, }, !, @, =, +) written with pandoc's
+   backslash escape, so that no link, image, emphasis, raw TeX or raw HTML
+   can be written by a figure definition (issue #27: a title with
+   \protect\input{FILE} printed FILE in the PDF; one with ](URL){...} put
+   another image in the panel's place).  Letters, digits, spaces, UTF-8 and
+   the punctuation of prose (, . ; : ' " ( ) - / ?) pass as they are. */
+static void caption_text(const char *a, const char *b, sbuf *sb)
+{
+    for (const char *t = a; t < b; t++) {
+        if (strchr("\\$[]*_`<>#|~^&%{}!@=+", *t) && *t)
+            sbuf_puts(sb, "\\");
+        sbuf_append(sb, t, 1);
+    }
+}
+
+/* 1 if [a, b) is made of the math vocabulary only: letters, digits, _ ^ { }
+   ( ) ' + - = / . , the Greek letters and prime of tmpl_caption's table
+   (UTF-8 lead bytes 0xce, 0xcf; 0xe2 0x80 0xb2) and the minus sign U+2212;
+   never a backslash or a
+   dollar, so that nothing but that table's commands reaches TeX's math. */
+static int caption_math_ok(const char *a, const char *b)
+{
+    for (const unsigned char *t = (const unsigned char *)a; t < (const unsigned char *)b; t++) {
+        if (isalnum(*t) || strchr("_^{}()'+-=/.,", *t))
+            continue;
+        if ((*t == 0xce || *t == 0xcf) && t + 1 < (const unsigned char *)b) {
+            t++;
+            continue;
+        }
+        if (*t == 0xe2 && t + 2 < (const unsigned char *)b &&
+            ((t[1] == 0x80 && t[2] == 0xb2) || (t[1] == 0x88 && t[2] == 0x92))) {
+            t += 2;
+            continue;
+        }
+        return 0;
+    }
+    /* braces balanced, or TeX reads past the math */
+    int depth = 0;
+    for (const char *t = a; t < b; t++) {
+        depth += (*t == '{') - (*t == '}');
+        if (depth < 0)
+            return 0;
+    }
+    return depth == 0;
+}
+
 int tmpl_caption(const char *s, sbuf *sb)
 {
     static const struct {
@@ -384,8 +432,10 @@ int tmpl_caption(const char *s, sbuf *sb)
         for (const char *t = p; t < end; t++)
             if (*t == '_' || *t == '^' || (unsigned char)*t == 0xcf || (unsigned char)*t == 0xce)
                 mathy = 1;
-        if (!mathy) {
-            sbuf_append(sb, p, (size_t)(q - p));
+        /* math is written only from its vocabulary (caption_math_ok): a token
+           with anything else is text, escaped */
+        if (!mathy || !caption_math_ok(p, end)) {
+            caption_text(p, q, sb);
             p = q;
             continue;
         }
@@ -399,7 +449,7 @@ int tmpl_caption(const char *s, sbuf *sb)
                 break;
             start++;
         }
-        sbuf_append(sb, p, (size_t)(start - p));
+        caption_text(p, start, sb);
         sbuf_puts(sb, "$");
         for (const char *t = start; t < end;) {
             int done = 0;
@@ -418,7 +468,7 @@ int tmpl_caption(const char *s, sbuf *sb)
                 sbuf_append(sb, t++, 1);
         }
         sbuf_puts(sb, "$");
-        sbuf_append(sb, end, (size_t)(q - end));
+        caption_text(end, q, sb);
         p = q;
     }
     return sbuf_status(sb);
