@@ -183,22 +183,8 @@ void covariance_check_get(const covariance_workspace *w, covariance_check *out)
         *out = w->check;
 }
 
-void covariance_block_rates(double a, double b, double *fast, double *slow)
-{
-    const double disc = b * b - 4.0 * a;
-    if (disc < 0.0) { /* a complex pair -b/2 +- i sqrt(a - b^2/4): |lambda| = sqrt(a) */
-        *fast = sqrt(a);
-        *slow = 0.5 * b;
-    } else { /* two real roots; the slow one without cancellation */
-        const double big = 0.5 * (b + sqrt(disc));
-        *fast = big;
-        *slow = a / big;
-    }
-}
-
-int covariance_check_outputs(covariance_workspace *w, size_t nq, size_t ns, double *var,
-                             double rho, double omega_max, double decay_min, double zeta_min,
-                             int route)
+int covariance_check_outputs(covariance_workspace *w, size_t nq, double *var, double rho,
+                             double omega_max, double decay_min, double zeta_min, int route)
 {
     covariance_check *c = &w->check;
     c->zeta_min = zeta_min;
@@ -212,7 +198,6 @@ int covariance_check_outputs(covariance_workspace *w, size_t nq, size_t ns, doub
     c->quadrature = -1;
     c->why = COVARIANCE_PASSED;
     c->disagree = 0.0;
-    (void)ns;
     const double r = rho > DBL_EPSILON ? rho : DBL_EPSILON;
     int st = isfinite(c->kappa) && isfinite(rho) ? RFBI_OK : RFBI_EILLCOND, sel = st;
     for (size_t k = 0; k < nq; k++) {
@@ -347,7 +332,7 @@ static int schur_check(covariance_workspace *w, const model *mdl, const spectrum
             s += fabs(w->W[k + j * nq]) * w->sd[j];
         w->scale[k] = s * s;
     }
-    return covariance_check_outputs(w, nq, ns, var, rho, omax, dmin, zmin,
+    return covariance_check_outputs(w, nq, var, rho, omax, dmin, zmin,
                                     COVARIANCE_ROUTE_SCHUR);
 }
 

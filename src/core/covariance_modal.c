@@ -655,6 +655,15 @@ static void modal_apply(const covariance_workspace *w, const model *mdl, const d
     }
 }
 
+/* The slowest decay rate -Re(lambda) of the 2 x 2 block [0 1; -a -b], a > 0,
+   b > 0: b / 2 for a complex pair, else the slow real root a / big, big the
+   fast one, without cancellation. */
+static double block_slow_rate(double a, double b)
+{
+    const double disc = b * b - 4.0 * a;
+    return disc < 0.0 ? 0.5 * b : a / (0.5 * (b + sqrt(disc)));
+}
+
 /* sum_ij |w_i| |P_ij| |w_j|: the variance of w'x without cancellation between
    its terms, componentwise. */
 static double abs_congruence(const double *wt, const double *P, size_t ns)
@@ -707,9 +716,7 @@ static int modal_check(covariance_workspace *w, const model *mdl, const double *
            not an overdamped block's fast root: the route inverts each block in
            closed form from its own entries, so a block's heavy damping is no
            perturbation of the others (a normwise Schur form's would be) */
-        double fast, slow;
-        covariance_block_rates(-B[1], -B[3], &fast, &slow);
-        fast = sqrt(-B[1]);
+        const double fast = sqrt(-B[1]), slow = block_slow_rate(-B[1], -B[3]);
         if (fast > omax)
             omax = fast;
         if (slow < dmin)
@@ -782,7 +789,7 @@ static int modal_check(covariance_workspace *w, const model *mdl, const double *
     } else {
         S[fx + 1] = yt;
     }
-    return covariance_check_outputs(w, mdl->nq, ns, var, rho, omax, dmin, zmin,
+    return covariance_check_outputs(w, mdl->nq, var, rho, omax, dmin, zmin,
                                     COVARIANCE_ROUTE_MODAL);
 }
 

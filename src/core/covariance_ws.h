@@ -100,12 +100,7 @@ int covariance_schur_structure(covariance_workspace *w, const model *mdl, char j
  * Returns RFBI_OK when every est_k <= check_rtol var[k] (an output of scale
  * 0 is exactly 0), else RFBI_EILLCOND (var is written either way).
  */
-int covariance_check_outputs(covariance_workspace *w, size_t nq, size_t ns, double *var,
-                             double rho, double omega_max, double decay_min, double zeta_min,
-                             int route);
-
-/* The fastest |lambda| and the slowest decay rate -Re(lambda) of the 2 x 2
-   block [0 1; -a -b], a > 0, b > 0, into *fast and *slow. */
-void covariance_block_rates(double a, double b, double *fast, double *slow);
+int covariance_check_outputs(covariance_workspace *w, size_t nq, double *var, double rho,
+                             double omega_max, double decay_min, double zeta_min, int route);
 
 #endif

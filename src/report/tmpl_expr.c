@@ -286,6 +286,23 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
     return RFBI_OK;
 }
 
+/* body(e, out) with the nesting counted: a template is input, and a deep
+   enough nest of any recursive form (parentheses, minus signs, nots, abs,
+   sqrt, a call's arguments) would overflow the stack.  parse_not,
+   parse_unary and parse_primary each pass through here, so no nest goes
+   deeper than TMPL_DEPTH_MAX frames (three a parenthesis, one an abs). */
+static int nested(ev *e, int (*body)(ev *, val *), val *out)
+{
+    if (++e->depth > TMPL_DEPTH_MAX) {
+        e->depth--;
+        return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
+                         TMPL_DEPTH_MAX / 3);
+    }
+    const int st = body(e, out);
+    e->depth--;
+    return st;
+}
+
 static int parse_primary(ev *e, val *out);
 
 /* A primary, uncounted: parse_primary counts it. */
@@ -384,22 +401,8 @@ static int primary_body(ev *e, val *out)
     return tmpl_fail(e, RFBI_EINVAL, off, "unknown function or name '%s'", name);
 }
 
-/* primary_body with the nesting counted, as parse_unary and parse_not are:
-   every recursive form (abs, sqrt, parentheses, maxof, a call's or an
-   aggregate's arguments) passes through here, so no nest of them, however
-   written, goes deeper than TMPL_DEPTH_MAX frames (issue #27: 463 nested
-   abs overflowed the stack). */
-static int parse_primary(ev *e, val *out)
-{
-    if (++e->depth > TMPL_DEPTH_MAX) {
-        e->depth--;
-        return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
-                         TMPL_DEPTH_MAX / 3);
-    }
-    const int st = primary_body(e, out);
-    e->depth--;
-    return st;
-}
+/* primary_body, counted (nested): issue #27's 463 nested abs overflowed the stack */
+static int parse_primary(ev *e, val *out) { return nested(e, primary_body, out); }
 
 static int parse_unary(ev *e, val *out);
 
@@ -422,19 +425,8 @@ static int unary_body(ev *e, val *out)
     return parse_primary(e, out);
 }
 
-/* unary_body with the nesting counted: a template is input, and a deep enough
-   nest of parentheses, minus signs or nots would overflow the stack. */
-static int parse_unary(ev *e, val *out)
-{
-    if (++e->depth > TMPL_DEPTH_MAX) {
-        e->depth--;
-        return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
-                         TMPL_DEPTH_MAX / 3);
-    }
-    const int st = unary_body(e, out);
-    e->depth--;
-    return st;
-}
+/* unary_body, counted (nested) */
+static int parse_unary(ev *e, val *out) { return nested(e, unary_body, out); }
 
 static int binary(ev *e, val *l, const val *r, const char *op, size_t off)
 {
@@ -545,19 +537,8 @@ static int not_body(ev *e, val *out)
     return parse_cmp(e, out);
 }
 
-/* not_body with the nesting counted: a template is input, and a deep enough
-   nest of parentheses, minus signs or nots would overflow the stack. */
-static int parse_not(ev *e, val *out)
-{
-    if (++e->depth > TMPL_DEPTH_MAX) {
-        e->depth--;
-        return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "the expression nests more than %d deep",
-                         TMPL_DEPTH_MAX / 3);
-    }
-    const int st = not_body(e, out);
-    e->depth--;
-    return st;
-}
+/* not_body, counted (nested) */
+static int parse_not(ev *e, val *out) { return nested(e, not_body, out); }
 
 static int parse_and(ev *e, val *out)
 {
