@@ -410,11 +410,14 @@ install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION) bu
 	for h in $(PUB_HDRS); do d=$(DESTDIR)$(PREFIX)/include/rfbi/$$(basename $$(dirname $$h)); \
 	  install -d $$d && install -m 644 $$h $$d/; done
 	install -m 644 src/api/rfbi.h $(DESTDIR)$(PREFIX)/include/rfbi/rfbi.h
+	@if [ -n "$(RECORDS)" ]; then install -d $(DESTDIR)$(PREFIX)/share/rfbi/records && \
+	  find "$(RECORDS)" -maxdepth 1 -type f -exec install -m 644 {} $(DESTDIR)$(PREFIX)/share/rfbi/records/ \; && \
+	  echo "install: records from $(RECORDS) into $(PREFIX)/share/rfbi/records"; fi
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/rfbi $(DESTDIR)$(PREFIX)/bin/rfbi-fig1 $(DESTDIR)$(PREFIX)/bin/figdiff
 	rm -f $(DESTDIR)$(PREFIX)/lib/librfbi.a $(DESTDIR)$(PREFIX)/lib/librfbi.so*
 	rm -f $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
-	rm -rf $(DESTDIR)$(PREFIX)/include/rfbi
+	rm -rf $(DESTDIR)$(PREFIX)/include/rfbi $(DESTDIR)$(PREFIX)/share/rfbi
 # a scratch install, then examples/ built against it with pkg-config and run
 test-install: deps
 	@sh tests/test-install.sh

@@ -23,8 +23,8 @@ def derived(name):
 
 
 def e10(x):
-    """A number as the CLI prints it (%.10e, inf as inf)."""
-    return "inf" if x == float("inf") else "%.10e" % x
+    """A number as the CLI prints it (%.10e; not finite, as n/a: not defined)."""
+    return "n/a" if x in (float("inf"), float("-inf")) or x != x else "%.10e" % x
 
 
 class TestBinding(unittest.TestCase):

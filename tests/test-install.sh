@@ -3,13 +3,15 @@
 # built against the installed files alone (pkg-config --cflags --libs rfbi,
 # the shared library), run and compared with `rfbi sigma --format csv` to
 # the last printed digit; the installed rfbi runs; the Python binding's
-# tests pass against the installed files; make uninstall removes every
+# tests pass against the installed files; a record named from / is found
+# in the installed share/rfbi/records (make install RECORDS=); make uninstall removes every
 # installed file.
 set -eu
 dest=$(mktemp -d)
 trap 'rm -rf "$dest"' EXIT
 prefix=/usr/local
-make --no-print-directory -s install DESTDIR="$dest" PREFIX="$prefix" >/dev/null
+records=${RFBI_RECORDS:-../shared/data/records}
+make --no-print-directory -s install DESTDIR="$dest" PREFIX="$prefix" RECORDS="$records" >/dev/null
 root=$dest$prefix
 export PKG_CONFIG_PATH="$root/lib/pkgconfig"
 flags=$(pkg-config --define-variable=prefix="$root" --cflags --libs rfbi)
@@ -22,6 +24,10 @@ for keys in "" "Ts=0.8 mu=0.04" "base=fixed N=3 xi=0.05" "mu_norm=0.9 h=3.5 scal
   cmp -s "$dest/got" "$dest/want" || { echo "test-install: the example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }
 done
 "$root/bin/rfbi" --version | grep -q '^rfbi ' || { echo "test-install: the installed rfbi does not run"; exit 1; }
+# the installed rfbi finds a record by name from any folder, with no
+# environment: in the prefix's share/rfbi/records that RECORDS= filled
+(cd / && env -u RFBI_RECORDS "$root/bin/rfbi" timehist record=elcentro-1940-NS.AT2 >/dev/null) ||
+  { echo "test-install: the installed rfbi does not find its installed records"; exit 1; }
 # the installed rfbi draws Fig. 1 through the rfbi-fig1 installed beside it
 "$root/bin/rfbi" fig1 --out "$dest/fig" 2>/dev/null && [ -s "$dest/fig/fig1.png" ] && [ -s "$dest/fig/fig1.pdf" ] ||
   { echo "test-install: the installed rfbi fig1 does not draw"; exit 1; }

@@ -110,11 +110,46 @@ static void test_bad_keys_and_values_are_refused_with_their_message(void **state
     assert_non_null(rfbi_version());
 }
 
+static void test_a_key_the_call_does_not_read_and_a_non_finite_frequency_are_refused(void **state)
+{
+    (void)state;
+    /* THE RULE FOR KEYS through the API: rfbi_sigma reads no samples= */
+    rfbi_config *c;
+    assert_int_equal(rfbi_config_alloc(&c), RFBI_OK);
+    assert_int_equal(rfbi_config_set(c, "samples", "20"), RFBI_OK);
+    double s[64], row[64];
+    assert_int_equal(rfbi_sigma(c, s, 64), RFBI_EINVAL);
+    assert_non_null(strstr(rfbi_config_error(c), "key 'samples' is not used by rfbi_sigma"));
+    rfbi_config_free(c);
+    /* rfbi_psd at an infinite or a nan frequency gave nan (issue #27) */
+    assert_int_equal(rfbi_config_alloc(&c), RFBI_OK);
+    assert_int_equal(rfbi_psd(c, INFINITY, row, 64), RFBI_EINVAL);
+    assert_non_null(strstr(rfbi_config_error(c), "outside 0..1000 Hz"));
+    assert_int_equal(rfbi_psd(c, NAN, row, 64), RFBI_EINVAL);
+    assert_int_equal(rfbi_psd(c, 2.0, row, 64), RFBI_OK);
+    size_t nq;
+    assert_int_equal(rfbi_output_count(c, &nq), RFBI_OK);
+    for (size_t k = 0; k <= nq; k++)
+        assert_true(isfinite(row[k]));
+    /* the hostile values of the attack: refused by rfbi_config_set with the
+       CLI's words */
+    const char *kv[][3] = {{"Tb", "3e5", "outside its domain"}, {"Ts", "1e5", "outside its domain"},
+                           {"mu", "5e-324", "underflows"},       {"Ts", "1e999", "overflows"},
+                           {"G0", "1e308", "outside its domain"}, {"alpha", "1e-300", "outside"}};
+    for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++) {
+        assert_int_equal(rfbi_config_set(c, kv[i][0], kv[i][1]), RFBI_EINVAL);
+        if (!strstr(rfbi_config_error(c), kv[i][2]))
+            fail_msg("%s=%s: '%s' (want '%s')", kv[i][0], kv[i][1], rfbi_config_error(c), kv[i][2]);
+    }
+    rfbi_config_free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_configuration_set_by_key_gives_the_engine_s_sigma),
         cmocka_unit_test(test_bad_keys_and_values_are_refused_with_their_message),
+        cmocka_unit_test(test_a_key_the_call_does_not_read_and_a_non_finite_frequency_are_refused),
         cmocka_unit_test(test_the_intensity_gives_the_story_height_and_the_normalized_friction),
     };
     return cmocka_run_group_tests_name("api", tests, NULL, NULL);

@@ -614,19 +614,19 @@ static void test_a_value_outside_the_checked_domain_exits_2_naming_the_domain(vo
     (void)state;
     /* issue #27's corners lie outside the keys' domain: refused before any
        computation, the domain in the message (problem_param_domain) */
-    expect_input_error((const char *[]){"sigma", "Ts=1e-6", NULL}, "'Ts'", "0.01..10 s");
+    expect_input_error((const char *[]){"sigma", "Ts=1e-6", NULL}, "'Ts'", "0.01 <= Ts <= 10 s");
     expect_input_error((const char *[]){"sigma", "Ts=1e5", NULL}, "'Ts'", "outside its domain");
-    expect_input_error((const char *[]){"sigma", "Tb=3e5", NULL}, "'Tb'", "0.5..20 s");
-    expect_input_error((const char *[]){"sigma", "mu=0.6", NULL}, "'mu'", "0..0.5");
+    expect_input_error((const char *[]){"sigma", "Tb=3e5", NULL}, "'Tb'", "0.5 <= Tb <= 20 s");
+    expect_input_error((const char *[]){"sigma", "mu=0.6", NULL}, "'mu'", "0 <= mu <= 0.5");
     expect_input_error((const char *[]){"sigma", "Tb=1:2000:100", NULL}, "sweep of 'Tb'",
                        "outside its domain");
     expect_input_error((const char *[]){"montecarlo", "alpha=0.05", NULL}, "'alpha'",
-                       "0.1..10");
+                       "0.1 <= alpha <= 10");
     /* and --help states the domain of every such key */
     run_result r = run_rfbi((const char *[]){"sigma", "--help", NULL});
     assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "[domain 0.01..10 s]"));
-    assert_non_null(strstr(r.out, "[domain 0..1]"));
+    assert_non_null(strstr(r.out, "[domain 0.01 <= Ts <= 10 s]"));
+    assert_non_null(strstr(r.out, "[domain 0 <= xi_b <= 1]"));
     run_free(&r);
 }
 
@@ -764,21 +764,133 @@ static void test_an_option_given_twice_exits_2(void **state)
                        "--format", "twice");
 }
 
-static void test_the_records_folder_comes_from_the_environment_when_it_names_one(void **state)
+static void test_a_key_given_twice_in_a_file_or_unused_by_the_command_exits_2_saying_why(void **state)
 {
     (void)state;
-    setenv("RFBI_RECORDS", "/nonexistent/records", 1);
-    run_result r = run_rfbi((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", NULL});
-    assert_int_equal(r.status, 2);
-    assert_non_null(strstr(r.err, "/nonexistent/records/elcentro-1940-NS.AT2"));
+    /* THE RULE FOR KEYS (issue #27 item 7, #28 item 6): within one source
+       a key once; a key given that the command does not use, an error
+       naming why (these ran with the key silently ignored) */
+    expect_input_error((const char *[]){"sigma", "base=fixed", "mu=0.05", NULL}, "key 'mu'",
+                       "the base is fixed");
+    expect_input_error((const char *[]){"sigma", "base=fixed", "Tb=2.5", NULL}, "key 'Tb'",
+                       "the base is fixed");
+    expect_input_error((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", "column=3",
+                                        NULL},
+                       "key 'column'", "an AT2 record has one series");
+    expect_input_error((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", "seed=3", NULL},
+                       "key 'seed'", "a recorded one");
+    expect_input_error((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", "input=M6.0",
+                                        NULL},
+                       "key 'input'", "not drawn from the spectrum");
+    expect_input_error((const char *[]){"sigma", "-c", tmp_ini("Ts = 0.5\nTs = 0.6\n"), NULL},
+                       ":2: key 'Ts' is given twice in this file", "line 1");
+    expect_input_error((const char *[]){"sigma", "-c", tmp_ini("samples = 20\n"), NULL},
+                       ":1: key 'samples' is not used by rfbi sigma", NULL);
+    /* the same keys where the command does use them are fine */
+    run_result r = run_rfbi((const char *[]){"timehist", "record=sample", "seed=3", "duration=1",
+                                             NULL});
+    assert_int_equal(r.status, 0);
     run_free(&r);
-    /* the command line wins over the environment */
-    run_result w = run_rfbi((const char *[]){"timehist", "record=elcentro-1940-NS.AT2",
-                                             "records=/elsewhere", NULL});
-    assert_int_equal(w.status, 2);
-    assert_non_null(strstr(w.err, "/elsewhere/elcentro-1940-NS.AT2"));
-    run_free(&w);
+}
+
+static void test_a_history_beyond_its_work_limit_exits_2_naming_the_limit(void **state)
+{
+    (void)state;
+    /* issue #27 item 3: 900001 points x 1000 steps on 12 states, 1.3e11 */
+    expect_input_error((const char *[]){"timehist", "record=sample", "duration=9000",
+                                        "substeps=1000", NULL},
+                       "exceed the limit of 1e+11 operations", NULL);
+}
+
+static void test_numbers_that_overflow_or_underflow_are_named_so(void **state)
+{
+    (void)state;
+    /* issue #27 item 5: not "is not a number" */
+    expect_input_error((const char *[]){"sigma", "Ts=1e999", NULL}, "'1e999'", "overflows");
+    expect_input_error((const char *[]){"sigma", "mu=5e-324", NULL}, "'5e-324'", "underflows");
+    expect_input_error((const char *[]){"sigma", "Ts=nan", NULL}, "'nan'", "not finite");
+    expect_input_error((const char *[]){"sigma", "xi=0.05,1e999,0.05,0.05,0.05", NULL}, "'1e999'",
+                       "overflows");
+    /* a PSD grid above any accelerograph's band (gave n/a in every column) */
+    expect_input_error((const char *[]){"psd", "fmin=1e77", "fmax=2e77", "points=2", NULL},
+                       "key 'fmax'", "above 1000 Hz");
+}
+
+static void test_commands_that_write_default_to_the_current_folder(void **state)
+{
+    (void)state;
+    /* issue #28 item 1: without --out nothing lands in the committed
+       report/figures; fig1 writes where it is run */
+    char dir[] = "/tmp/rfbi-test-cwdXXXXXX";
+    assert_non_null(mkdtemp(dir));
+    run_result r = run_rfbi_at((const char *[]){"fig1", "N=2", NULL}, NULL, dir);
+    if (r.status != 0)
+        fail_msg("rfbi fig1 in %s: status %d: %s", dir, r.status, r.err);
+    run_free(&r);
+    char path[256];
+    struct stat sb;
+    for (int i = 0; i < 2; i++) {
+        snprintf(path, sizeof path, "%s/fig1.%s", dir, i ? "pdf" : "png");
+        assert_int_equal(stat(path, &sb), 0);
+        unlink(path);
+    }
+    rmdir(dir);
+}
+
+static void test_a_record_is_found_from_any_working_folder_by_one_search(void **state)
+{
+    (void)state;
+    /* issue #27 item 7, #28 item 1: from /, with no key and no environment,
+       the record is found beside the program (the source tree's ../shared) */
     unsetenv("RFBI_RECORDS");
+    run_result r = run_rfbi_at((const char *[]){"timehist", "record=elcentro-1940-NS.AT2", NULL},
+                               NULL, "/");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "slip fraction"));
+    run_free(&r);
+    /* a name found nowhere: exit 2, one line naming every place tried, in
+       the documented order (the key, the environment, beside the program) */
+    setenv("RFBI_RECORDS", "/nonexistent/env-records", 1);
+    run_result w = run_rfbi_at((const char *[]){"timehist", "record=nosuch.AT2",
+                                                "records=/nonexistent/key-records", NULL},
+                               NULL, "/");
+    assert_int_equal(w.status, 2);
+    assert_int_equal(count_lines(w.err), 1);
+    const char *k = strstr(w.err, "records= /nonexistent/key-records");
+    const char *e = strstr(w.err, "RFBI_RECORDS /nonexistent/env-records");
+    const char *t = strstr(w.err, "source tree's");
+    assert_non_null(k);
+    assert_non_null(e);
+    assert_non_null(t);
+    assert_true(k < e && e < t);
+    run_free(&w);
+    /* the environment serves when it holds the file, and the key wins over
+       it: a one-line synthetic record in a scratch folder (never a copy of
+       the shared records) */
+    char dir[] = "/tmp/rfbi-records-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char file[256];
+    snprintf(file, sizeof file, "%s/tiny.dat", dir);
+    FILE *fp = fopen(file, "w");
+    assert_non_null(fp);
+    fputs("0 0\n0.01 0.1\n0.02 0\n", fp);
+    fclose(fp);
+    setenv("RFBI_RECORDS", dir, 1);
+    run_result ok = run_rfbi_at((const char *[]){"timehist", "record=tiny.dat", NULL}, NULL, "/");
+    assert_int_equal(ok.status, 0);
+    run_free(&ok);
+    run_result key = run_rfbi_at((const char *[]){"timehist", "record=tiny.dat",
+                                                  "records=/nonexistent/key-records", NULL},
+                                 NULL, "/");
+    assert_int_equal(key.status, 0); /* not in the key's folder: the environment's serves */
+    run_free(&key);
+    unsetenv("RFBI_RECORDS");
+    run_result gone = run_rfbi_at((const char *[]){"timehist", "record=tiny.dat", NULL}, NULL,
+                                  "/");
+    assert_int_equal(gone.status, 2);
+    run_free(&gone);
+    unlink(file);
+    rmdir(dir);
 }
 
 int main(void)
@@ -818,7 +930,11 @@ int main(void)
         cmocka_unit_test(test_help_and_version_to_a_full_device_exit_1_saying_so),
         cmocka_unit_test(test_the_ini_grammar_is_one_and_refuses_what_it_does_not_allow),
         cmocka_unit_test(test_an_option_given_twice_exits_2),
-        cmocka_unit_test(test_the_records_folder_comes_from_the_environment_when_it_names_one),
+        cmocka_unit_test(test_a_key_given_twice_in_a_file_or_unused_by_the_command_exits_2_saying_why),
+        cmocka_unit_test(test_numbers_that_overflow_or_underflow_are_named_so),
+        cmocka_unit_test(test_a_history_beyond_its_work_limit_exits_2_naming_the_limit),
+        cmocka_unit_test(test_commands_that_write_default_to_the_current_folder),
+        cmocka_unit_test(test_a_record_is_found_from_any_working_folder_by_one_search),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

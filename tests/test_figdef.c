@@ -78,6 +78,14 @@ static void test_bad_definitions_name_the_line_and_the_key(void **state)
     expect_bad(text, RFBI_EINVAL, 9, "'Tz'");
     snprintf(text, sizeof text, "%scurve = Ts=-1 | bad\n", head);
     expect_bad(text, RFBI_EINVAL, 9, "'Ts'");
+    /* THE RULE FOR KEYS at load (issue #27 items 7, 8): a curve's key twice,
+       and a curve key its panel does not read */
+    snprintf(text, sizeof text, "%scurve = Tb=2 Tb=3 | twice\n", head);
+    expect_bad(text, RFBI_EINVAL, 9, "key 'Tb' is given twice");
+    snprintf(text, sizeof text, "%scurve = base=fixed mu=0.05 | fixed\n", head);
+    expect_bad(text, RFBI_EINVAL, 9, "the base is fixed");
+    snprintf(text, sizeof text, "%scurve = samples=20 | no mc\n", head);
+    expect_bad(text, RFBI_EINVAL, 9, "key 'samples' is not used by this panel");
     snprintf(text, sizeof text, "%scolour = red\n", head);
     expect_bad(text, RFBI_EFORMAT, 9, "'colour'");
     expect_bad("[figure]\nid = f\n[p]\nrange = 1:0:1\n", RFBI_EFORMAT, 4, "'range'");

@@ -94,7 +94,7 @@ static void test_a_rigid_superstructure_reproduces_eq_8_for_both_reference_masse
                 p.mref = mref ? MODEL_MREF_BASE : MODEL_MREF_TOTAL;
                 linearize_result r;
                 assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mus[k],
-                                                 NULL, x->var, &r),
+                                                 NULL, x->var, NULL, &r),
                                  RFBI_OK);
                 assert_false(r.locked); /* white noise never locks */
                 const double beta = mref ? 1.0 + (double)N * p.alpha : 1.0;
@@ -119,7 +119,7 @@ static void test_the_root_satisfies_eq_7(void **state)
     model_params_default(&p);
     linearize_result r;
     const double mu = 0.01;
-    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mu, NULL, x->var, &r),
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mu, NULL, x->var, NULL, &r),
                      RFBI_OK);
     assert_false(r.locked);
     assert_true(r.iterations > 1 && r.iterations < 60);
@@ -170,7 +170,7 @@ static void test_the_root_is_bisections_to_the_last_bits_in_few_evaluations(void
         p.Ts = Ts[i];
         linearize_result r;
         assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mus[i], NULL,
-                                         x->var, &r),
+                                         x->var, NULL, &r),
                          RFBI_OK);
         assert_false(r.locked);
         double lo = 0.5 * r.xi_e, hi = 2.0 * r.xi_e;
@@ -223,7 +223,7 @@ static void test_a_rigid_building_under_white_noise_starts_at_its_root(void **st
         p.alpha = 0.5;
         p.mref = mref ? MODEL_MREF_BASE : MODEL_MREF_TOTAL;
         linearize_result r;
-        assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var,
+        assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var, NULL,
                                          &r),
                          RFBI_OK);
         assert_true(r.iterations <= 3);
@@ -242,7 +242,7 @@ static void test_zero_friction_gives_zero_equivalent_damping(void **state)
     model_params p;
     model_params_default(&p);
     linearize_result r;
-    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.0, NULL, x->var, &r),
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.0, NULL, x->var, NULL, &r),
                      RFBI_OK);
     assert_true(r.xi_e == 0.0 && !r.locked);
     fx_free(x);
@@ -264,20 +264,20 @@ static void test_the_model_md_case_has_a_root_at_0_05_and_locks_at_0_08(void **s
     p.Tb = 2.5;
     p.xi_b = 0.04;
     linearize_result r;
-    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var, &r),
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var, NULL, &r),
                      RFBI_OK);
     assert_false(r.locked);
     assert_true(isfinite(r.xi_e) && r.xi_e > 0.0);
     const double mu_lock = r.mu_lock;
     assert_true(mu_lock > 0.05 && mu_lock < 0.08);
-    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.08, NULL, x->var, &r),
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.08, NULL, x->var, NULL, &r),
                      RFBI_OK);
     assert_true(r.locked);
     assert_true(isinf(r.xi_e));
     assert_rel(r.mu_lock, mu_lock, 1e-15, "the threshold does not depend on mu");
     /* just below the threshold a root still exists, with a large xi_e */
     assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.98 * mu_lock, NULL,
-                                     x->var, &r),
+                                     x->var, NULL, &r),
                      RFBI_OK);
     assert_false(r.locked);
     assert_true(r.xi_e > 1.0);
@@ -315,6 +315,104 @@ static void test_the_locking_limit_is_the_large_xi_e_limit_of_xi_e_sigma_vb(void
     fx_free(x);
 }
 
+/* The paper's building (N = 5, Table 1's M 6.7, the defaults) and its
+   locking threshold. */
+static double paper_building(fixture *x, model_params *p, spectrum_params *sp, spectrum_filter *f)
+{
+    spectrum_table1("M6.7", sp);
+    spectrum_filter_init(sp, f);
+    model_params_default(p);
+    linearize_result r;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, p, sp, f, 0.05, NULL, x->var, NULL, &r),
+                     RFBI_OK);
+    return r.mu_lock;
+}
+
+static void test_near_locking_sigma_comes_from_the_locked_limit_expansion_continuously(void **state)
+{
+    (void)state;
+    fixture *x = fx_new(5);
+    model_params p;
+    spectrum_params sp;
+    spectrum_filter f;
+    const double mu_lock = paper_building(x, &p, &sp, &f);
+    const size_t nq = x->iso->nq, vb = model_output_first(x->iso, 'v') + 5;
+    /* a friction whose root is solved directly near 2000 (below
+       LINEARIZE_XI_EXPAND, where the covariance is accurate): the root
+       grows as 1 / (mu_lock - mu) */
+    linearize_result r, e;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.999 * mu_lock, NULL,
+                                     x->var, NULL, &r), RFBI_OK);
+    const double mu = mu_lock * (1.0 - 1e-3 * r.xi_e / 2000.0);
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mu, NULL, x->var, NULL,
+                                     &r), RFBI_OK);
+    assert_false(r.expanded);
+    assert_true(r.xi_e > 1000.0 && r.xi_e < LINEARIZE_XI_EXPAND);
+    double direct[64];
+    memcpy(direct, x->var, nq * sizeof *direct);
+    /* the same friction by the expansion, fitted at 250 and 500 */
+    linearize_opts o;
+    linearize_opts_default(&o);
+    o.xi_expand = 500.0;
+    double half[64], lock[64];
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mu, &o, x->var, half,
+                                     &e), RFBI_OK);
+    assert_true(e.expanded);
+    printf("    root %.9g solved, %.9g expanded (%.2g)\n", r.xi_e, e.xi_e, e.xi_e / r.xi_e - 1.0);
+    assert_rel(e.xi_e, r.xi_e, 1e-3, "the expanded root");
+    assert_rel(e.sigma_vb, r.sigma_vb, 1e-3, "the expanded sigma_vb");
+    /* the displacements' expansion against the solved variances, with the
+       locked limit the fixed base's */
+    model_params pf = p;
+    pf.base = MODEL_BASE_FIXED;
+    assert_int_equal(model_build(x->fixed, &pf), RFBI_OK);
+    assert_int_equal(covariance_lyapunov(x->w, x->fixed, &f, lock), RFBI_OK);
+    double worst = 0.0;
+    for (size_t i = 0; i < 5; i++) {
+        const double v = linearize_expand(x->var[i], half[i], lock[i], o.xi_expand, e.xi_e);
+        worst = fmax(worst, fabs(sqrt(v / direct[i]) - 1.0));
+    }
+    const double vyb = linearize_expand(x->var[5], half[5], 0.0, o.xi_expand, e.xi_e);
+    printf("    sigma y1..y5 expanded within %.2g, yb within %.2g\n", worst,
+           fabs(sqrt(vyb / direct[5]) - 1.0));
+    assert_true(worst < 1e-6);
+    assert_rel(sqrt(vyb), sqrt(direct[5]), 1e-3, "sigma_yb expanded");
+    /* as mu -> mu_lock the root leaves for infinity and the displacements
+       reach the fixed base's */
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mu_lock * (1.0 - 1e-10),
+                                     NULL, x->var, half, &e), RFBI_OK);
+    assert_true(e.expanded && e.xi_e > 1e9 && isfinite(e.xi_e));
+    for (size_t i = 0; i < 5; i++)
+        assert_rel(sqrt(linearize_expand(x->var[i], half[i], lock[i], LINEARIZE_XI_EXPAND, e.xi_e)),
+                   sqrt(lock[i]), 1e-8, "the locked limit");
+    (void)vb;
+    fx_free(x);
+}
+
+static void test_tiny_friction_is_continuous_with_the_frictionless_case(void **state)
+{
+    (void)state;
+    fixture *x = fx_new(5);
+    model_params p;
+    spectrum_params sp;
+    spectrum_filter f;
+    paper_building(x, &p, &sp, &f);
+    linearize_result r0, r;
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.0, NULL, x->var, NULL,
+                                     &r0), RFBI_OK);
+    /* mu = 1e-300 failed with "no convergence" (issue #27): the solve now
+       starts at K / sigma_vb(0) and stops there, within a few evaluations */
+    const double mus[] = {1e-300, 1e-100, 1e-20};
+    for (size_t k = 0; k < 3; k++) {
+        assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, mus[k], NULL, x->var,
+                                         NULL, &r), RFBI_OK);
+        assert_true(r.xi_e > 0.0 && isfinite(r.xi_e));
+        assert_true(r.iterations <= 3);
+        assert_rel(r.sigma_vb, r0.sigma_vb, 64 * DBL_EPSILON, "sigma_vb, frictionless");
+    }
+    fx_free(x);
+}
+
 static void test_bad_arguments_are_refused(void **state)
 {
     (void)state;
@@ -326,10 +424,10 @@ static void test_bad_arguments_are_refused(void **state)
     model_params p;
     model_params_default(&p); /* N = 5: does not match the models */
     linearize_result r;
-    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var, &r),
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, 0.05, NULL, x->var, NULL, &r),
                      RFBI_EINVAL);
     p.n_stories = 2;
-    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, -0.05, NULL, x->var, &r),
+    assert_int_equal(linearize_solve(x->iso, x->fixed, x->w, &p, &sp, &f, -0.05, NULL, x->var, NULL, &r),
                      RFBI_EINVAL);
     fx_free(x);
 }
@@ -344,6 +442,8 @@ int main(void)
         cmocka_unit_test(test_zero_friction_gives_zero_equivalent_damping),
         cmocka_unit_test(test_the_model_md_case_has_a_root_at_0_05_and_locks_at_0_08),
         cmocka_unit_test(test_the_locking_limit_is_the_large_xi_e_limit_of_xi_e_sigma_vb),
+        cmocka_unit_test(test_near_locking_sigma_comes_from_the_locked_limit_expansion_continuously),
+        cmocka_unit_test(test_tiny_friction_is_continuous_with_the_frictionless_case),
         cmocka_unit_test(test_bad_arguments_are_refused),
     };
     return cmocka_run_group_tests_name("linearize", tests, NULL, NULL);

@@ -129,7 +129,20 @@ static void test_long_lines_nul_bytes_overflows_and_sizes_are_refused_never_misr
     assert_int_equal(r->n, 3);
     record_free(r);
     /* a value that overflows once scaled from g */
-    bad(".AT2", "a\nb\nc\nNPTS= 2, DT= .01 SEC\n0.1\n1.7e308\n", 0, 6, "beyond the range");
+    bad(".AT2", "a\nb\nc\nNPTS= 2, DT= .01 SEC\n0.1\n1.7e308\n", 0, 6, "overflows a double");
+    /* issue #27's reproducers, each refused at the reader (they gave -nan
+       in timehist's output, or dt = inf): a subnormal DT, values near 1e200
+       (finite, but no acceleration: above RECORD_ACC_MAX), a time column at
+       +-1.7e308, an NPTS beyond a long (shown as written, not as LONG_MAX) */
+    bad(".AT2", "a\nb\nc\nNPTS= 2, DT= 1e-315 SEC\n0.1 0.2\n", 0, 4, "DT = 1e-315 s is outside");
+    bad(".AT2", "a\nb\nc\nNPTS= 2, DT= 5 SEC\n0.1 0.2\n", 0, 4, "outside 1e-05..1 s");
+    bad(".txt", "0 1e200\n0.01 1e306\n", 0, 1, "above the limit of 1000 m/s^2");
+    bad(".txt", "0 0.1\n1.7e308 0.1\n", 0, 0, "the time step 1.7e+308 s is outside");
+    bad(".txt", "0 0.1\n1.7e308 0.1\n-1.7e308 0\n", 0, 3, "time does not increase");
+    bad(".AT2", "a\nb\nc\nNPTS= 99999999999999999999999, DT= .02 SEC\n0.1\n", 0, 4,
+        "NPTS = 99999999999999999999999: more than");
+    /* 100 g in the record's units of g is the limit, read; just above it is not */
+    bad(".AT2", "a\nb\nc\nNPTS= 2, DT= .01 SEC\n0.1\n102\n", 0, 6, "are the units right?");
     /* more points than the limit: refused at the header, before any is read */
     bad(".AT2", "a\nb\nc\nNPTS= 1000001, DT= .01 SEC\n0.1\n", 0, 4, "the limit");
     /* a NUL byte (the rest would be lost to C strings) */

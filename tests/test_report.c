@@ -82,7 +82,7 @@ static void test_the_pdf_opens_has_pages_and_carries_the_numbers(void **state)
     pclose(pp);
     assert_true(pages >= 5);
     /* the fixed-base sigma_y5 of Fig. 3 (set A), as rfbi sigma gives it */
-    run_result r = run_rfbi((const char *[]){"sigma", "Ts=0.5", "Tb=2.0", "xi=A", "base=fixed",
+    run_result r = run_rfbi((const char *[]){"sigma", "Ts=0.5", "xi=A", "base=fixed",
                                              "--format", "csv", NULL});
     assert_int_equal(r.status, 0);
     const char *p = strstr(r.out, "\ny5,");

@@ -262,6 +262,52 @@ static void test_a_streamed_history_is_the_stored_one_row_by_row(void **state)
     model_free(m);
 }
 
+typedef struct {
+    size_t nq, rows, nonfinite;
+} finite_ctx;
+
+static int count_nonfinite(void *ctx, size_t i, double t, double ag, const double *x, int stuck,
+                           double F)
+{
+    (void)i;
+    (void)stuck;
+    finite_ctx *c = ctx;
+    c->rows++;
+    int bad = !isfinite(t) || !isfinite(ag) || !isfinite(F);
+    for (size_t k = 0; k < c->nq; k++)
+        bad |= !isfinite(x[k]);
+    c->nonfinite += (size_t)bad;
+    return RFBI_OK;
+}
+
+static void test_an_integration_that_overflows_is_an_error_never_a_nan_row(void **state)
+{
+    (void)state;
+    /* issue #27 item 5: ground accelerations of +-1.7e308 m/s^2 (finite, far
+       beyond any record the reader accepts, RECORD_ACC_MAX) overflow the
+       integration at once; by either integrator the run stops with an error
+       (RFBI_EOVERFLOW where a row would have held an inf or a nan) and every
+       row delivered before it is finite */
+    double fmax;
+    model *m = default_building(&fmax);
+    enum { NPTS = 50 };
+    double ag[NPTS];
+    for (size_t i = 0; i < NPTS; i++)
+        ag[i] = (i % 2 ? 1.0 : -1.0) * 1.7e308;
+    for (int method = TIMEHIST_EXACT; method <= TIMEHIST_RK4; method++) {
+        timehist_opts o;
+        timehist_opts_default(&o);
+        o.method = (timehist_method)method;
+        finite_ctx c = {m->nq, 0, 0};
+        const int st = timehist_model_stream(m, fmax, ag, NPTS, 0.01, &o, count_nonfinite, &c, NULL);
+        assert_int_not_equal(st, RFBI_OK);
+        assert_int_equal(c.nonfinite, 0);
+        if (method == TIMEHIST_RK4)
+            assert_int_equal(st, RFBI_EOVERFLOW);
+    }
+    model_free(m);
+}
+
 /* A runner keeps its running peaks and their screening between steps
    (whether each output's last end came near its peak): a run after a
    stronger one must not see the earlier run's: its peaks, their times and
@@ -327,6 +373,7 @@ int main(void)
         cmocka_unit_test(test_without_friction_the_steady_response_is_the_frequency_response),
         cmocka_unit_test(test_the_energy_balance_closes_and_the_error_falls_as_h_to_the_fourth),
         cmocka_unit_test(test_a_streamed_history_is_the_stored_one_row_by_row),
+        cmocka_unit_test(test_an_integration_that_overflows_is_an_error_never_a_nan_row),
         cmocka_unit_test(test_a_runner_run_again_forgets_the_last_runs_peaks),
     };
     return cmocka_run_group_tests_name("timehist", tests, NULL, NULL);

@@ -290,7 +290,7 @@ static void test_every_readme_example_gives_what_the_cli_prints(void **state)
     assert_string_equal(t, "");
     /* the Monte Carlo queries against rfbi montecarlo with the same keys */
     const char *mc20[] = {"mu=0.05", "samples=20", NULL};
-    const char *mc20f[] = {"mu=0.05", "samples=20", "base=fixed", NULL};
+    const char *mc20f[] = {"samples=20", "base=fixed", NULL}; /* no isolator: no mu */
     char *iso = cli_mc(mc20, "csv"), *fix = cli_mc(mc20f, "csv"), *js = cli_mc(mc20, "json");
     assert_rel(ex_num(doc, 22), csv_cell(iso, "quantity", "yb", "peak_p84"), 5e-7, "EX22 p84");
     const char *slipf = strstr(js, "\"slip_fraction\": [");
@@ -403,10 +403,52 @@ static void test_each_template_error_names_line_and_column_and_writes_nothing(vo
     /* figures print at their definitions' size, within the text width */
     bad("{{figure fig2 width=0.4}}", 1, 15, "no width=");
     bad("{{figure fig2 cols=2}}", 1, 21, "exceed the 16.6 cm text width");
+    /* anchors are unique: a panel listed twice, a figure placed twice
+       (issue #27: {{figure fig5 fig5}} duplicated the anchors) */
+    bad("{{figure fig2 fig2}}", 1, 15, "panel 'fig2' is listed twice");
+    bad("{{figure fig2}}\n{{figure fig2}}", 2, 14, "figure 'fig2' is placed twice");
     /* the Monte Carlo and benchmark queries name what they lack */
     bad("{{bench nosuch}}", 1, 3, "no benchmark item 'nosuch'");
     bad("{{mcshare yb 0.05 mu=0.05}}", 1, 3, "'yb' must be among the keys' psd= outputs");
     bad("{{mc p99 yb mu=0.05}}", 1, 3, "no statistic 'p99'");
+    /* THE RULE FOR KEYS (issue #27 item 7): a query's own key twice, and an
+       own key the query does not read, are errors at that key; the
+       issue's reproducers returned 0.48 Hz above fmax and a sigma that
+       ignored record=/etc/passwd */
+    bad("{{sigma y5 Ts=0.5 Ts=0.6}}", 1, 19, "key 'Ts' is given twice");
+    bad("{{psd_fpeak y5 fmax=0.01}}", 1, 16, "key 'fmax' is not used by the query psd_fpeak");
+    bad("{{sigma y5 samples=10 record=/etc/passwd}}", 1, 23,
+        "key 'record' is not used by the query sigma");
+    bad("{{sigma y5 base=fixed mu=0.05}}", 1, 23, "the base is fixed");
+    /* the work limit (issue #27 item 3): nested sweeps multiply (3.8e8
+       points, memory growing, before); the points of a whole render add up */
+    bad("{{max Ts=0.1:2:0.0001 (max Tb=1:3:0.0001 (sigma y5))}}", 1, 28,
+        "nested sweeps of 380039001 points in all exceed the template's limit of 1000000");
+    static char many[1024] = "";
+    for (int i = 0; i < 11; i++)
+        strcat(many, "{{max Ts=0.1:10:0.0001 (1)}}\n");
+    bad(many, 11, 7, "evaluate more than 1000000 points in all");
+}
+
+static void test_keys_inherited_from_a_set_are_not_checked_but_own_keys_are(void **state)
+{
+    (void)state;
+    /* a key set's and a range's keys are inherited: a set holding an
+       isolator's keys serves a fixed-base query (today's @set base=fixed
+       stays valid); the same key as the query's own is refused */
+    char *doc = NULL;
+    run_result r = render("{{keys iso = mu=0.05 Tb=2.5 samples=20}}"
+                          "EX1: {{sigma y5 @iso base=fixed | %.10e}}\n",
+                          "/tmp/rfbi-tmpl-keys.md", &doc);
+    if (r.status != 0)
+        fail_msg("rfbi report: %s", r.err);
+    assert_non_null(doc);
+    assert_rel(ex_num(doc, 1), cli_sigma("y5", (const char *[]){"base=fixed", NULL}), 5e-11,
+               "inherited keys");
+    run_free(&r);
+    free(doc);
+    bad("{{keys iso = mu=0.05}}{{sigma y5 @iso base=fixed Tb=2.5}}", 1, 50,
+        "key 'Tb' is not used by the query sigma: the base is fixed");
 }
 
 static void test_a_range_sets_typed_points_that_the_call_s_own_keys_override(void **state)
@@ -720,6 +762,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_readme_example_gives_what_the_cli_prints),
         cmocka_unit_test(test_each_template_error_names_line_and_column_and_writes_nothing),
+        cmocka_unit_test(test_keys_inherited_from_a_set_are_not_checked_but_own_keys_are),
         cmocka_unit_test(test_a_range_sets_typed_points_that_the_call_s_own_keys_override),
         cmocka_unit_test(test_the_inputs_the_fuzzer_found_are_errors_not_crashes),
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),

@@ -55,12 +55,16 @@ static inline char *slurp_fd(int fd)
 }
 
 /* Run the rfbi program with argv (NULL-terminated, without argv[0]) and
-   input on its standard input (NULL: none, an empty stdin). */
-static inline run_result run_rfbi_stdin(const char *const *args, const char *input)
+   input on its standard input (NULL: none, an empty stdin), in the working
+   folder cwd (NULL: this one). */
+static inline run_result run_rfbi_at(const char *const *args, const char *input, const char *cwd)
 {
-    const char *bin = getenv("RFBI_BIN");
-    if (!bin)
-        bin = "build/rfbi";
+    const char *given = getenv("RFBI_BIN");
+    if (!given)
+        given = "build/rfbi";
+    char bin[4096];
+    if (!realpath(given, bin))
+        snprintf(bin, sizeof bin, "%s", given);
     char outp[] = "/tmp/rfbi-test-outXXXXXX", errp[] = "/tmp/rfbi-test-errXXXXXX";
     char inp[] = "/tmp/rfbi-test-inXXXXXX";
     int fo = mkstemp(outp), fe = mkstemp(errp), fi = mkstemp(inp);
@@ -86,6 +90,8 @@ static inline run_result run_rfbi_stdin(const char *const *args, const char *inp
         dup2(fe, 2);
         if (fi >= 0)
             dup2(fi, 0);
+        if (cwd && chdir(cwd) != 0)
+            _exit(126);
         execv(bin, argv);
         _exit(127);
     }
@@ -101,6 +107,11 @@ static inline run_result run_rfbi_stdin(const char *const *args, const char *inp
         close(fi);
     free(argv);
     return r;
+}
+
+static inline run_result run_rfbi_stdin(const char *const *args, const char *input)
+{
+    return run_rfbi_at(args, input, NULL);
 }
 
 /* Run the rfbi program with argv (NULL-terminated, without argv[0]). */

@@ -64,12 +64,35 @@ int rfbi_config_set(rfbi_config *c, const char *key, const char *value)
 
 const char *rfbi_config_error(const rfbi_config *c) { return c ? c->err : ""; }
 
-/* c's keys finished into c->work. */
-static int finish(rfbi_config *c)
+/* c's keys finished into c->work; then, for a computation (user not
+   NULL), THE RULE FOR KEYS (input/config.h): every key set is one it reads
+   under uses. */
+static int finish_for(rfbi_config *c, unsigned uses, const char *user)
 {
     c->err[0] = '\0';
     c->work = c->keys;
-    return config_finish(&c->work, c->err, sizeof c->err);
+    int st = config_finish(&c->work, c->err, sizeof c->err);
+    if (st == RFBI_OK && user)
+        st = config_check_used(&c->work, uses, NULL, user, c->err, sizeof c->err);
+    return st;
+}
+
+static int finish(rfbi_config *c) { return finish_for(c, 0, NULL); }
+
+enum {
+    API_LIN = CONFIG_USE_MODEL | CONFIG_USE_INPUT | CONFIG_USE_METHOD | CONFIG_USE_H |
+              CONFIG_USE_THREADS,
+};
+
+/* rfbi_output_count for a computation of user under uses. */
+static int count_for(rfbi_config *c, unsigned uses, const char *user, size_t *nq)
+{
+    if (!c || !nq)
+        return RFBI_EINVAL;
+    const int st = finish_for(c, uses, user);
+    if (st == RFBI_OK)
+        *nq = model_nq(c->work.prob.model.n_stories, c->work.prob.model.base);
+    return st;
 }
 
 /* st, with its cause in c->err unless one is there already. */
@@ -105,7 +128,7 @@ int rfbi_output_name(rfbi_config *c, size_t k, char *name, size_t size, const ch
 int rfbi_sigma(rfbi_config *c, double *sigma, size_t n)
 {
     size_t nq;
-    int st = rfbi_output_count(c, &nq);
+    int st = count_for(c, API_LIN, "rfbi_sigma", &nq);
     if (st == RFBI_OK && (!sigma || n < nq))
         st = RFBI_EINVAL;
     if (st == RFBI_OK)
@@ -149,21 +172,28 @@ int rfbi_intensity(const rfbi_config *c, double *h, double *sigma_ag, double *mu
 int rfbi_psd(rfbi_config *c, double f, double *row, size_t n)
 {
     size_t nq;
-    int st = rfbi_output_count(c, &nq);
+    int st = count_for(c, API_LIN, "rfbi_psd", &nq);
     engine_result r;
-    if (st == RFBI_OK && (!row || n < nq + 1 || !(f >= 0.0)))
+    if (st == RFBI_OK && (!row || n < nq + 1 || !(f >= 0.0) || !(f <= CONFIG_FMAX_MAX))) {
+        snprintf(c->err, sizeof c->err, "frequency %g Hz is outside 0..%g Hz", f, CONFIG_FMAX_MAX);
         st = RFBI_EINVAL;
+    }
     if (st == RFBI_OK)
         st = engine_psd_prepare(c->e, &c->work.prob, &r);
     if (st == RFBI_OK)
         st = engine_psd_row(c->e, f, row);
+    for (size_t k = 0; st == RFBI_OK && k <= nq; k++)
+        if (!isfinite(row[k])) {
+            snprintf(c->err, sizeof c->err, "the PSD at %g Hz is not finite (overflow)", f);
+            st = RFBI_EOVERFLOW;
+        }
     return c ? failed(c, st) : st;
 }
 
 int rfbi_montecarlo(rfbi_config *c, double *stat, size_t n)
 {
     size_t nq;
-    int st = rfbi_output_count(c, &nq);
+    int st = count_for(c, API_LIN | CONFIG_USE_MC, "rfbi_montecarlo", &nq);
     if (st == RFBI_OK && (!stat || n < 4 * nq))
         st = RFBI_EINVAL;
     if (st == RFBI_OK && c->work.prob.model.base == MODEL_BASE_ISOLATED && !c->work.prob.have_mu) {
@@ -216,9 +246,9 @@ int rfbi_timehist(rfbi_config *c, double **out, size_t *rows, size_t *cols)
         return RFBI_EINVAL;
     *out = NULL;
     size_t nq;
-    int st = rfbi_output_count(c, &nq);
+    int st = count_for(c, CONFIG_USE_MODEL | CONFIG_USE_RECORD, "rfbi_timehist", &nq);
     if (st != RFBI_OK)
-        return st;
+        return c ? failed(c, st) : st;
     const config *w = &c->work;
     record *rec = NULL;
     st = config_ground(w, &rec, c->err, sizeof c->err);

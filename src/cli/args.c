@@ -75,6 +75,12 @@ void cli_status_text(int status, const engine_result *info, size_t N, model_base
         snprintf(buf, size,
                  "ill-conditioned: the Lyapunov and quadrature routes differ by %.2g in the "
                  "variance of %s, beyond both error estimates; %s", c->disagree, name, modes);
+    else if (c->why == COVARIANCE_STIFF)
+        snprintf(buf, size,
+                 "ill-conditioned: every damper is positive, yet in double precision a mode "
+                 "of the system does not decay (the rounding of its fastest mode swamps its "
+                 "slowest decay: a heavily damped base far slower than the superstructure), "
+                 "and the quadrature cannot stand in");
     else if (c->why == COVARIANCE_CONDITION)
         snprintf(buf, size,
                  "ill-conditioned: a mode of damping ratio %.2g, so that no route's sigma is "
@@ -312,11 +318,6 @@ config *cli_config(const cli_command *cmd, const cli_args *a, sweep_axis *axes, 
     }
     config_default(c);
     char err[2 * CONFIG_ERR_MAX];
-    /* the records' folder from the environment, when it names one: then a
-       record name finds its file from any working folder */
-    const char *env = getenv("RFBI_RECORDS");
-    if (env && *env && config_set(c, "records", env, "RFBI_RECORDS", err, sizeof err) != RFBI_OK)
-        cli_die("environment: RFBI_RECORDS: %s", err);
     if (a->config) {
         int line = 0, st;
         const int in = strcmp(a->config, "-") == 0;
@@ -380,6 +381,26 @@ config *cli_config(const cli_command *cmd, const cli_args *a, sweep_axis *axes, 
     }
     if (config_finish(c, err, sizeof err) != RFBI_OK)
         cli_die("%s", err);
+    /* THE RULE FOR KEYS (config.h): every key given, on the command line or
+       in the -c file, is one this command uses with these options */
+    static const struct {
+        const char *name;
+        unsigned uses;
+    } uses[] = {
+        {"sigma", CONFIG_USE_MODEL | CONFIG_USE_INPUT | CONFIG_USE_METHOD | CONFIG_USE_H |
+                      CONFIG_USE_THREADS},
+        {"psd", CONFIG_USE_MODEL | CONFIG_USE_INPUT | CONFIG_USE_METHOD | CONFIG_USE_PSD},
+        {"montecarlo", CONFIG_USE_MODEL | CONFIG_USE_INPUT | CONFIG_USE_METHOD | CONFIG_USE_H |
+                           CONFIG_USE_MC},
+        {"timehist", CONFIG_USE_MODEL | CONFIG_USE_RECORD},
+    };
+    for (size_t u = 0; u < sizeof uses / sizeof uses[0]; u++) {
+        char user[64];
+        snprintf(user, sizeof user, "rfbi %s", cmd->name);
+        if (strcmp(uses[u].name, cmd->name) == 0 &&
+            config_check_used(c, uses[u].uses, NULL, user, err, sizeof err) != RFBI_OK)
+            cli_die("%s", err);
+    }
     if (sweep_grid_points(axes, *naxes) > SWEEP_MAX_POINTS)
         cli_die("command line: a sweep grid of more than %d points", SWEEP_MAX_POINTS);
     for (size_t s = 0; s < *naxes; s++) {
@@ -390,12 +411,9 @@ config *cli_config(const cli_command *cmd, const cli_args *a, sweep_axis *axes, 
         problem p = c->prob;
         const double last = sweep_axis_value(ax, ax->count - 1);
         if (problem_set(&p, ax->param, last) != RFBI_OK) {
-            double lo, hi;
-            int open;
-            const char *unit;
-            problem_param_domain(ax->param, &lo, &hi, &open, &unit);
-            cli_die("command line: sweep of '%s' ends at %.15g, outside its domain %s%g..%g%s%s",
-                    name, last, open ? "above " : "", lo, hi, unit[0] ? " " : "", unit);
+            char dom[96];
+            cli_die("command line: sweep of '%s' ends at %.15g, outside its domain %s", name, last,
+                    problem_param_domain_text(ax->param, dom, sizeof dom));
         }
     }
     return c;
@@ -446,10 +464,9 @@ int cli_emit_part(sbuf *sb)
 
 void cli_num(sbuf *sb, double x)
 {
-    if (isnan(x))
-        sbuf_puts(sb, "n/a"); /* a quantity not defined here (an interval n cannot bound) */
-    else if (isinf(x))
-        sbuf_puts(sb, x > 0 ? "inf" : "-inf");
+    if (!isfinite(x))
+        sbuf_puts(sb, "n/a"); /* not defined here: an interval n cannot bound, the xi_e of a
+                                 locked isolator, the mu_lock of white noise (never locks) */
     else
         sbuf_sci(sb, x, 10); /* the bytes of "%.10e", faster (sbuf.h) */
 }

@@ -43,7 +43,7 @@ static const cli_command command = {
     "fig1",
     "usage: rfbi fig1 [--out DIR] [N=5]\n\n"
     "Draws the schematic of Fig. 1, an N-story shear building (1..12 stories) on\n"
-    "the R-FBI, to DIR/fig1.png and DIR/fig1.pdf (default DIR report/figures).\n",
+    "the R-FBI, to DIR/fig1.png and DIR/fig1.pdf (default DIR: the current folder).\n",
     CLI_OPT_OUT,
     0,
     CLI_TABLE,
@@ -56,7 +56,7 @@ int cmd_fig1(int argc, char **argv)
     /* parse: the schematic's own N (1..12), not a configuration */
     cli_args a;
     cli_parse(&command, argc, argv, &a);
-    const char *out = a.out ? a.out : "report/figures";
+    const char *out = a.out ? a.out : ".";
     long N = 5;
     for (int i = 0; i < a.noperands; i++) {
         const char *arg = a.operands[i];

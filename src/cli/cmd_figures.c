@@ -22,7 +22,7 @@ static const cli_command command = {
     "usage: rfbi figures [--out DIR] [--cache DIR] [--threads N] FIGURE.ini ...\n"
     "       rfbi figures --tolerances FIGURE.ini ...\n\n"
     "Computes every panel of each figure definition and writes, in DIR (default\n"
-    "report/figures), <panel>.dat (the data, every column named in its header),\n"
+    "the current folder), <panel>.dat (the data, every column named in its header),\n"
     "<panel>.gp (the gnuplot script) and, by gnuplot, <panel>.png and <panel>.pdf.\n"
     "--cache keeps the Monte Carlo and record statistics in DIR for the report;\n"
     "--threads sets the sweeps' threads (0, the default: one per processor).\n"
@@ -125,7 +125,7 @@ int cmd_figures(int argc, char **argv)
     /* parse */
     cli_args a;
     cli_parse(&command, argc, argv, &a);
-    const char *out = a.out ? a.out : "report/figures";
+    const char *out = a.out ? a.out : ".";
     figdef_file *defs = cli_load_definitions(command.name, &a);
     if (a.tolerances) {
         sbuf sb;

@@ -21,7 +21,7 @@ static const cli_command command = {
     "usage: rfbi report [--template FILE] [--out FILE] [--figdir DIR] [--cache DIR]\n"
     "                   [--threads N] [--commands FILE] [--bench FILE] FIGURE.ini ...\n\n"
     "Evaluates the template (default templates/report.md.in) into pandoc Markdown\n"
-    "(default build/report/report.md; - for standard output; a link is written\n"
+    "(default report.md in the current folder; - for standard output; a link is written\n"
     "through to its target, and a device, FIFO or directory refused), the\n"
     "figures' panels found in DIR (default figures).  Every point of every sweep panel is first computed by both exact\n"
     "routes on N threads (0, the default: one per processor); --cache shares the\n"
@@ -113,7 +113,7 @@ int cmd_report(int argc, char **argv)
     cli_args a;
     cli_parse(&command, argc, argv, &a);
     const char *tmplpath = a.template_path ? a.template_path : "templates/report.md.in";
-    const char *out = a.out ? a.out : "build/report/report.md";
+    const char *out = a.out ? a.out : "report.md";
     const char *figdir = a.figdir ? a.figdir : "figures";
     /* where the outputs go, before any work: '-' is standard output, else a
        regular file (a link to one is written through) */

@@ -34,6 +34,16 @@ static const cli_command command = {
     1,
 };
 
+/* One "name value" row of the table: %17.10e, or n/a where the value is not
+   defined (the xi_e of a locked isolator, the mu_lock of white noise). */
+static void table_num(sbuf *sb, const char *name, double v)
+{
+    if (isfinite(v))
+        sbuf_printf(sb, "%-10s %17.10e\n", name, v);
+    else
+        sbuf_printf(sb, "%-10s %17s\n", name, "n/a");
+}
+
 /* The label of row k of the outputs then the drift ratios r1..rN (d_i / h). */
 static void label_of(size_t N, model_base base, size_t nq, size_t k, char *name, size_t size,
                      const char **unit)
@@ -112,11 +122,12 @@ static void write_one(const config *c, const engine_result *r, const double *sig
                 sbuf_puts(sb, "\n");
             }
         } else {
-            sbuf_printf(sb, "%-10s %17.10e\n%-10s %17u\n%-10s %17s\n%-10s %17.10e\n", "xi_e",
-                        r->xi_e, "iterations", r->iterations, "locked",
-                        r->locked ? "yes" : "no", "mu_lock", r->mu_lock);
+            table_num(sb, "xi_e", r->xi_e);
+            sbuf_printf(sb, "%-10s %17u\n%-10s %17s\n", "iterations", r->iterations, "locked",
+                        r->locked ? "yes" : "no");
+            table_num(sb, "mu_lock", r->mu_lock);
             if (norm)
-                sbuf_printf(sb, "%-10s %17.10e\n", "mu_norm", mu_norm);
+                table_num(sb, "mu_norm", mu_norm);
         }
     }
 }

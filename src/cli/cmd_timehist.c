@@ -200,7 +200,12 @@ int cmd_timehist(int argc, char **argv)
                                                  : "cannot open a temporary file");
     }
     if (rc == 0 && (st = timehist_model_stream(mdl, fmax, ag, npts, dt, &to, write_row, &r,
-                                               &sum)) != RFBI_OK)
+                                               &sum)) == RFBI_ELIMIT)
+        cli_die("timehist: %zu points x %zu integration steps a point on a %zu-state model "
+                "exceed the limit of %g operations (points x steps x states^2, about a minute): "
+                "shorten the record or coarsen the model",
+                npts, substeps, 2 * mdl->n, TIMEHIST_WORK_MAX);
+    else if (rc == 0 && st != RFBI_OK)
         rc = cli_fail("timehist: %s", st == RFBI_EIO ? "cannot write a temporary file"
                                                      : rfbi_strerror(st));
 

@@ -494,6 +494,19 @@ static int routes_agree(covariance_workspace *w, size_t nq, const double *vl, co
     return RFBI_OK;
 }
 
+/* 1 when mdl's damping matrix is positive definite by construction (every
+   story's or mode's ratio positive, and on an isolated base a positive
+   rubber or friction damper): the system is then asymptotically stable, and
+   an instability the Schur route reports is its rounding (a very slow
+   overdamped base beside a fast superstructure). */
+static int damped_definite(const model *mdl)
+{
+    for (size_t j = 0; j < mdl->N; j++)
+        if (!(mdl->xi[j] > 0.0))
+            return 0;
+    return mdl->base == MODEL_BASE_FIXED || mdl->c_b + mdl->c_e > 0.0;
+}
+
 int covariance_checked(covariance_workspace *w, model *mdl, const spectrum_params *sp,
                        const spectrum_filter *f, int quadrature,
                        const covariance_quad_opts *opts, double *var)
@@ -512,7 +525,14 @@ int covariance_checked(covariance_workspace *w, model *mdl, const spectrum_param
     const int sl = covariance_lyapunov(w, mdl, f, vl);
     w->check.why = COVARIANCE_PASSED;
     w->check.disagree = 0.0;
-    if (sl != RFBI_OK && sl != RFBI_EILLCOND)
+    /* a Lyapunov solve that broke down (a non-finite or singular result, of
+       a stable but stiff system: a heavily damped base far slower than the
+       superstructure) leaves the quadrature as the one route; it stands in
+       with its own error control (below the fallback's size) */
+    const int broke = sl == RFBI_ESING || (sl == RFBI_EUNSTABLE && damped_definite(mdl));
+    if (sl != RFBI_OK && sl != RFBI_EILLCOND && !broke)
+        return sl;
+    if (broke && mdl->N > COVARIANCE_FALLBACK_N_MAX)
         return sl;
     if (sl == RFBI_OK && !quadrature)
         return RFBI_OK;
@@ -537,8 +557,19 @@ int covariance_checked(covariance_workspace *w, model *mdl, const spectrum_param
         w->check.why = COVARIANCE_ESTIMATE;
         return RFBI_EILLCOND;
     }
+    if (sq != RFBI_OK && broke && sl == RFBI_EUNSTABLE) {
+        w->check.why = COVARIANCE_STIFF; /* stable by construction: not an instability */
+        return RFBI_EILLCOND;
+    }
     if (sq != RFBI_OK)
-        return sq;
+        return broke ? sl : sq;
+    if (broke) {
+        if (vq != var)
+            memcpy(var, vq, nq * sizeof(double));
+        w->check.route = COVARIANCE_ROUTE_QUADRATURE;
+        w->check_all = 1;
+        return RFBI_OK;
+    }
     if ((st = routes_agree(w, nq, vl, vq, o.rtol)) != RFBI_OK)
         return st;
     if (vq != var)

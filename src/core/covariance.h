@@ -61,7 +61,9 @@ typedef enum {
     COVARIANCE_CONDITION,   /* eps / zeta_min exceeds the tolerance: the frequency
                                response itself, at the least damped resonance, is no
                                more accurate */
-    COVARIANCE_DISAGREE     /* the routes differ by more than their error estimates */
+    COVARIANCE_DISAGREE,    /* the routes differ by more than their error estimates */
+    COVARIANCE_STIFF        /* a mode that does not decay though every damper is positive:
+                               the rounding of the fastest mode swamps the slowest decay */
 } covariance_why;
 
 /*

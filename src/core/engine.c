@@ -19,7 +19,9 @@ struct engine {
     covariance_workspace *cw;
     frf_workspace *fw;
     double complex *H;
-    double *var;              /* [4 N + 3] */
+    double *var;              /* [4 N + 6] */
+    double *var_lock;         /* [4 N + 6] the locked limit (THE BOUNDARIES) */
+    double *var_half;         /* [4 N + 6] the variances at xi_expand / 2 (same) */
     int have_filter;
     spectrum_params sp;       /* input of the cached filter */
     spectrum_filter filt;
@@ -47,6 +49,9 @@ static void engine_release(engine *e)
     frf_workspace_free(e->fw);
     free(e->H);
     free(e->var);
+    free(e->var_lock);
+    free(e->var_half);
+    e->var_lock = e->var_half = NULL;
     e->iso = e->fixed = NULL;
     e->cw = NULL;
     e->fw = NULL;
@@ -104,7 +109,9 @@ static int engine_size(engine *e, size_t N)
     if (st == RFBI_OK) {
         e->H = malloc(model_nq(N, MODEL_BASE_ISOLATED) * sizeof *e->H);
         e->var = malloc(model_nq(N, MODEL_BASE_ISOLATED) * sizeof *e->var);
-        if (!e->H || !e->var)
+        e->var_lock = malloc(model_nq(N, MODEL_BASE_ISOLATED) * sizeof *e->var_lock);
+        e->var_half = malloc(model_nq(N, MODEL_BASE_ISOLATED) * sizeof *e->var_half);
+        if (!e->H || !e->var || !e->var_lock || !e->var_half)
             st = RFBI_ENOMEM;
     }
     if (st != RFBI_OK) {
@@ -153,6 +160,39 @@ static int build(model *m, const model_params *p, int full)
     return full ? model_build(m, p) : model_build_modes(m, p);
 }
 
+/* The variances of the isolated outputs when the isolator locks, into var
+   (nq of the isolated model): the fixed base's (e->var its scratch), the
+   base moving with the ground (yb = vb = 0, ab = yg''); V and yt as on the
+   fixed base; Vb, the shear through the locked isolator, the force that
+   holds it: m_b yg'' + V, whose RMS the locking threshold was found from,
+   mu_lock = sigma_F sqrt(pi/2) / (M_t g).  Builds e->fixed (modes only
+   unless the quadrature is asked). */
+static int locked_variances(engine *e, const problem *c, double mu_lock, double *var)
+{
+    const model_params *p = &c->model;
+    model_params pf = *p;
+    pf.base = MODEL_BASE_FIXED;
+    int st = build(e->fixed, &pf, c->method == PROBLEM_QUADRATURE);
+    if (st == RFBI_OK)
+        st = variances(e, c, e->fixed, e->var);
+    if (st != RFBI_OK)
+        return st;
+    const size_t N = p->n_stories;
+    for (size_t g = 0; g < 4; g++) {
+        const size_t fi = g * N, ii = g * (N + 1); /* block starts, fixed vs isolated */
+        for (size_t i = 0; i < N; i++)
+            var[ii + i] = e->var[fi + i];
+        if (g < 3)
+            var[ii + N] = g == 2 ? e->filt.var_g : 0.0;
+    }
+    const double Mt = 1.0 / p->alpha + (double)N;
+    const double sF = mu_lock * Mt * RFBI_G / sqrt(M_PI / 2.0);
+    var[4 * N + 3] = e->var[4 * N];
+    var[4 * N + 4] = sF * sF;
+    var[4 * N + 5] = e->var[4 * N + 1];
+    return RFBI_OK;
+}
+
 /* Build the model the configuration calls for (solving xi_e from mu, and
    falling back to the fixed base when the isolator locks); leaves the model
    to use in e->psd_model.  When var is not NULL it receives the variances;
@@ -195,7 +235,8 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     linearize_opts_default(&lo);
     lo.method = c->method == PROBLEM_QUADRATURE ? LINEARIZE_QUADRATURE : LINEARIZE_LYAPUNOV;
     linearize_result lr;
-    st = linearize_solve(e->iso, e->fixed, e->cw, p, &e->sp, &e->filt, c->mu, &lo, e->var, &lr);
+    st = linearize_solve(e->iso, e->fixed, e->cw, p, &e->sp, &e->filt, c->mu, &lo, e->var,
+                         e->var_half, &lr);
     if (st != RFBI_OK)
         return st;
     r->have_mu = 1;
@@ -204,6 +245,28 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     r->iterations = lr.iterations;
     r->locked = lr.locked;
     r->mu_lock = lr.mu_lock;
+    if (lr.expanded) {
+        /* THE BOUNDARIES (linearize.h): beyond xi_expand, each sigma from
+           its value there and its locked limit; vb from Eq. (7) itself */
+        const double xT = lo.xi_expand;
+        if (var) {
+            memcpy(var, e->var, e->iso->nq * sizeof(double));
+            if ((st = locked_variances(e, c, lr.mu_lock, e->var_lock)) != RFBI_OK)
+                return st;
+            for (size_t k = 0; k < e->iso->nq; k++)
+                var[k] = linearize_expand(var[k], e->var_half[k], e->var_lock[k], xT, lr.xi_e);
+            const size_t vb = model_output_first(e->iso, 'v') + p->n_stories;
+            var[vb] = lr.sigma_vb * lr.sigma_vb;
+        }
+        /* the PSD rows: the model at the root itself */
+        model_params pe = *p;
+        pe.xi_e = lr.xi_e;
+        pe.base = MODEL_BASE_ISOLATED;
+        if ((st = build(e->iso, &pe, 1)) != RFBI_OK)
+            return st;
+        e->psd_model = e->iso;
+        return RFBI_OK;
+    }
     if (!lr.locked) {
         /* the root solve may leave iso with its modal description only */
         if (full && (st = model_build_matrices(e->iso)) != RFBI_OK)
@@ -222,27 +285,7 @@ static int engine_setup(engine *e, const problem *c, engine_result *r, double *v
     e->psd_model = e->fixed;
     e->psd_locked = 1;
     e->psd_mb = 1.0 / p->alpha;
-    if (!var)
-        return RFBI_OK;
-    if ((st = variances(e, c, e->fixed, e->var)) != RFBI_OK)
-        return st;
-    const size_t N = p->n_stories;
-    for (size_t g = 0; g < 4; g++) {
-        const size_t fi = g * N, ii = g * (N + 1); /* block starts, fixed vs isolated */
-        for (size_t i = 0; i < N; i++)
-            var[ii + i] = e->var[fi + i];
-        if (g < 3)
-            var[ii + N] = g == 2 ? e->filt.var_g : 0.0;
-    }
-    /* V and yt as on the fixed base; Vb, the shear through the locked
-       isolator, is the force that holds it: m_b yg'' + V, whose RMS the
-       locking threshold was found from, mu_lock = sigma_F sqrt(pi/2) / (M_t g) */
-    const double Mt = 1.0 / p->alpha + (double)N;
-    const double sF = lr.mu_lock * Mt * RFBI_G / sqrt(M_PI / 2.0);
-    var[4 * N + 3] = e->var[4 * N];
-    var[4 * N + 4] = sF * sF;
-    var[4 * N + 5] = e->var[4 * N + 1];
-    return RFBI_OK;
+    return var ? locked_variances(e, c, lr.mu_lock, var) : RFBI_OK;
 }
 
 int engine_sigma(engine *e, const problem *p, engine_result *info, double *sigma)

@@ -17,6 +17,8 @@ const char *rfbi_strerror(int status)
         [RFBI_EFORMAT] = "malformed input",
         [RFBI_EILLCOND] = ("ill-conditioned: the exact routes' error estimates exceed their "
                            "tolerance"),
+        [RFBI_EOVERFLOW] = "overflow: a result is not finite",
+        [RFBI_ELIMIT] = "the computation asked for exceeds its documented work limit",
     };
     if (status < 0 || status >= RFBI_NSTATUS)
         return "unknown status";

@@ -21,6 +21,8 @@ typedef enum {
     RFBI_EFORMAT,     /* input text is malformed (config, record, template) */
     RFBI_EILLCOND,    /* a result's own error estimate exceeds its tolerance, and no
                          other route passed its check */
+    RFBI_EOVERFLOW,   /* a result or intermediate is not finite (overflow) */
+    RFBI_ELIMIT,      /* a documented work limit is exceeded (the input asks too much) */
     RFBI_NSTATUS      /* number of codes; not a status */
 } rfbi_status;
 

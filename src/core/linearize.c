@@ -14,6 +14,8 @@ void linearize_opts_default(linearize_opts *o)
     o->xtol = 1e-10;
     o->max_iter = 200;
     o->xi_max = 1e8;
+    o->xi_expand = LINEARIZE_XI_EXPAND;
+    o->xi_small = LINEARIZE_XI_SMALL;
     o->method = LINEARIZE_LYAPUNOV;
     covariance_quad_opts_default(&o->quad);
 }
@@ -98,17 +100,27 @@ static double xi_white(const h_ctx *c, const spectrum_params *sp)
  * (Brent's tolerance) has crossed the root: the root then lies within tol
  * of the answer, proven by the sign change, and the answer is the last
  * point, or the one before it where that one's |g| is clearly the smaller
- * (re-evaluated, so that iso and var are its own).  Errors: RFBI_ENOCONV
+ * (re-evaluated, so that iso and var are its own).  A root beyond
+ * xi_expand is not sought: the bracket search stops there with *beyond = 1
+ * and *root = xi_expand, iso and var its own.  Errors: RFBI_ENOCONV
  * (no bracket below xi_max, or max_iter evaluations), and those of h_eval.
  */
-static int root_solve(h_ctx *c, const spectrum_params *sp, double *root)
+static int root_solve(h_ctx *c, const spectrum_params *sp, double *root, int *beyond)
 {
+    *beyond = 0;
     const linearize_opts *o = c->o;
     const double step_max = log(8.0);
     double lo = 0.0, hi = INFINITY; /* g(lo) < 0 < g(hi) */
     double x = xi_white(c, sp);
-    if (!(x > 0.0))
-        x = 0.1;
+    if (!(x >= o->xi_small)) {
+        /* tiny friction (or no white-noise estimate): the first-order root
+           K / sigma_vb(0), from the frictionless building */
+        double g0;
+        const int s0 = h_eval(c, 0.0, &g0); /* (fails on an undamped isolator: no start) */
+        x = s0 == RFBI_OK && c->sigma_vb > 0.0 ? c->K / c->sigma_vb : 0.0;
+        if (!(x > 0.0) || !isfinite(x))
+            x = 0.1;
+    }
     double g, xp = 0.0, gp = 0.0, tp = 0.0, php = 0.0, t2 = 0.0, ph2 = 0.0;
     int have_prev = 0;
     int st = h_eval(c, x, &g);
@@ -167,6 +179,13 @@ static int root_solve(h_ctx *c, const spectrum_params *sp, double *root)
             xn = lo > 0.0 && isfinite(hi) ? sqrt(lo * hi) : !isfinite(hi) ? x * 8.0 : x / 8.0;
         if (!isfinite(hi) && xn > o->xi_max)
             return RFBI_ENOCONV;
+        if (!isfinite(hi) && xn > o->xi_expand) {
+            if (x == o->xi_expand) { /* g(xi_expand) < 0: the root lies beyond */
+                *beyond = 1;
+                break;
+            }
+            xn = o->xi_expand;
+        }
         t2 = tp;
         ph2 = php;
         xp = x;
@@ -198,9 +217,25 @@ static int root_check(h_ctx *c, double x)
     return st;
 }
 
+/* The second-order fit through (0, yL), (uH, yH), (uT, yT), uH = 2 uT, at u:
+   y = yL + a u + b u^2. */
+static double fit2(double yL, double yH, double yT, double uT, double u)
+{
+    const double uH = 2.0 * uT, dH = yH - yL, dT = yT - yL;
+    const double b = (dH / uH - dT / uT) / (uH - uT), a = dT / uT - b * uT;
+    return yL + (a + b * u) * u;
+}
+
+double linearize_expand(double var_T, double var_H, double var_L, double xi_T, double xi_e)
+{
+    const double s = fit2(sqrt(var_L), sqrt(var_H), sqrt(var_T), 1.0 / xi_T, 1.0 / xi_e);
+    return s > 0.0 ? s * s : 0.0;
+}
+
 int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const model_params *p,
                     const spectrum_params *sp, const spectrum_filter *f, double mu,
-                    const linearize_opts *opts, double *var, linearize_result *out)
+                    const linearize_opts *opts, double *var, double *var_half,
+                    linearize_result *out)
 {
     if (!iso || !fixed || !w || !p || !sp || !f || !var || !out || !(mu >= 0.0) || !isfinite(mu) ||
         iso->base != MODEL_BASE_ISOLATED || fixed->base != MODEL_BASE_FIXED ||
@@ -255,12 +290,44 @@ int linearize_solve(model *iso, model *fixed, covariance_workspace *w, const mod
     }
 
     double x = 0.0;
-    if ((st = root_solve(&c, sp, &x)) != RFBI_OK)
+    int beyond = 0;
+    if ((st = root_solve(&c, sp, &x, &beyond)) != RFBI_OK)
         goto done;
     if ((st = root_check(&c, x)) != RFBI_OK)
         goto done;
     out->xi_e = x;
     out->sigma_vb = c.sigma_vb;
+    if (beyond) {
+        /* THE BOUNDARIES: h(u) = xi sigma_vb, u = 1 / xi, rises to
+           B = K mu_lock / mu (the K of mu_lock, where the root leaves for
+           infinity) at u = 0; expanded to second order through xi_T / 2 and
+           xi_T (evaluated last, so that iso and var are its own), its root
+           in u lies in (0, 1 / xi_T), continuous from xi_T (K = h_T) to
+           infinity (K = B) */
+        const double xT = x, B = c.K * out->mu_lock / mu;
+        double g;
+        if ((st = h_eval(&c, 0.5 * xT, &g)) != RFBI_OK || (st = root_check(&c, 0.5 * xT)) != RFBI_OK)
+            goto done;
+        const double hH = 0.5 * xT * c.sigma_vb;
+        if (var_half)
+            memcpy(var_half, var, iso->nq * sizeof *var);
+        if ((st = h_eval(&c, xT, &g)) != RFBI_OK || (st = root_check(&c, xT)) != RFBI_OK)
+            goto done;
+        const double hT = xT * c.sigma_vb, uT = 1.0 / xT, uH = 2.0 * uT;
+        /* h - K = (B - K) + a u + b u^2 */
+        const double dH = hH - B, dT = hT - B;
+        const double b = (dH / uH - dT / uT) / (uH - uT), a = dT / uT - b * uT;
+        const double disc = a * a - 4.0 * b * (B - c.K);
+        const double u = disc >= 0.0 && -a + sqrt(disc) > 0.0
+                             ? 2.0 * (B - c.K) / (-a + sqrt(disc)) : NAN;
+        if (!(B > c.K) || !(hT < c.K) || !isfinite(B) || !(u > 0.0 && u <= uT)) {
+            st = RFBI_ENOCONV; /* h not monotone in its expansion: no root there */
+            goto done;
+        }
+        out->expanded = 1;
+        out->xi_e = 1.0 / u;
+        out->sigma_vb = c.K * u;
+    }
 done:
     out->iterations = c.evals;
     return st;

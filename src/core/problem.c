@@ -5,6 +5,7 @@
 #include "core/errors.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 /* S0 is keyed in Table 1's cm^2/s^3; the spectrum holds m^2/s^3 */
@@ -66,6 +67,19 @@ int problem_param_in_domain(problem_param param, double value)
         return 0;
     const double lo = params[param].lo;
     return (params[param].lo_open ? value > lo : value >= lo) && value <= params[param].hi;
+}
+
+const char *problem_param_domain_text(problem_param param, char *buf, size_t len)
+{
+    if (!buf || !len)
+        return "";
+    buf[0] = '\0';
+    if ((unsigned)param >= PROBLEM_NPARAMS)
+        return buf;
+    const char *unit = params[param].unit;
+    snprintf(buf, len, "%g %s %s <= %g%s%s", params[param].lo, params[param].lo_open ? "<" : "<=",
+             params[param].name, params[param].hi, unit[0] ? " " : "", unit);
+    return buf;
 }
 
 const char *problem_param_name(problem_param param)

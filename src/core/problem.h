@@ -57,6 +57,14 @@ int problem_param_find(const char *name, problem_param *out);
 int problem_param_domain(problem_param param, double *lo, double *hi, int *lo_open,
                          const char **unit);
 
+/*
+ * The domain of param as an inequality for messages and --help, e.g.
+ * "0.01 <= Ts <= 10 s" or "0 < G0 <= 1e+06 m^2/s^3" (bounds %g), into
+ * buf (len bytes, always terminated; cut if too short).  Returns buf, or ""
+ * for no such param.
+ */
+const char *problem_param_domain_text(problem_param param, char *buf, size_t len);
+
 /* 1 if value is finite and inside param's domain, else 0. */
 int problem_param_in_domain(problem_param param, double value);
 

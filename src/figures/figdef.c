@@ -18,21 +18,20 @@
 
 int figdef_apply(config *c, const char *keys, const char *where, char *err, size_t errlen)
 {
-    char buf[FIGDEF_TEXT];
-    snprintf(buf, sizeof buf, "%s", keys);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
-        char *eq = strchr(tok, '=');
-        if (!eq || eq == tok) {
-            snprintf(err, errlen, "'%s' is not KEY=VALUE", tok);
-            return RFBI_EINVAL;
-        }
-        *eq = '\0';
-        int st = config_set(c, tok, eq + 1, where, err, errlen);
-        if (st != RFBI_OK)
-            return st;
+    return config_keys_apply(c, keys, where, err, errlen); /* no key twice (THE RULE FOR KEYS) */
+}
+
+/* The keys a panel of kind reads (THE RULE FOR KEYS, input/config.h). */
+static unsigned kind_uses(figdef_kind kind)
+{
+    const unsigned lin = CONFIG_USE_MODEL | CONFIG_USE_INPUT | CONFIG_USE_METHOD | CONFIG_USE_H;
+    switch (kind) {
+    case FIGDEF_SWEEP: return lin | CONFIG_USE_THREADS;
+    case FIGDEF_PSD: return lin;
+    case FIGDEF_HISTORY: return CONFIG_USE_MODEL | CONFIG_USE_RECORD;
+    case FIGDEF_PEAKS: return lin | CONFIG_USE_RECORD;
+    default: return lin | CONFIG_USE_MC; /* the Monte Carlo kinds */
     }
-    return RFBI_OK;
 }
 
 typedef struct {
@@ -477,7 +476,9 @@ static int figdef_entry(void *user, const char *section, const char *name, const
         if (figdef_apply(&cf, f->defaults, where, x->err, x->errlen) != RFBI_OK ||
             figdef_apply(&cf, c->keys, where, x->err, x->errlen) != RFBI_OK ||
             figdef_apply(&cf, extra, where, x->err, x->errlen) != RFBI_OK ||
-            config_finish(&cf, x->err, x->errlen) != RFBI_OK)
+            config_finish(&cf, x->err, x->errlen) != RFBI_OK ||
+            config_check_used(&cf, kind_uses(p->kind), c->keys, "this panel", x->err,
+                              x->errlen) != RFBI_OK)
             return figdef_fail(x, RFBI_EINVAL, "curve: %s", x->err);
         p->ncurves++;
         return 1;

@@ -2,6 +2,7 @@
  * config.c — configuration keys; see config.h.
  */
 #include "input/config.h"
+#include "input/datapath.h"
 #include "nonlinear/record.h"
 #include "nonlinear/sample.h"
 #include "core/errors.h"
@@ -35,7 +36,7 @@ static const struct {
     [K_TS] = {"Ts", 1, "fixed-base fundamental period, s (default 0.5)"},
     [K_TB] = {"Tb", 1, "isolator period 2 pi / w_b, s (default 2.0)"},
     [K_XI] = {"xi", 0, "superstructure damping: A, B (Table 2) or a comma list of N ratios, "
-                       "or one ratio for all (default A) [domain 0..1]"},
+                       "or one ratio for all (default A) [domain 0 <= xi <= 1]"},
     [K_XI_B] = {"xi_b", 1, "rubber damping ratio (default 0.10)"},
     [K_XI_E] = {"xi_e", 1, "equivalent friction damping ratio (default 0.10; exclusive with mu)"},
     [K_MU] = {"mu", 1, "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
@@ -53,12 +54,13 @@ static const struct {
     [K_FM] = {"fm", 1, "custom CP low-pass corner, Hz"},
     [K_XI_M] = {"xi_m", 1, "custom CP low-pass ratio"},
     [K_METHOD] = {"method", 0, "lyapunov | quadrature (default lyapunov)"},
-    [K_FMIN] = {"fmin", 0, "psd: lowest frequency, Hz (default 0)"},
-    [K_FMAX] = {"fmax", 0, "psd: highest frequency, Hz (default 10)"},
+    [K_FMIN] = {"fmin", 0, "psd: lowest frequency, Hz (default 0) [domain 0 <= fmin < fmax]"},
+    [K_FMAX] = {"fmax", 0, "psd: highest frequency, Hz (default 10) [domain fmin < fmax <= 1000: "
+                           "above an accelerograph's band]"},
     [K_POINTS] = {"points", 0, "psd: number of frequencies (default 1001)"},
     [K_RECORD] = {"record", 0, "timehist: a record file (AT2 or columns), or 'sample'"},
-    [K_RECORDS] = {"records", 0, "timehist: folder of records named without a '/' "
-                                 "(default ../shared/data/records)"},
+    [K_RECORDS] = {"records", 0, "folder of records named without a '/' (default: the "
+                                 "search of RFBI_RECORDS, then beside the program)"},
     [K_COLUMN] = {"column", 0, "timehist: the acceleration column of a columns record (default 2)"},
     [K_UNITS] = {"units", 0, "timehist: record units g | m/s2 | cm/s2 | gal (default g)"},
     [K_SEED] = {"seed", 0, "timehist, montecarlo: seed of the samples (default 1)"},
@@ -135,15 +137,13 @@ const char *config_key_help(const char *key)
     if (i < 0)
         return NULL;
     problem_param pp;
-    double lo, hi;
-    int open;
-    const char *unit;
-    if (problem_param_find(key, &pp) != RFBI_OK ||
-        problem_param_domain(pp, &lo, &hi, &open, &unit) != RFBI_OK)
+    if (problem_param_find(key, &pp) != RFBI_OK)
         return keys[i].help;
-    if (!with_domain[i][0])
-        snprintf(with_domain[i], sizeof with_domain[i], "%s [domain %s%g..%g%s%s]", keys[i].help,
-                 open ? "above " : "", lo, hi, unit[0] ? " " : "", unit);
+    if (!with_domain[i][0]) {
+        char dom[96];
+        snprintf(with_domain[i], sizeof with_domain[i], "%s [domain %s]", keys[i].help,
+                 problem_param_domain_text(pp, dom, sizeof dom));
+    }
     return with_domain[i];
 }
 
@@ -166,7 +166,7 @@ void config_default(config *c)
     c->fmin = 0.0;
     c->fmax = 10.0;
     c->points = 1001;
-    strcpy(c->records, "../shared/data/records");
+    c->records[0] = '\0'; /* THE SEARCH of datapath.h */
     c->column = 2;
     c->units = RFBI_G;
     c->seed = 1;
@@ -198,17 +198,27 @@ static int fail(char *err, size_t errlen, const char *fmt, ...)
 }
 
 /* Parse a finite double filling the whole string. */
-static int parse_double(const char *s, double *x)
+/* parse_double: the whole of s as a finite double.  Returns NULL on success
+   (*x set), else why not, as a phrase that follows "is": "not a number",
+   "too large for double precision (it overflows)", "too small for double
+   precision (it underflows)", "not finite".  A subnormal result is an
+   underflow: strtod sets ERANGE and its digits are not the value stored. */
+static const char *parse_double(const char *s, double *x)
 {
     if (!*s)
-        return 0;
+        return "not a number";
     char *end;
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
-        return 0;
+    if (end == s || *end != '\0')
+        return "not a number";
+    if (isnan(v) || (isinf(v) && errno != ERANGE))
+        return "not finite";
+    if (errno == ERANGE)
+        return fabs(v) > 1.0 ? "too large for double precision (it overflows)"
+                             : "too small for double precision (it underflows)";
     *x = v;
-    return 1;
+    return NULL;
 }
 
 enum { POS, NONNEG };
@@ -217,18 +227,16 @@ static int num(const char *key, const char *value, int domain, double *out, char
                size_t errlen)
 {
     double x;
-    if (!parse_double(value, &x))
-        return fail(err, errlen, "key '%s': value '%s' is not a number", key, value);
+    const char *why = parse_double(value, &x);
+    if (why)
+        return fail(err, errlen, "key '%s': value '%s' is %s", key, value, why);
     problem_param pp;
     if (problem_param_find(key, &pp) == RFBI_OK && !problem_param_in_domain(pp, x)) {
-        double lo, hi;
-        int open;
-        const char *unit;
-        problem_param_domain(pp, &lo, &hi, &open, &unit);
+        char dom[96];
         return fail(err, errlen,
-                    "key '%s': value '%s' is outside its domain %s%g..%g%s%s (where rfbi's "
-                    "sigma is checked accurate)",
-                    key, value, open ? "above " : "", lo, hi, unit[0] ? " " : "", unit);
+                    "key '%s': value '%s' is outside its domain %s (where rfbi's sigma is "
+                    "checked accurate)",
+                    key, value, problem_param_domain_text(pp, dom, sizeof dom));
     }
     if (domain == POS && !(x > 0.0))
         return fail(err, errlen, "key '%s': value '%s' must be > 0", key, value);
@@ -272,12 +280,13 @@ static int parse_xi(config *c, const char *value, char *err, size_t errlen)
         memcpy(tok, p, len);
         tok[len] = '\0';
         double x;
-        if (!parse_double(tok, &x))
-            return fail(err, errlen, "key 'xi': '%s' is not a number", tok);
+        const char *why = parse_double(tok, &x);
+        if (why)
+            return fail(err, errlen, "key 'xi': '%s' is %s", tok, why);
         if (!(x >= 0.0) || !(x <= MODEL_XI_MAX))
             return fail(err, errlen,
-                        "key 'xi': damping ratio '%s' is outside its domain 0..%g (where rfbi's "
-                        "sigma is checked accurate)",
+                        "key 'xi': damping ratio '%s' is outside its domain 0 <= xi <= %g (where "
+                        "rfbi's sigma is checked accurate)",
                         tok, MODEL_XI_MAX);
         if (n >= MODEL_N_MAX)
             return fail(err, errlen, "key 'xi': more than %d ratios", MODEL_N_MAX);
@@ -365,7 +374,14 @@ int config_set(config *c, const char *key, const char *value, const char *where,
                       value);
         break;
     case K_FMIN: st = num(key, value, NONNEG, &c->fmin, err, errlen); break;
-    case K_FMAX: st = num(key, value, POS, &c->fmax, err, errlen); break;
+    case K_FMAX:
+        st = num(key, value, POS, &c->fmax, err, errlen);
+        if (st == RFBI_OK && c->fmax > CONFIG_FMAX_MAX)
+            st = fail(err, errlen,
+                      "key 'fmax': value '%s' is above %g Hz (no ground motion is recorded "
+                      "there: accelerographs sample at most at 1 kHz)",
+                      value, CONFIG_FMAX_MAX);
+        break;
     case K_POINTS: st = integer(key, value, 2, 1000000, &c->points, err, errlen); break;
     case K_RECORD:
     case K_RECORDS:
@@ -420,6 +436,127 @@ int config_set(config *c, const char *key, const char *value, const char *where,
     return st;
 }
 
+/* ---- THE RULE FOR KEYS (config.h) --------------------------------------- */
+
+int config_keys_apply(config *c, const char *keys, const char *where, char *err, size_t errlen)
+{
+    if (!c || !keys)
+        return RFBI_EINVAL;
+    char buf[CONFIG_KEYS_TEXT_MAX];
+    if (strlen(keys) >= sizeof buf)
+        return fail(err, errlen, "the keys are longer than %zu characters", sizeof buf - 1);
+    snprintf(buf, sizeof buf, "%s", keys);
+    int seen[K_COUNT] = {0};
+    char *save = NULL;
+    for (char *t = strtok_r(buf, " \t\n", &save); t; t = strtok_r(NULL, " \t\n", &save)) {
+        char *eq = strchr(t, '=');
+        if (!eq || eq == t)
+            return fail(err, errlen, "'%s' is not KEY=VALUE", t);
+        *eq = '\0';
+        const int k = key_index(t);
+        if (k >= 0 && seen[k]++)
+            return fail(err, errlen, "key '%s' is given twice (one source gives a key once)", t);
+        int st = config_set(c, t, eq + 1, where, err, errlen);
+        if (st != RFBI_OK)
+            return st;
+    }
+    return RFBI_OK;
+}
+
+static const char *loc(const config *c, int k);
+
+/* 1 when path names an AT2 record by the reader's rule (RECORD_AUTO). */
+static int is_at2(const char *path)
+{
+    const size_t n = strlen(path);
+    return n >= 4 && (strcmp(path + n - 4, ".AT2") == 0 || strcmp(path + n - 4, ".at2") == 0);
+}
+
+/* The group of key k (config_use), for config_check_used. */
+static unsigned key_group(int k, const config *c)
+{
+    const int sample = strcmp(c->record, "sample") == 0;
+    switch (k) {
+    case K_N: case K_TS: case K_TB: case K_XI: case K_XI_B: case K_XI_E: case K_MU: case K_ALPHA:
+    case K_DAMPING: case K_MREF: case K_BASE: case K_MU_NORM:
+        return CONFIG_USE_MODEL;
+    case K_INPUT: case K_G0: case K_S0: case K_FC: case K_XI_C: case K_FG: case K_XI_G: case K_FM:
+    case K_XI_M: case K_RMS_AG: case K_PGA_G:
+        return CONFIG_USE_INPUT | (sample ? CONFIG_USE_RECORD : 0);
+    case K_SCALE: return CONFIG_USE_INPUT | CONFIG_USE_RECORD;
+    case K_METHOD: return CONFIG_USE_METHOD;
+    case K_H: return CONFIG_USE_H;
+    case K_FMIN: case K_FMAX: case K_POINTS: return CONFIG_USE_PSD;
+    case K_RECORD: case K_RECORDS: case K_COLUMN: case K_UNITS: case K_OUTPUT_DT:
+        return CONFIG_USE_RECORD;
+    case K_SUBSTEPS: case K_INTEGRATOR: return CONFIG_USE_RECORD | CONFIG_USE_MC;
+    case K_SEED: case K_DT: return CONFIG_USE_MC | (sample ? CONFIG_USE_RECORD : 0);
+    case K_DURATION:
+        return CONFIG_USE_MC | (sample ? CONFIG_USE_RECORD : 0) |
+               (c->where[K_PGA_G][0] ? CONFIG_USE_INPUT : 0);
+    case K_THREADS: return CONFIG_USE_MC | CONFIG_USE_THREADS;
+    case K_SAMPLES: case K_TRANSIENT: case K_TAPER: case K_PSD: case K_PSD_WINDOW:
+        return CONFIG_USE_MC;
+    default: return 0;
+    }
+}
+
+/* Why c's options leave key k unused, or NULL when they do not. */
+static const char *unused_by_options(int k, const config *c, unsigned uses)
+{
+    const int fixed = c->prob.model.base == MODEL_BASE_FIXED;
+    if (fixed && (k == K_TB || k == K_XI_B || k == K_XI_E || k == K_MU || k == K_ALPHA ||
+                  k == K_MREF || k == K_MU_NORM))
+        return "the base is fixed (base=fixed: there is no isolator)";
+    const int file = c->record[0] && strcmp(c->record, "sample") != 0;
+    if (file && k == K_COLUMN && (uses & CONFIG_USE_RECORD) &&
+        is_at2(c->record))
+        return "an AT2 record has one series (column= is for a columns file)";
+    return NULL;
+}
+
+int config_check_used(const config *c, unsigned uses, const char *explicit_keys, const char *user,
+                      char *err, size_t errlen)
+{
+    if (!c || !user)
+        return RFBI_EINVAL;
+    int given[K_COUNT] = {0};
+    if (explicit_keys) {
+        char buf[CONFIG_KEYS_TEXT_MAX];
+        snprintf(buf, sizeof buf, "%s", explicit_keys);
+        char *save = NULL;
+        for (char *t = strtok_r(buf, " \t\n", &save); t; t = strtok_r(NULL, " \t\n", &save)) {
+            t[strcspn(t, "=")] = '\0';
+            const int k = key_index(t);
+            if (k >= 0)
+                given[k] = 1;
+        }
+    } else {
+        for (int k = 0; k < K_COUNT; k++)
+            given[k] = c->where[k][0] != '\0';
+    }
+    for (int k = 0; k < K_COUNT; k++) {
+        if (!given[k])
+            continue;
+        const char *why = unused_by_options(k, c, uses);
+        if (!why && !(key_group(k, c) & uses))
+            why = (uses & CONFIG_USE_RECORD) && !(uses & CONFIG_USE_MC) && c->record[0] &&
+                          strcmp(c->record, "sample") != 0 && (key_group(k, c) & CONFIG_USE_MC)
+                      ? "the ground motion is a recorded one, read from its file (seed, "
+                        "duration and dt are record=sample's)"
+                  : (uses & CONFIG_USE_RECORD) && !(uses & CONFIG_USE_INPUT) &&
+                          (key_group(k, c) & CONFIG_USE_INPUT)
+                      ? "the ground motion is a recorded one, not drawn from the spectrum"
+                      : "it reads no such key";
+        if (why && explicit_keys) /* the caller names the source */
+            return fail(err, errlen, "key '%s' is not used by %s: %s", keys[k].name, user, why);
+        if (why)
+            return fail(err, errlen, "%s: key '%s' is not used by %s: %s", loc(c, k),
+                        keys[k].name, user, why);
+    }
+    return RFBI_OK;
+}
+
 /* ---- INI ---------------------------------------------------------------- */
 
 typedef struct {
@@ -430,6 +567,7 @@ typedef struct {
     int err_status;
     char *err;
     size_t errlen;
+    int seen[K_COUNT]; /* the line of each key in this file, 0 if none (THE RULE) */
 } config_ini_ctx;
 
 static int config_ini_entry(void *user, const char *section, const char *name, const char *value)
@@ -456,6 +594,16 @@ static int config_ini_entry(void *user, const char *section, const char *name, c
         snprintf(x->err, x->errlen, "key '%s' has no value", name);
         return 0;
     }
+    const int k = key_index(name);
+    if (k >= 0 && x->seen[k]) {
+        x->err_line = x->rd.line;
+        x->err_status = RFBI_EINVAL;
+        snprintf(x->err, x->errlen, "key '%s' is given twice in this file (line %d and here)",
+                 name, x->seen[k]);
+        return 0;
+    }
+    if (k >= 0)
+        x->seen[k] = x->rd.line;
     int st = config_set(x->c, name, value, where, x->err, x->errlen);
     if (st != RFBI_OK) {
         x->err_line = x->rd.line;
@@ -491,7 +639,7 @@ int config_load_ini_stream(config *c, FILE *fp, const char *name, int *line, cha
     config_ini_ctx *x = calloc(1, sizeof *x); /* the reader keeps a whole line */
     if (!x)
         return RFBI_ENOMEM;
-    *x = (config_ini_ctx){{fp, 0, 0, ""}, c, name, 0, RFBI_OK, err, errlen};
+    *x = (config_ini_ctx){{fp, 0, 0, ""}, c, name, 0, RFBI_OK, err, errlen, {0}};
     const int st = ini_result(x, inifile_parse(&x->rd, config_ini_entry, x, err, errlen), line);
     free(x);
     return st;
@@ -700,10 +848,16 @@ int config_finish(config *c, char *err, size_t errlen)
 int config_canonical(const config *c, sbuf *out)
 {
     problem_canonical(&c->prob, out);
-    sbuf_printf(out, " record=%s records=%s column=%zu units=%.17g seed=%zu duration=%.17g "
+    /* the record's file as found, not the folder key: a record moved or
+       found elsewhere is another record */
+    char file[1100] = "";
+    if (c->record[0] && strcmp(c->record, "sample") != 0 &&
+        datapath_record(c->records, c->record, file, sizeof file, NULL, 0) != RFBI_OK)
+        file[0] = '\0';
+    sbuf_printf(out, " record=%s file=%s column=%zu units=%.17g seed=%zu duration=%.17g "
                      "dt=%.17g substeps=%zu integrator=%s output_dt=%.17g samples=%zu "
                      "transient=%.17g taper=%.17g psd=%s psd_window=%.17g scale=%.17g",
-                c->record, c->records, c->column, c->units, c->seed, c->duration, c->dt,
+                c->record, file, c->column, c->units, c->seed, c->duration, c->dt,
                 c->substeps, c->integrator == TIMEHIST_RK4 ? "rk4" : "exact", c->output_dt,
                 c->samples, c->transient, c->taper, c->npsd ? c->psd : "", c->psd_window,
                 c->scale);
@@ -744,7 +898,10 @@ int config_record_read(const config *c, record **out, char *key, size_t keysize,
     if (!c->record[0] || strcmp(c->record, "sample") == 0)
         return fail(err, errlen, "needs record=FILE");
     int line = 0;
-    if (record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
+    const int found = datapath_record(c->records, c->record, path, sizeof path, why, sizeof why);
+    if (found == RFBI_EIO)
+        return fail(err, errlen, "%s", why);
+    if (found != RFBI_OK)
         return fail(err, errlen, "record %s: the path is too long", c->record);
     for (int k = K_RMS_AG; k <= K_MU_NORM; k++)
         if (c->where[k][0])
@@ -799,7 +956,8 @@ int config_ground(const config *c, record **out, char *err, size_t errlen)
 int config_record_key(const config *c, char *key, size_t keysize)
 {
     char path[1100];
-    if (!c->record[0] || record_path(c->records, c->record, path, sizeof path) != RFBI_OK)
+    if (!c->record[0] ||
+        datapath_record(c->records, c->record, path, sizeof path, NULL, 0) != RFBI_OK)
         return RFBI_EINVAL;
     const int w = snprintf(key, keysize, "%s column=%zu units=%.17g", path, c->column,
                            c->units * c->scale);

@@ -21,8 +21,14 @@
 #include <stddef.h>
 #include <stdio.h>
 
+/* The highest PSD frequency (key fmax), Hz: accelerographs sample at
+   most at 1 kHz, so nothing above is a ground motion's. */
+#define CONFIG_FMAX_MAX 1000.0
+
 #define CONFIG_ERR_MAX 512
 #define CONFIG_WHERE_MAX 160
+/* The longest text of one source's keys (config_keys_apply). */
+#define CONFIG_KEYS_TEXT_MAX 8192
 #define CONFIG_KEYS_MAX 48
 
 typedef struct {
@@ -64,6 +70,60 @@ typedef struct {
 /* The figure defaults of MODEL.md (see model_params_default), input M7.3,
    Lyapunov, psd grid 0-10 Hz with 1001 points. */
 void config_default(config *c);
+
+/*
+ * THE RULE FOR KEYS (issue #27 item 7), one for every source of keys:
+ *  - within one source (a command line, a -c file, one template query, one
+ *    figure curve) the same key twice is an error (config_keys_apply, and
+ *    the INI reader for a -c file);
+ *  - across sources the layering stands: rfbi's defaults < a figure's
+ *    defaults or a template key set < a -c file < the command line, or the
+ *    call's own keys, each later one winning;
+ *  - a key given explicitly (on the command line, in a -c file, as a
+ *    query's or a curve's own KEY=VALUE) that the command or query does not
+ *    use is an error naming why (config_check_used); one inherited (rfbi's
+ *    defaults, a figure's defaults or ratio, a template key set or context)
+ *    is not.
+ */
+
+/* What a command or query reads: the groups of keys (config_check_used). */
+typedef enum {
+    CONFIG_USE_MODEL = 1 << 0,   /* the building and isolator: N Ts Tb xi xi_b xi_e mu alpha
+                                    damping mref base mu_norm */
+    CONFIG_USE_INPUT = 1 << 1,   /* the spectrum and intensity: input G0 S0 fc xi_c fg xi_g fm
+                                    xi_m scale rms_ag pga_g (duration with pga_g) */
+    CONFIG_USE_METHOD = 1 << 2,  /* the route: method */
+    CONFIG_USE_H = 1 << 3,       /* drift ratios: h */
+    CONFIG_USE_PSD = 1 << 4,     /* the PSD grid: fmin fmax points */
+    CONFIG_USE_RECORD = 1 << 5,  /* a ground motion history: record records column units
+                                    scale substeps integrator output_dt; with record=sample
+                                    also seed duration dt and the input */
+    CONFIG_USE_MC = 1 << 6,      /* the Monte Carlo: samples transient threads seed duration
+                                    dt substeps integrator taper psd psd_window */
+    CONFIG_USE_THREADS = 1 << 7, /* threads, for a sweep's */
+    CONFIG_USE_ANY = 0xff        /* every key (a query of a key's own value) */
+} config_use;
+
+/*
+ * THE RULE's last point: the first key of explicit ("KEY=VALUE ..." text:
+ * the source's own keys; NULL: every key c says was set, config_key_set)
+ * that c, finished, does not use for `user` ("rfbi sigma", "query
+ * psd_fpeak") under uses, into err as "key 'mu' is not used by rfbi sigma:
+ * the base is fixed (no isolator)".  A key c does not use for its options:
+ * an isolator's keys on a fixed base, column on an AT2 record, a sample's
+ * seed, duration and dt and the spectrum's keys under a recorded motion,
+ * duration without pga_g or a history.  Errors: RFBI_EINVAL.
+ */
+int config_check_used(const config *c, unsigned uses, const char *explicit_keys, const char *user,
+                      char *err, size_t errlen);
+
+/*
+ * Apply the keys of one source, "KEY=VALUE KEY=VALUE" (blanks between),
+ * in order, each with where; a key twice in keys is an error (THE RULE).
+ * Errors: RFBI_EINVAL ("'x' is not KEY=VALUE", "key 'Ts' is given twice",
+ * and those of config_set).
+ */
+int config_keys_apply(config *c, const char *keys, const char *where, char *err, size_t errlen);
 
 /*
  * Apply key = value.  where names the source for later cross-key messages

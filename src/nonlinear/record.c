@@ -83,9 +83,15 @@ static int read_line(FILE *fp, char *buf, char *err, size_t errlen)
 static int scaled(double v, double to_si, double *out, char *err, size_t errlen)
 {
     *out = v * to_si;
-    if (isfinite(*out))
+    if (isfinite(*out) && fabs(*out) <= RECORD_ACC_MAX)
         return 1;
-    snprintf(err, errlen, "%g in the record's units is beyond the range of a double in m/s^2", v);
+    if (isfinite(*out))
+        snprintf(err, errlen,
+                 "%g in the record's units is %.3g m/s^2, above the limit of %g m/s^2 (%.0f g; "
+                 "no recorded earthquake reaches 5 g: are the units right?)",
+                 v, *out, RECORD_ACC_MAX, RECORD_ACC_MAX / RFBI_G);
+    else
+        snprintf(err, errlen, "%g in the record's units overflows a double in m/s^2", v);
     return 0;
 }
 
@@ -144,21 +150,40 @@ static int read_at2(FILE *fp, double to_si, double **acc, size_t *n, double *dt,
     char *q = strstr(buf, "DT");
     long npts = -1;
     double d = -1.0;
+    const char *np = NULL, *dp = NULL;
+    int n_range = 0, d_range = 0;
     if (p && q) {
         p = strchr(p, '=');
         q = strchr(q, '=');
         if (p && q) {
-            npts = strtol(p + 1, NULL, 10);
-            d = strtod(q + 1, NULL);
+            np = p + 1;
+            dp = q + 1;
+            while (isspace((unsigned char)*np))
+                np++;
+            while (isspace((unsigned char)*dp))
+                dp++;
+            errno = 0;
+            npts = strtol(np, NULL, 10);
+            n_range = errno == ERANGE;
+            errno = 0;
+            d = strtod(dp, NULL);
+            d_range = errno == ERANGE;
         }
     }
-    if (npts <= 0 || !(d > 0.0) || !isfinite(d)) {
+    if (!np || (npts <= 0 && !n_range) || !(d > 0.0) || !isfinite(d)) {
         snprintf(err, errlen, "the fourth header line is not 'NPTS= n, DT= dt SEC'");
         return RFBI_EFORMAT;
     }
-    if (npts > RECORD_POINTS_MAX) {
-        snprintf(err, errlen, "NPTS = %ld: more than %d points (the limit)", npts,
-                 RECORD_POINTS_MAX);
+    if (n_range || npts > RECORD_POINTS_MAX) {
+        size_t len = strspn(np, "+-0123456789");
+        snprintf(err, errlen, "NPTS = %.*s: more than %d points (the limit)",
+                 (int)(len > 24 ? 24 : len), np, RECORD_POINTS_MAX);
+        return RFBI_EFORMAT;
+    }
+    if (d_range || d < RECORD_DT_MIN || d > RECORD_DT_MAX) {
+        size_t len = strcspn(dp, " \t\r\n,");
+        snprintf(err, errlen, "DT = %.*s s is outside %g..%g s (the step of an accelerograph)",
+                 (int)(len > 24 ? 24 : len), dp, RECORD_DT_MIN, RECORD_DT_MAX);
         return RFBI_EFORMAT;
     }
     size_t cap = 0;
@@ -263,6 +288,13 @@ static int read_columns(FILE *fp, size_t column, double to_si, double **acc, siz
     if (st == RFBI_OK) {
         *dt = (t[nt - 1] - t[0]) / (double)(nt - 1);
         *t0 = t[0];
+        if (!(*dt >= RECORD_DT_MIN && *dt <= RECORD_DT_MAX) || !isfinite(*t0) ||
+            !isfinite(t[nt - 1])) {
+            *line = 0;
+            snprintf(err, errlen, "the time step %.9g s is outside %g..%g s (the step of an "
+                     "accelerograph)", *dt, RECORD_DT_MIN, RECORD_DT_MAX);
+            st = RFBI_EFORMAT;
+        }
     }
     free(t);
     return st;
@@ -316,15 +348,6 @@ int record_read(const char *path, record_format fmt, size_t column, double to_si
         }
     *out = r;
     return RFBI_OK;
-}
-
-int record_path(const char *dir, const char *name, char *buf, size_t size)
-{
-    if (!dir || !name || !buf || size == 0)
-        return RFBI_EINVAL;
-    const int w = strchr(name, '/') ? snprintf(buf, size, "%s", name)
-                                    : snprintf(buf, size, "%s/%s", dir, name);
-    return (w < 0 || (size_t)w >= size) ? RFBI_EINVAL : RFBI_OK;
 }
 
 /* the time at which the cumulative intensity e (e[0] = 0, e[i] at i dt) reaches x */

@@ -36,13 +36,24 @@ int record_units(const char *name, double *to_si);
 #define RECORD_LINE_MAX 4095
 #define RECORD_POINTS_MAX 1000000
 
+/* The limits of a record's values (issue #27: every number finite).  An
+   acceleration above RECORD_ACC_MAX m/s^2 (about 102 g; the largest ever
+   recorded is under 5 g) is a units error, and keeps every product of the
+   integration far from overflow.  The step lies in RECORD_DT_MIN..
+   RECORD_DT_MAX s: accelerographs sample at 0.001-0.05 s; 1 s is coarser than
+   any, 1e-5 s finer than any. */
+#define RECORD_ACC_MAX 1000.0
+#define RECORD_DT_MIN 1e-5
+#define RECORD_DT_MAX 1.0
+
 /*
  * Read path.  fmt RECORD_AUTO: AT2 when the name ends in .AT2/.at2, else
  * columns.  column: the acceleration column (columns format; 0 = 2).
  * to_si: units factor (0 = g).  On error *line is the offending line (0 for
  * the file as a whole) and err says what.  Errors: RFBI_EIO (missing or
  * unreadable, or a folder), RFBI_EFORMAT (no header, a bad NPTS/DT line, a
- * non-number, a value that overflows once scaled to m/s^2, wrong counts, too
+ * non-number, a value above RECORD_ACC_MAX once scaled to m/s^2, a step
+ * outside RECORD_DT_MIN..RECORD_DT_MAX, wrong counts, too
  * few columns, a line whose time step differs by more than 1 % from that of
  * the first two lines, a line longer than RECORD_LINE_MAX characters or
  * holding a NUL byte, more than RECORD_POINTS_MAX points), RFBI_ENOMEM.
@@ -64,9 +75,5 @@ void record_free(record *r);
  */
 int record_significant_duration(const record *r, double lo, double hi, double *out);
 
-/* The file of a record named `name`: name itself when it holds a '/', else
-   dir/name (the records folder, config key records).  Errors: RFBI_EINVAL
-   (the path does not fit in size bytes). */
-int record_path(const char *dir, const char *name, char *buf, size_t size);
 
 #endif

@@ -394,8 +394,12 @@ int stickslip_step(stickslip *w, double a0, double a1)
     w->nseg = 0;
     w->series_of = w->map_of = SIZE_MAX;
     for (;;) {
-        if (w->nseg + 1 >= SEG_MAX)
-            return RFBI_ENOCONV; /* more transitions in one step than can be real */
+        if (w->nseg + 1 >= SEG_MAX) { /* more transitions in one step than can be real */
+            for (size_t q = 0; q < ns; q++)
+                if (!isfinite(w->x[q]))
+                    return RFBI_EOVERFLOW; /* ... because the state overflowed */
+            return RFBI_ENOCONV;
+        }
         const size_t i = w->nseg++;
         stickslip_segment *g = &w->seg[i];
         /* segment 0 starts from the product's input, a later one from the

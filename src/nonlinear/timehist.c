@@ -248,8 +248,12 @@ int timehist_step(timehist_workspace *w, const timehist_system *s, double h, dou
     const size_t n = w->n;
     double rem = h, a0 = ag0;
     for (int guard = 0; rem > 0.0; guard++) {
-        if (guard > 64)
-            return RFBI_ENOCONV; /* more transitions in one step than can be real */
+        if (guard > 64) { /* more transitions in one step than can be real */
+            for (size_t q = 0; q < w->m; q++)
+                if (!isfinite(w->y[q]))
+                    return RFBI_EOVERFLOW; /* ... because the state overflowed */
+            return RFBI_ENOCONV;
+        }
         const double a1 = ag1;
         memcpy(w->y0, w->y, w->m * sizeof(double));
         if (s->fmax == 0.0) { /* linear: no events */

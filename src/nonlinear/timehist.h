@@ -134,6 +134,14 @@ void timehist_opts_default(timehist_opts *o);
 int timehist_model_substeps(const model *mdl, double fmax, double dt, const timehist_opts *o,
                             size_t *out);
 
+/* The work limit of one history (issue #27 item 3): record points x
+   integration steps a point x states^2, the operations of the exact
+   stepper, at most TIMEHIST_WORK_MAX (about a minute on one core).  The
+   longest legitimate history, a Monte Carlo sample of 5243 s at 0.01 s
+   with 2 steps a point on the 12-state paper building, is 1.5e8, and a
+   50-story building's El Centro record at 20 steps a point 3e8. */
+#define TIMEHIST_WORK_MAX 1e11
+
 /* Called with each row: its index, time (s from the record's start) and
    ground acceleration, the nq outputs (valid for the call only), the stick
    state and the friction force; TIMEHIST_STOP ends the run there without

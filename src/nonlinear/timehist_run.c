@@ -462,6 +462,18 @@ static void summary_fill(const timehist_runner *r, size_t last, size_t nrow,
 
 /* The row between points at time tr (inside the last step), on the
    series of the segment that holds it. */
+/* A row to the caller, every number of it finite: a non-finite output or
+   friction force (an integration that overflowed) stops the run with
+   RFBI_EOVERFLOW, never a nan in a file. */
+static int emit(const timehist_runner *r, timehist_row_fn row, void *ctx, size_t i, double t,
+                double ag, const double *x, int stuck, double F)
+{
+    int ok = isfinite(t) && isfinite(ag) && isfinite(F);
+    for (size_t k = 0; ok && k < r->nq; k++)
+        ok = isfinite(x[k]);
+    return ok ? row(ctx, i, t, ag, x, stuck, F) : RFBI_EOVERFLOW;
+}
+
 static int row_between(timehist_runner *r, double tr, double agt, size_t nrow,
                        timehist_row_fn row, void *ctx)
 {
@@ -484,7 +496,7 @@ static int row_between(timehist_runner *r, double tr, double agt, size_t nrow,
         for (size_t q = 0; q < r->ns; q++)
             F += hx[q] * r->x[q];
     }
-    return row(ctx, nrow, tr, agt, r->orow, p, F);
+    return emit(r, row, ctx, nrow, tr, agt, r->orow, p, F);
 }
 
 static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist_row_fn row,
@@ -518,7 +530,7 @@ static int run_exact(timehist_runner *r, const double *ag, size_t npts, timehist
             }
             /* a row at this point: every point, or the output time that falls on it */
             if (row && (odt == 0.0 || fabs((double)nrow * odt - ti) <= 64.0 * DBL_EPSILON * ti))
-                st = row(ctx, nrow++, ti, ag[i], r->o0, s.phase == STICKSLIP_STICK, s.F);
+                st = emit(r, row, ctx, nrow++, ti, ag[i], r->o0, s.phase == STICKSLIP_STICK, s.F);
         }
         if (i + 1 == npts || st != RFBI_OK)
             break;
@@ -604,7 +616,7 @@ static int run_rk4(timehist_runner *r, const double *ag, size_t npts, timehist_r
                         r->tP[k] = ti;
                     }
             if (row)
-                st = row(ctx, nrow++, ti, ag[i], r->orow, s.stuck, s.F);
+                st = emit(r, row, ctx, nrow++, ti, ag[i], r->orow, s.stuck, s.F);
         }
         if (i + 1 == npts || st != RFBI_OK)
             break;
@@ -640,6 +652,8 @@ int timehist_runner_run(timehist_runner *r, const double *ag, size_t npts, timeh
     if (!r || !ag || npts < 1 || r->o.from >= npts ||
         (r->o.output_dt > 0.0 && !((double)(npts - 1) * r->dt / r->o.output_dt < 1e9)))
         return RFBI_EINVAL; /* (a billion rows: not a history anyone means) */
+    if ((double)npts * (double)r->sub * (double)r->ns * (double)r->ns > TIMEHIST_WORK_MAX)
+        return RFBI_ELIMIT;
     return r->o.method == TIMEHIST_EXACT ? run_exact(r, ag, npts, row, ctx, sum)
                                          : run_rk4(r, ag, npts, row, ctx, sum);
 }

@@ -170,6 +170,64 @@ int rquery_set_meta(rquery *q, const char *name, const char *value)
     return RFBI_OK;
 }
 
+unsigned rquery_function_uses(const char *name)
+{
+    enum {
+        LIN = CONFIG_USE_MODEL | CONFIG_USE_INPUT | CONFIG_USE_METHOD | CONFIG_USE_H,
+        MC = LIN | CONFIG_USE_MC,
+        REC = CONFIG_USE_MODEL | CONFIG_USE_RECORD | CONFIG_USE_INPUT | CONFIG_USE_METHOD |
+              CONFIG_USE_H,
+    };
+    static const struct {
+        const char *name;
+        unsigned uses;
+    } t[] = {
+        /* the linear answers: the building, the input, the route, h */
+        {"sigma", LIN}, {"xi_e", LIN}, {"mu_lock", LIN}, {"iterations", LIN}, {"locked", LIN},
+        {"mu_for", LIN}, {"pfactor", LIN}, {"epeak", LIN}, {"eq8", LIN},
+        /* the PSD's peak and values: on their own grid, no fmin/fmax/points */
+        {"psd_fpeak", LIN}, {"psd_peak", LIN}, {"psd_at", LIN},
+        /* the input alone, and the model alone */
+        {"rms_ag", CONFIG_USE_INPUT}, {"cp", CONFIG_USE_INPUT},
+        {"param", CONFIG_USE_MODEL}, {"period", CONFIG_USE_MODEL}, {"mdamp", CONFIG_USE_MODEL},
+        /* the Monte Carlo */
+        {"mc", MC}, {"mcbase", MC}, {"mcred", MC}, {"mcshare", MC}, {"mcplan", MC},
+        /* a record: its response, compared with the spectrum's prediction */
+        {"rec", REC},
+        {"rec_duration", CONFIG_USE_RECORD}, {"rec_pga", CONFIG_USE_RECORD},
+        {"rec_arias", CONFIG_USE_RECORD}, {"rec_fpeak", CONFIG_USE_RECORD},
+        {"rec_pred_pga", CONFIG_USE_RECORD | CONFIG_USE_INPUT},
+        {"rec_pred_arias", CONFIG_USE_RECORD | CONFIG_USE_INPUT},
+        {"val", CONFIG_USE_ANY},
+    };
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
+        if (strcmp(t[i].name, name) == 0)
+            return t[i].uses;
+    return 0;
+}
+
+int rquery_check_keys(const char *name, const char *keys, const rquery_point *pt, const char *own,
+                      char *err, size_t errlen)
+{
+    const unsigned uses = rquery_function_uses(name);
+    if (!uses || !own || !own[0])
+        return RFBI_OK;
+    config *c = malloc(sizeof *c);
+    if (!c)
+        return RFBI_ENOMEM;
+    config probe; /* the own keys alone: a key twice among them */
+    config_default(&probe);
+    int st = config_keys_apply(&probe, own, "template", err, errlen);
+    if (st == RFBI_OK)
+        st = rquery_make_config(c, keys, pt, err, errlen);
+    char user[64];
+    snprintf(user, sizeof user, "the query %s", name);
+    if (st == RFBI_OK)
+        st = config_check_used(c, uses, own, user, err, errlen);
+    free(c);
+    return st;
+}
+
 /* keys over rfbi's defaults, finished: what `rfbi sigma KEYS` would run. */
 int rquery_make_config(config *c, const char *keys, const rquery_point *pt, char *err,
                        size_t errlen)

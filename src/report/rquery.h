@@ -47,6 +47,13 @@ typedef struct {
     const char *doc;
 } rquery_function;
 
+/*
+ * The keys a query of function name reads, as config_use groups (THE RULE
+ * FOR KEYS, input/config.h), for the check of its own keys; 0 for a name
+ * that is no function.
+ */
+unsigned rquery_function_uses(const char *name);
+
 /* The table of functions, terminated by a NULL name. */
 const rquery_function *rquery_functions(void);
 /* The entry of name, or NULL. */
@@ -61,6 +68,16 @@ typedef struct {
     problem_param param[RQUERY_POINT_MAX];
     double value[RQUERY_POINT_MAX];
 } rquery_point;
+
+/*
+ * THE RULE FOR KEYS for one query: own (the query's own KEY=VALUE words,
+ * no key twice) must be keys the function reads under keys (the query's
+ * whole keys, context and key sets first) and the point pt.  Errors:
+ * RFBI_EINVAL with err naming the key and why, and those of the keys.
+ */
+int rquery_check_keys(const char *name, const char *keys, const rquery_point *pt, const char *own,
+                      char *err, size_t errlen);
+
 
 /*
  * Evaluate numeric function fn with words w (NULL-terminated array of its

@@ -173,18 +173,24 @@ static int form_figure(ev *e, sbuf *out)
             const figdef_file *f = &e->figs[i];
             if (fig && fig != f)
                 continue;
-            if (!strcmp(f->id, id)) {
-                for (size_t p = 0; p < f->npanels && np < FIGDEF_MAX_PANELS; p++)
-                    pan[np++] = &f->panels[p];
+            const int whole = !strcmp(f->id, id);
+            for (size_t p = 0; p < f->npanels && !found; p++) {
+                if (!whole && strcmp(f->panels[p].id, id))
+                    continue;
+                const figdef_panel *pp = &f->panels[p];
+                for (size_t b = 0; b < np; b++) /* each panel once: its anchor is unique */
+                    if (pan[b] == pp)
+                        return tmpl_fail(e, RFBI_EINVAL, k->off,
+                                         "panel '%s' is listed twice (its anchor must be unique)",
+                                         pp->id);
+                if (np == FIGDEF_MAX_PANELS)
+                    return tmpl_fail(e, RFBI_EINVAL, k->off, "more than %d panels in one figure",
+                                     FIGDEF_MAX_PANELS);
+                pan[np++] = pp;
                 fig = f;
-                found = 1;
+                found = !whole; /* a whole figure: all its panels */
             }
-            for (size_t p = 0; p < f->npanels && !found; p++)
-                if (!strcmp(f->panels[p].id, id) && np < FIGDEF_MAX_PANELS) {
-                    pan[np++] = &f->panels[p];
-                    fig = f;
-                    found = 1;
-                }
+            found = found || (whole && fig == f);
         }
         if (!found)
             return tmpl_fail(e, RFBI_EINVAL, k->off, "no figure or panel '%s'%s", id,
@@ -193,6 +199,13 @@ static int form_figure(ev *e, sbuf *out)
     }
     if (!fig)
         return tmpl_fail(e, RFBI_EFORMAT, peek(e)->off, "figure needs an id");
+    /* each figure placed once: its anchors are unique in the report */
+    for (size_t i = 0; i < e->nplaced; i++)
+        if (e->placed[i] == fig)
+            return tmpl_fail(e, RFBI_EINVAL, peek(e)->off,
+                             "figure '%s' is placed twice (its anchors must be unique)", fig->id);
+    if (e->nplaced < sizeof e->placed / sizeof e->placed[0])
+        e->placed[e->nplaced++] = fig;
     if (!cols)
         cols = np == 1 ? 1 : fig->cols;
     if ((double)cols * fig->width_cm > FIGDEF_TEXT_WIDTH_CM * (1.0 + 64.0 * DBL_EPSILON))

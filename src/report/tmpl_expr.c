@@ -58,11 +58,13 @@ static int parse_call(ev *e, const rquery_function *f, size_t off, val *out)
         w[i] = words[i];
         e->pos++;
     }
-    char callkeys[TMPL_KEYS_MAX] = "";
+    char callkeys[TMPL_KEYS_MAX] = "", own[TMPL_KEYS_MAX] = "";
     while (peek(e)->t == T_KV || peek(e)->t == T_SET) {
         if (!f->keys)
             return tmpl_fail(e, RFBI_EINVAL, peek(e)->off, "'%s' takes no keys", f->name);
         int st = tmpl_add_keys(e, peek(e), callkeys, sizeof callkeys);
+        if (st == RFBI_OK && peek(e)->t == T_KV)
+            st = tmpl_add_keys(e, peek(e), own, sizeof own); /* the query's own, not a set's */
         if (st != RFBI_OK)
             return st;
         e->pos++;
@@ -72,8 +74,10 @@ static int parse_call(ev *e, const rquery_function *f, size_t off, val *out)
     rquery_point pt = e->pt; /* the call's own keys win over the context's */
     tmpl_pt_drop_keys(&pt, callkeys);
     char msg[1024];
-    int st;
-    if (f->text) {
+    /* THE RULE FOR KEYS: the query's own keys once each, and each one it reads */
+    int st = rquery_check_keys(f->name, keys, &pt, own, msg, sizeof msg);
+    if (st != RFBI_OK) {
+    } else if (f->text) {
         const char *s = NULL;
         st = rquery_text(e->q, f->name, w, keys, &pt, &s, msg, sizeof msg);
         if (st == RFBI_OK) {
@@ -208,6 +212,12 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
     int typed = 0;
     problem_param param = PROBLEM_TS;
     int st = tmpl_sweep_points(e, k, key, sizeof key, vals, xs, TMPL_SWEEP_MAX, &n, &typed, &param);
+    const double outer = e->nest_points > 0.0 ? e->nest_points : 1.0;
+    if (st == RFBI_OK && outer * (double)n > TMPL_POINTS_MAX)
+        st = tmpl_fail(e, RFBI_EINVAL, k->off,
+                       "nested sweeps of %.0f points in all exceed the template's limit of %.0f "
+                       "(the points of nested sweeps multiply)",
+                       outer * (double)n, TMPL_POINTS_MAX);
     if (st == RFBI_OK)
         st = tmpl_expect_op(e, "(");
     const size_t start = e->pos;
@@ -222,7 +232,15 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
     int all = 1, any = 0, inc = 1, dec = 1;
     size_t cnt = 0, ups = 0;
     const int amin = !strcmp(agg, "min") || !strcmp(agg, "argmin");
+    const double save_nest = e->nest_points;
+    e->nest_points = outer * (double)n;
     for (size_t i = 0; i < n && st == RFBI_OK; i++) {
+        if (++e->points > TMPL_POINTS_MAX) {
+            st = tmpl_fail(e, RFBI_EINVAL, k->off,
+                           "the template's sweeps evaluate more than %.0f points in all (its "
+                           "limit)", TMPL_POINTS_MAX);
+            break;
+        }
         e->pt = savept;
         if (typed) {
             st = tmpl_pt_set(e, &e->pt, param, xs[i], k->off);
@@ -254,6 +272,7 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
             arg = typed ? xs[i] : strtod(vals[i], NULL);
         }
     }
+    e->nest_points = save_nest;
     memcpy(e->ctx, savectx, sizeof savectx);
     memcpy(e->ctxshow, saveshow, sizeof saveshow);
     e->pt = savept;

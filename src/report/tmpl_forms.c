@@ -160,7 +160,20 @@ int tmpl_form_table(ev *e, size_t a, size_t b, sbuf *out)
                 le--;
             snprintf(rowlabel, sizeof rowlabel, "%.*s", (int)(le - rs[r].a), t + rs[r].a);
         }
+        const double outer = e->nest_points > 0.0 ? e->nest_points : 1.0, save_nest = e->nest_points;
+        if (st == RFBI_OK && outer * (double)npts > TMPL_POINTS_MAX)
+            st = tmpl_fail(e, RFBI_EINVAL, rs[r].a,
+                           "nested sweeps of %.0f points in all exceed the template's limit of "
+                           "%.0f (the points of nested sweeps multiply)",
+                           outer * (double)npts, TMPL_POINTS_MAX);
+        e->nest_points = outer * (double)npts;
         for (size_t p = 0; p < npts && st == RFBI_OK; p++) {
+            if (++e->points > TMPL_POINTS_MAX) {
+                st = tmpl_fail(e, RFBI_EINVAL, rs[r].a,
+                               "the template's sweeps evaluate more than %.0f points in all (its "
+                               "limit)", TMPL_POINTS_MAX);
+                break;
+            }
             /* the row's keys come after the context's and win over its ranges */
             e->pt = savept;
             tmpl_pt_drop_keys(&e->pt, keys);
@@ -195,6 +208,7 @@ int tmpl_form_table(ev *e, size_t a, size_t b, sbuf *out)
             }
             sbuf_puts(out, "\n");
         }
+        e->nest_points = save_nest;
     }
     free(vals);
     free(xs);

@@ -31,6 +31,11 @@
 #define TMPL_SHOWN_MAX 512   /* a value's shown text */
 #define TMPL_NAME_MAX 64
 #define TMPL_SWEEP_MAX 100000
+/* The template's work limit (issue #27 item 3): the points of nested
+   sweeps multiply, and the points of all sweeps of one render together are
+   at most TMPL_POINTS_MAX; a nest whose product exceeds it is refused before
+   its first point.  The paper's report evaluates about 3e4. */
+#define TMPL_POINTS_MAX 1000000.0
 #define TMPL_TABLE_COLS 24
 #define TMPL_NUMBER_MAX 128 /* a formatted number's characters, and one more: refused */
 #define TMPL_INT_MAX 9007199254740992.0 /* 2^53: the doubles %d prints exactly */
@@ -92,6 +97,10 @@ typedef struct {
     size_t errlen;
     int failed;
     int depth;                   /* of the expression being parsed */
+    double nest_points;          /* the product of the enclosing sweeps' points (0: none) */
+    double points;               /* sweep points evaluated so far (TMPL_POINTS_MAX) */
+    const figdef_file *placed[256]; /* the figures placed so far: each once */
+    size_t nplaced;
 } ev;
 
 /* The token at the parse position. */
