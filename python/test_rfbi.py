@@ -3,6 +3,7 @@ the linearization's facts), a sweep, the PSDs, a Monte Carlo ensemble and a
 time history; a bad key or value raises rfbi.Error with the C message.
 Run: python3 -m unittest discover -s python (RFBI_BIN names the CLI)."""
 import os
+import re
 import subprocess
 import unittest
 
@@ -29,7 +30,8 @@ def e10(x):
 
 class TestBinding(unittest.TestCase):
     def test_sigma_prints_what_rfbi_sigma_prints(self):
-        for keys in ({}, {"Ts": 0.8, "mu": 0.04}, {"base": "fixed", "N": 3, "xi": 0.05}):
+        for keys in ({}, {"Ts": 0.8, "mu": 0.04}, {"base": "fixed", "N": 3, "xi": 0.05},
+                     {"mu": "0.1517204"}, {"mu": "1e-300"}, {"mu": 0.2}):
             args = ["%s=%s" % (k, v) for k, v in keys.items()]
             want = [l for l in cli("sigma", *args, "--format", "csv").splitlines()[1:]
                     if not derived(l.split(",")[0])]
@@ -41,6 +43,30 @@ class TestBinding(unittest.TestCase):
                 else:
                     lines.append("%s,%s" % (name, e10(value)))
             self.assertEqual(lines, want, keys)
+
+    def test_hostile_values_are_refused_with_the_cli_s_words(self):
+        # issue #27: the binding refuses what the CLI refuses, with the same
+        # message (the CLI's line ends with the library's)
+        cases = [{"Ts": "1e999"}, {"mu": "5e-324"}, {"Tb": "3e5"}, {"G0": "1e308"},
+                 {"alpha": "1e-300"}, {"Ts": "nan"}, {"base": "fixed", "mu": "0.05"},
+                 {"samples": "20"}, {"xi": "1e-12", "xi_b": "0", "xi_e": "1e-12"}]
+        for keys in cases:
+            args = ["%s=%s" % (k, v) for k, v in keys.items()]
+            p = subprocess.run([BIN, "sigma"] + args, capture_output=True, text=True)
+            self.assertNotEqual(p.returncode, 0, keys)
+            with self.assertRaises(rfbi.Error) as cm:
+                rfbi.sigma(**keys)
+            msg = str(cm.exception)
+            self.assertTrue(msg, keys)
+            cli_line = p.stderr.strip().splitlines()[-1]
+            if p.returncode == 2:  # an input error: the library's words end the CLI's line
+                # (the user each names, "rfbi sigma" or "rfbi_sigma", and the source, aside)
+                norm = lambda t: re.sub(r"not used by [^:]*:", "not used:",
+                                        re.sub(r"^(rfbi_config_set|command line): ", "", t))
+                self.assertTrue(norm(cli_line).endswith(norm(msg)), (keys, cli_line, msg))
+            else:  # a numerical one: the same cause
+                self.assertIn("ill-conditioned", cli_line)
+                self.assertIn("ill-conditioned", msg)
 
     def test_a_sweep_gives_the_cli_s_rows(self):
         want = cli("sigma", "Ts=0.2:0.6:0.2", "--format", "csv").splitlines()

@@ -152,22 +152,6 @@ static unsigned option_flag(int val)
     }
 }
 
-/* 1 if word is one of the space-separated names in list. */
-static int in_list(const char *list, const char *word)
-{
-    const size_t n = strlen(word);
-    for (const char *p = list; p && *p;) {
-        while (*p == ' ')
-            p++;
-        const char *e = strchr(p, ' ');
-        const size_t l = e ? (size_t)(e - p) : strlen(p);
-        if (l == n && l && strncmp(p, word, n) == 0)
-            return 1;
-        p += l;
-    }
-    return 0;
-}
-
 static void usage(const cli_command *cmd)
 {
     fputs(cmd->usage, stdout);
@@ -347,10 +331,6 @@ config *cli_config(const cli_command *cmd, const cli_args *a, sweep_axis *axes, 
         const char *value = eq + 1;
         if (!config_key_known(key))
             cli_die("command line: argument '%s': unknown key '%s'", arg, key);
-        if (!in_list(cmd->keys, key))
-            cli_die("command line: argument '%s': rfbi %s does not use key '%s' (rfbi %s "
-                    "--help lists its keys)",
-                    arg, cmd->name, key, cmd->name);
         for (size_t s = 0; s < nseen; s++)
             if (strcmp(seen[s], key) == 0)
                 cli_die("command line: argument '%s': key '%s' is given twice", arg, key);

@@ -146,7 +146,13 @@ int sweep_sigma(const problem *base, const sweep_axis *axes, size_t n, size_t th
     st = dist_outcome(st, first + badl, bad);
     if (st == RFBI_OK)
         st = dist_gather(sigma, j.nq * sizeof *sigma, np);
-    if (st == RFBI_OK && info)
-        st = dist_gather(info, sizeof *info, np);
+    /* the facts too, and also where a point is ill-conditioned: its check
+       says why, and the process that prints may not be the one that failed
+       (every process holds the same st here, so the gather is collective) */
+    if ((st == RFBI_OK || st == RFBI_EILLCOND) && info) {
+        const int sg = dist_gather(info, sizeof *info, np);
+        if (sg != RFBI_OK)
+            st = sg;
+    }
     return st;
 }

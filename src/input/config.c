@@ -508,6 +508,8 @@ static const char *unused_by_options(int k, const config *c, unsigned uses)
     if (fixed && (k == K_TB || k == K_XI_B || k == K_XI_E || k == K_MU || k == K_ALPHA ||
                   k == K_MREF || k == K_MU_NORM))
         return "the base is fixed (base=fixed: there is no isolator)";
+    if (k == K_XI_E && (uses & CONFIG_USE_RECORD) && !(uses & CONFIG_USE_METHOD))
+        return "the history integrates the friction itself (mu=): xi_e is its linearization's";
     const int file = c->record[0] && strcmp(c->record, "sample") != 0;
     if (file && k == K_COLUMN && (uses & CONFIG_USE_RECORD) &&
         is_at2(c->record))
