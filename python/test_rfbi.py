@@ -19,8 +19,9 @@ def cli(*args):
 
 def derived(name):
     """A row or column the CLI derives and the binding does not (yet) give:
-    the drift ratios r1..rN (d_i / h) and the normalized friction."""
-    return name == "mu_norm" or (name[:1] == "r" and name[1:].isdigit())
+    the drift ratios r1..rN (d_i / h), the shear coefficients V/W and Vb/W
+    and the normalized friction."""
+    return name in ("mu_norm", "V/W", "Vb/W") or (name[:1] == "r" and name[1:].isdigit())
 
 
 def e10(x):

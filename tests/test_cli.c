@@ -8,6 +8,7 @@
  * key given twice, an option missing its value; threads= changes no number.
  */
 #include "testutil.h"
+#include "core/errors.h"
 
 #include <sys/stat.h>
 
@@ -99,13 +100,13 @@ static void test_csv_sigma_has_the_documented_header_and_rows(void **state)
     assert_true(strncmp(r.out, "quantity,sigma\ny1,", 18) == 0);
     assert_non_null(strstr(r.out, "\nyb,"));
     assert_non_null(strstr(r.out, "\nab,"));
-    /* the 26 outputs, then the 5 drift ratios r_i = d_i / h */
-    assert_int_equal(count_lines(r.out), 1 + 26 + 5);
+    /* the 26 outputs, then the 5 drift ratios r_i = d_i / h, V/W and Vb/W */
+    assert_int_equal(count_lines(r.out), 1 + 26 + 5 + 2);
     assert_non_null(strstr(r.out, "\nr5,"));
     run_free(&r);
     r = run_rfbi((const char *[]){"sigma", "base=fixed", "--format", "csv", NULL});
     assert_null(strstr(r.out, "yb"));
-    assert_int_equal(count_lines(r.out), 1 + 22 + 5);
+    assert_int_equal(count_lines(r.out), 1 + 22 + 5 + 1); /* no Vb/W */
     run_free(&r);
     /* r1 is d1 / h: h = 2 doubles it against h = 4 */
     double d1 = 0.0, r2 = 0.0, r4 = 0.0;
@@ -802,6 +803,63 @@ static void test_a_history_beyond_its_work_limit_exits_2_naming_the_limit(void *
                        "exceed the limit of 1e+11 operations", NULL);
 }
 
+static void test_a_near_miss_key_is_named_with_the_key_meant(void **state)
+{
+    (void)state;
+    /* issue #28 item 6: "did you mean", and enumerated values listed */
+    expect_input_error((const char *[]){"sigma", "Tss=0.5", NULL}, "unknown key 'Tss'",
+                       "did you mean 'Ts'?");
+    expect_input_error((const char *[]){"sigma", "samplse=3", NULL}, "unknown key 'samplse'",
+                       "did you mean 'samples'?");
+    expect_input_error((const char *[]){"sigma", "zzz=1", NULL}, "unknown key 'zzz'", NULL);
+    expect_input_error((const char *[]){"sigma", "xi=C", NULL}, "value 'C' is not A or B",
+                       "comma list");
+    expect_input_error((const char *[]){"montecarlo", "mu=0.05", "transient=x", NULL},
+                       "value 'x' is not auto or a number of seconds", NULL);
+    expect_input_error((const char *[]){"sigma", "-c", tmp_ini("Tss = 0.5\n"), NULL}, ":1:",
+                       "did you mean 'Ts'?");
+}
+
+static void test_each_command_s_help_says_what_a_key_means_to_it(void **state)
+{
+    (void)state;
+    /* issue #28 item 6: sigma's threads were "montecarlo: threads", and
+       timehist's mu said that xi_e is then solved */
+    run_result s = run_rfbi((const char *[]){"sigma", "--help", NULL});
+    assert_non_null(strstr(s.out, "threads  threads of a sweep"));
+    assert_non_null(strstr(s.out, "xi_e is then solved from Eq. (7)"));
+    assert_null(strstr(s.out, "montecarlo:"));
+    run_free(&s);
+    run_result t = run_rfbi((const char *[]){"timehist", "--help", NULL});
+    assert_non_null(strstr(t.out, "integrated as it is, with stick and slip"));
+    assert_null(strstr(t.out, "xi_e is then solved"));
+    assert_null(strstr(t.out, "timehist:"));
+    run_free(&t);
+}
+
+static void test_the_shear_coefficients_and_the_frictionless_slip_fraction(void **state)
+{
+    (void)state;
+    /* V/W: sigma_V over the floors' weight N m g (1 kg floors); Vb/W over
+       M_t g, M_t = N + 1 / alpha */
+    run_result r = run_rfbi((const char *[]){"sigma", "alpha=0.5", "--format", "csv", NULL});
+    assert_int_equal(r.status, 0);
+    const char *v = strstr(r.out, "\nV,"), *vb = strstr(r.out, "\nVb,");
+    const char *vw = strstr(r.out, "\nV/W,"), *vbw = strstr(r.out, "\nVb/W,");
+    assert_non_null(v);
+    assert_non_null(vb);
+    assert_non_null(vw);
+    assert_non_null(vbw);
+    assert_rel(strtod(vw + 5, NULL), strtod(v + 3, NULL) / (5.0 * RFBI_G), 1e-9, "V/W");
+    assert_rel(strtod(vbw + 6, NULL), strtod(vb + 4, NULL) / (7.0 * RFBI_G), 1e-9, "Vb/W");
+    run_free(&r);
+    /* no friction: the base slides all the time (it said 0) */
+    run_result h = run_rfbi((const char *[]){"timehist", "record=sample", "duration=2", NULL});
+    assert_int_equal(h.status, 0);
+    assert_non_null(strstr(h.out, "# slip fraction = 1.0000 (the base slides 2.0000 s of 2.0000 s"));
+    run_free(&h);
+}
+
 static void test_numbers_that_overflow_or_underflow_are_named_so(void **state)
 {
     (void)state;
@@ -932,6 +990,9 @@ int main(void)
         cmocka_unit_test(test_an_option_given_twice_exits_2),
         cmocka_unit_test(test_a_key_given_twice_in_a_file_or_unused_by_the_command_exits_2_saying_why),
         cmocka_unit_test(test_numbers_that_overflow_or_underflow_are_named_so),
+        cmocka_unit_test(test_a_near_miss_key_is_named_with_the_key_meant),
+        cmocka_unit_test(test_each_command_s_help_says_what_a_key_means_to_it),
+        cmocka_unit_test(test_the_shear_coefficients_and_the_frictionless_slip_fraction),
         cmocka_unit_test(test_a_history_beyond_its_work_limit_exits_2_naming_the_limit),
         cmocka_unit_test(test_commands_that_write_default_to_the_current_folder),
         cmocka_unit_test(test_a_record_is_found_from_any_working_folder_by_one_search),

@@ -121,6 +121,26 @@ static void test_size_mismatch_missing_and_truncated_files_exit_2_with_their_mes
     run_free(&x);
 }
 
+static void test_help_and_version_print_to_stdout_and_exit_0(void **state)
+{
+    (void)state;
+    /* issue #28: figdiff --help exited 2, and there was no --version */
+    run_result h = figdiff((const char *[]){"--help", NULL});
+    assert_int_equal(h.status, 0);
+    assert_non_null(strstr(h.out, "usage: figdiff"));
+    assert_string_equal(h.err, "");
+    run_free(&h);
+    run_result v = figdiff((const char *[]){"--version", NULL});
+    assert_int_equal(v.status, 0);
+    assert_non_null(strstr(v.out, "figdiff (rfbi "));
+    run_free(&v);
+    /* a bad option is still exit 2 with the usage on stderr */
+    run_result b = figdiff((const char *[]){"--nosuch", NULL});
+    assert_int_equal(b.status, 2);
+    assert_non_null(strstr(b.err, "usage: figdiff"));
+    run_free(&b);
+}
+
 static void test_data_files_are_compared_number_by_number(void **state)
 {
     (void)state;
@@ -259,6 +279,7 @@ int main(void)
         cmocka_unit_test(test_one_changed_pixel_passes_with_a_small_rms),
         cmocka_unit_test(test_a_curve_moved_by_a_few_pixels_fails),
         cmocka_unit_test(test_size_mismatch_missing_and_truncated_files_exit_2_with_their_message),
+        cmocka_unit_test(test_help_and_version_print_to_stdout_and_exit_0),
         cmocka_unit_test(test_data_files_are_compared_number_by_number),
         cmocka_unit_test(test_check_figures_fails_on_a_changed_curve_and_passes_as_committed),
         cmocka_unit_test(test_the_unit_tests_write_junit_xml_through_cmocka),

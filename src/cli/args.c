@@ -166,7 +166,9 @@ static void usage(const cli_command *cmd)
             if (l && l < sizeof key) {
                 memcpy(key, p, l);
                 key[l] = '\0';
-                printf("  %-8s %s\n", key, config_key_help(key));
+                char help[400];
+                printf("  %-8s %s\n", key,
+                       config_key_help_for(cmd->name, key, help, sizeof help));
             }
             p += l;
         }
@@ -329,8 +331,11 @@ config *cli_config(const cli_command *cmd, const cli_args *a, sweep_axis *axes, 
         memcpy(key, arg, kl);
         key[kl] = '\0';
         const char *value = eq + 1;
-        if (!config_key_known(key))
-            cli_die("command line: argument '%s': unknown key '%s'", arg, key);
+        if (!config_key_known(key)) {
+            const char *near = config_key_nearest(key);
+            cli_die("command line: argument '%s': unknown key '%s'%s%s%s", arg, key,
+                    near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+        }
         for (size_t s = 0; s < nseen; s++)
             if (strcmp(seen[s], key) == 0)
                 cli_die("command line: argument '%s': key '%s' is given twice", arg, key);

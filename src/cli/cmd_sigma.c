@@ -44,16 +44,42 @@ static void table_num(sbuf *sb, const char *name, double v)
         sbuf_printf(sb, "%-10s %17s\n", name, "n/a");
 }
 
-/* The label of row k of the outputs then the drift ratios r1..rN (d_i / h). */
-static void label_of(size_t N, model_base base, size_t nq, size_t k, char *name, size_t size,
-                     const char **unit)
+/*
+ * THE ROWS: the model's nq outputs, then the derived ones: the drift ratios
+ * r1..rN (d_i / h), V/W (sigma of V over the floors' weight N m g, the
+ * paper's floors of m = 1 kg each) and, on an isolated base, Vb/W (over the
+ * whole weight M_t g).  row_count: how many; row_of: row q's name, unit and
+ * value from the outputs' sigma.
+ */
+static size_t row_count(size_t N, model_base base, size_t nq)
 {
-    if (k < nq) {
-        model_output_label(N, base, k, name, size, unit);
-        return;
+    return nq + N + (base == MODEL_BASE_ISOLATED ? 2 : 1);
+}
+
+static double row_of(const config *c, size_t nq, const double *sigma, size_t q, char *name,
+                     size_t size, const char **unit)
+{
+    const size_t N = c->prob.model.n_stories;
+    const model_base base = c->prob.model.base;
+    if (q < nq) {
+        model_output_label(N, base, q, name, size, unit);
+        return sigma[q];
     }
-    snprintf(name, size, "r%zu", k - nq + 1);
+    size_t k = 0;
     *unit = "1";
+    if (q < nq + N) {
+        snprintf(name, size, "r%zu", q - nq + 1);
+        model_output_index(N, base, "d1", &k);
+        return sigma[k + q - nq] / c->story_h;
+    }
+    if (q == nq + N) {
+        snprintf(name, size, "V/W");
+        model_output_index(N, base, "V", &k);
+        return sigma[k] / ((double)N * RFBI_G);
+    }
+    snprintf(name, size, "Vb/W");
+    model_output_index(N, base, "Vb", &k);
+    return sigma[k] / (((double)N + 1.0 / c->prob.model.alpha) * RFBI_G);
 }
 
 /* One configuration: a row per output. */
@@ -64,9 +90,7 @@ static void write_one(const config *c, const engine_result *r, const double *sig
     const model_base base = c->prob.model.base;
     char name[32];
     const char *unit;
-    const size_t nd = r->nq + N; /* the outputs, then the drift ratios */
-    size_t fd = 0;
-    model_output_index(N, base, "d1", &fd);
+    const size_t nd = row_count(N, base, r->nq); /* THE ROWS */
     if (fmt == CLI_CSV)
         sbuf_puts(sb, "quantity,sigma\n");
     else if (fmt == CLI_JSON)
@@ -74,8 +98,7 @@ static void write_one(const config *c, const engine_result *r, const double *sig
     else
         sbuf_printf(sb, "%-10s %17s  %s\n", "quantity", "sigma", "unit");
     for (size_t k = 0; k < nd; k++) {
-        const double v = k < r->nq ? sigma[k] : sigma[fd + k - r->nq] / c->story_h;
-        label_of(N, base, r->nq, k, name, sizeof name, &unit);
+        const double v = row_of(c, r->nq, sigma, k, name, sizeof name, &unit);
         if (fmt == CLI_CSV) {
             sbuf_printf(sb, "%s,", name);
             cli_num(sb, v);
@@ -92,7 +115,7 @@ static void write_one(const config *c, const engine_result *r, const double *sig
     if (fmt == CLI_JSON) {
         sbuf_puts(sb, "\n  },\n  \"units\": {");
         for (size_t k = 0; k < nd; k++) {
-            label_of(N, base, r->nq, k, name, sizeof name, &unit);
+            row_of(c, r->nq, sigma, k, name, sizeof name, &unit);
             sbuf_printf(sb, "%s\"%s\": \"%s\"", k ? ", " : "", name, unit);
         }
         sbuf_puts(sb, "},\n  \"h\": ");
@@ -146,9 +169,7 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
 {
     const size_t N = c->prob.model.n_stories;
     const model_base base = c->prob.model.base;
-    const size_t nq = model_nq(N, base), nd = nq + N; /* the outputs, the drift ratios */
-    size_t fd = 0;
-    model_output_index(N, base, "d1", &fd);
+    const size_t nq = model_nq(N, base), nd = row_count(N, base, nq); /* THE ROWS */
     const int have_mu = info[0].have_mu, norm = have_mu && isfinite(info[0].sigma_g);
     char name[32];
     const char *unit;
@@ -181,9 +202,9 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
             }
             sbuf_puts(sb, "\"sigma\": {");
             for (size_t q = 0; q < nd; q++) {
-                label_of(N, base, nq, q, name, sizeof name, &unit);
+                const double v = row_of(c, nq, sigma + k * nq, q, name, sizeof name, &unit);
                 sbuf_printf(sb, "%s\"%s\": ", q ? ", " : "", name);
-                cli_json_num(sb, q < nq ? sigma[k * nq + q] : sigma[k * nq + fd + q - nq] / c->story_h);
+                cli_json_num(sb, v);
             }
             sbuf_puts(sb, "}}");
             const int rc = cli_emit_part(sb);
@@ -204,7 +225,7 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
     if (norm)
         sbuf_printf(sb, "%smu_norm", sep);
     for (size_t q = 0; q < nd; q++) {
-        label_of(N, base, nq, q, name, sizeof name, &unit);
+        row_of(c, nq, sigma, q, name, sizeof name, &unit);
         sbuf_printf(sb, "%s%s", sep, name);
     }
     sbuf_puts(sb, "\n");
@@ -224,7 +245,7 @@ static int write_sweep(const config *c, const sweep_axis *ax, size_t nax, size_t
         }
         for (size_t q = 0; q < nd; q++) {
             sbuf_puts(sb, sep);
-            cli_num(sb, q < nq ? sigma[k * nq + q] : sigma[k * nq + fd + q - nq] / c->story_h);
+            cli_num(sb, row_of(c, nq, sigma + k * nq, q, name, sizeof name, &unit));
         }
         sbuf_puts(sb, "\n");
         const int rc = cli_emit_part(sb);

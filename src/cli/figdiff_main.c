@@ -4,12 +4,15 @@
  *   figdiff [--tol T] [--diff OUT.png] BASELINE.png RESULT.png
  *   figdiff --data [--rtol R] [--atol A] BASELINE.dat RESULT.dat
  *
+ *   figdiff --help | --version      (stdout, exit 0)
+ *
  * Exit status: 0 alike (within the tolerance), 1 different, 2 error (a
  * missing or corrupt file, sizes that differ, a bad argument), each said in
  * one line.  Image tolerance: RMS in 0-255 units, default 2 (as matplotlib's
  * image comparison); data: |a - b| <= atol + rtol |b|, defaults 1e-9 and
  * 1e-300.
  */
+#include "api/rfbi.h"
 #include "figures/figdiff.h"
 #include "core/errors.h"
 
@@ -18,11 +21,26 @@
 #include <stdlib.h>
 #include <string.h>
 
+static const char usage_text[] =
+    "usage: figdiff [--tol T] [--diff OUT.png] BASELINE.png RESULT.png\n"
+    "       figdiff --data [--rtol R] [--atol A] BASELINE.dat RESULT.dat\n"
+    "       figdiff --help | --version\n";
+
+/* A bad command line: the usage on stderr, exit 2. */
 static int usage(void)
 {
-    fprintf(stderr, "usage: figdiff [--tol T] [--diff OUT.png] BASELINE.png RESULT.png\n"
-                    "       figdiff --data [--rtol R] [--atol A] BASELINE.dat RESULT.dat\n");
+    fputs(usage_text, stderr);
     return 2;
+}
+
+/* --help and --version: text on stdout, its write checked (exit 1 if lost). */
+static int say(const char *text)
+{
+    if (fputs(text, stdout) < 0 || fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "figdiff: cannot write to standard output\n");
+        return 1;
+    }
+    return 0;
 }
 
 static int number(const char *opt, const char *s, double *x)
@@ -44,7 +62,13 @@ int main(int argc, char **argv)
     size_t nf = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if (strcmp(a, "--data") == 0) {
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            return say(usage_text);
+        } else if (strcmp(a, "--version") == 0) {
+            char v[256];
+            snprintf(v, sizeof v, "figdiff (rfbi %s)\n", rfbi_version());
+            return say(v);
+        } else if (strcmp(a, "--data") == 0) {
             data = 1;
         } else if ((strcmp(a, "--tol") == 0 || strcmp(a, "--rtol") == 0 ||
                     strcmp(a, "--atol") == 0 || strcmp(a, "--diff") == 0) && i + 1 < argc) {

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 enum {
     K_N, K_TS, K_TB, K_XI, K_XI_B, K_XI_E, K_MU, K_ALPHA, K_DAMPING, K_MREF, K_BASE,
@@ -145,6 +146,62 @@ const char *config_key_help(const char *key)
                  problem_param_domain_text(pp, dom, sizeof dom));
     }
     return with_domain[i];
+}
+
+const char *config_key_help_for(const char *command, const char *key, char *buf, size_t size)
+{
+    const int i = key ? key_index(key) : -1;
+    if (i < 0 || !buf || !size)
+        return NULL;
+    /* what a key means to one command, where the general text names several */
+    static const struct {
+        const char *command, *key, *help;
+    } own[] = {
+        {"sigma", "mu", "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
+        {"psd", "mu", "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
+        {"timehist", "mu", "friction coefficient mu' of the Coulomb friction, integrated as it "
+                           "is, with stick and slip (no friction without it)"},
+        {"montecarlo", "mu", "friction coefficient mu' of the Coulomb friction the samples run "
+                             "through (the linearization beside it solves Eq. (7))"},
+        {"sigma", "threads", "threads of a sweep, 0 = one per processor (default 0)"},
+        {"montecarlo", "threads", "threads of the ensemble, 0 = one per processor (default 0)"},
+        {"sigma", "duration", "with pga_g: the seconds over which the expected peak is taken "
+                              "(default 20)"},
+        {"psd", "duration", "with pga_g: the seconds over which the expected peak is taken "
+                            "(default 20)"},
+        {"timehist", "duration", "the length of record=sample, s (default 20)"},
+        {"montecarlo", "duration", "the averaging window after the transient, s (default 20)"},
+        {"timehist", "seed", "the seed of record=sample (default 1)"},
+        {"montecarlo", "seed", "the seed of the samples (default 1)"},
+        {"timehist", "dt", "the step of record=sample, s (default 0.01)"},
+        {"montecarlo", "dt", "the step of the samples, s (default 0.01)"},
+    };
+    const char *help = keys[i].help;
+    for (size_t k = 0; command && k < sizeof own / sizeof own[0]; k++)
+        if (!strcmp(own[k].command, command) && !strcmp(own[k].key, key))
+            help = own[k].help;
+    if (help == keys[i].help && command) {
+        /* "timehist, montecarlo: ..." read by one of them: without the names */
+        const char *colon = strstr(help, ": ");
+        int names = colon != NULL;
+        for (const char *w = help; names && w < colon;) {
+            const size_t l = strcspn(w, ",:");
+            names = (l == 3 && !strncmp(w, "psd", 3)) || (l == 8 && !strncmp(w, "timehist", 8)) ||
+                    (l == 10 && !strncmp(w, "montecarlo", 10));
+            w += l;
+            w += strspn(w, ", ");
+        }
+        if (names)
+            help = colon + 2;
+    }
+    problem_param pp;
+    if (problem_param_find(key, &pp) != RFBI_OK || strstr(help, "[domain")) {
+        snprintf(buf, size, "%s", help);
+    } else {
+        char dom[96];
+        snprintf(buf, size, "%s [domain %s]", help, problem_param_domain_text(pp, dom, sizeof dom));
+    }
+    return buf;
 }
 
 void config_default(config *c)
@@ -281,6 +338,10 @@ static int parse_xi(config *c, const char *value, char *err, size_t errlen)
         tok[len] = '\0';
         double x;
         const char *why = parse_double(tok, &x);
+        if (why && !comma && p == value && strcmp(why, "not a number") == 0)
+            return fail(err, errlen,
+                        "key 'xi': value '%s' is not A or B (Table 2's sets), one damping ratio "
+                        "or a comma list of N ratios", value);
         if (why)
             return fail(err, errlen, "key 'xi': '%s' is %s", tok, why);
         if (!(x >= 0.0) || !(x <= MODEL_XI_MAX))
@@ -300,6 +361,51 @@ static int parse_xi(config *c, const char *value, char *err, size_t errlen)
     return RFBI_OK;
 }
 
+/* The edit distance of a and b (Levenshtein), for keys (short: at most 31). */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t prev[32], cur[32];
+    const size_t n = strlen(b) < 31 ? strlen(b) : 31, m = strlen(a) < 31 ? strlen(a) : 31;
+    for (size_t j = 0; j <= n; j++)
+        prev[j] = j;
+    for (size_t i = 1; i <= m; i++) {
+        cur[0] = i;
+        for (size_t j = 1; j <= n; j++) {
+            const size_t sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
+            const size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
+            cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+        }
+        memcpy(prev, cur, (n + 1) * sizeof *prev);
+    }
+    return prev[n];
+}
+
+const char *config_key_nearest(const char *key)
+{
+    if (!key)
+        return NULL;
+    int best = -1;
+    size_t bd = SIZE_MAX;
+    for (int k = 0; k < K_COUNT; k++) {
+        const size_t d = strcasecmp(key, keys[k].name) == 0 ? 0 : edit_distance(key, keys[k].name);
+        if (d < bd) {
+            bd = d;
+            best = k;
+        }
+    }
+    const size_t within = strlen(key) <= 3 ? 1 : 2;
+    return best >= 0 && bd <= within && strcmp(key, keys[best].name) ? keys[best].name : NULL;
+}
+
+/* "unknown key 'Tss' (did you mean 'Ts'?)" */
+static int unknown_key(const char *key, char *err, size_t errlen)
+{
+    const char *near = config_key_nearest(key);
+    if (near)
+        return fail(err, errlen, "unknown key '%s' (did you mean '%s'?)", key, near);
+    return fail(err, errlen, "unknown key '%s'", key);
+}
+
 int config_set(config *c, const char *key, const char *value, const char *where, char *err,
                size_t errlen)
 {
@@ -307,7 +413,7 @@ int config_set(config *c, const char *key, const char *value, const char *where,
         return RFBI_EINVAL;
     int k = key_index(key);
     if (k < 0)
-        return fail(err, errlen, "unknown key '%s'", key);
+        return unknown_key(key, err, errlen);
     int st = RFBI_OK;
     switch (k) {
     case K_N:
@@ -412,8 +518,10 @@ int config_set(config *c, const char *key, const char *value, const char *where,
     case K_TRANSIENT:
         if (strcmp(value, "auto") == 0)
             c->transient = -1.0;
-        else
-            st = num(key, value, NONNEG, &c->transient, err, errlen);
+        else if ((st = num(key, value, NONNEG, &c->transient, err, errlen)) != RFBI_OK &&
+                 strstr(err, "is not a number"))
+            st = fail(err, errlen, "key 'transient': value '%s' is not auto or a number of "
+                                   "seconds", value);
         break;
     case K_THREADS: st = integer(key, value, 0, 64, &c->threads, err, errlen); break;
     case K_H: st = num(key, value, POS, &c->story_h, err, errlen); break;
@@ -429,7 +537,7 @@ int config_set(config *c, const char *key, const char *value, const char *where,
             snprintf(c->psd, sizeof c->psd, "%s", value);
         break;
     case K_PSD_WINDOW: st = num(key, value, POS, &c->psd_window, err, errlen); break;
-    default: st = fail(err, errlen, "unknown key '%s'", key); break;
+    default: st = unknown_key(key, err, errlen); break;
     }
     if (st == RFBI_OK)
         snprintf(c->where[k], CONFIG_WHERE_MAX, "%s", where ? where : "");

@@ -216,8 +216,21 @@ int config_key_set(const config *c, const char *key);
 /* 1 if key is a known key. */
 int config_key_known(const char *key);
 
+/* The known key nearest to an unknown one (within two edits, one for a key
+   of three letters or fewer, or differing in case only), for "did you
+   mean"; NULL when none is near. */
+const char *config_key_nearest(const char *key);
+
 /* A help text listing every key with its meaning and default (static). */
 const char *config_help(void);
+
+/*
+ * The help text of key for the command `command` ("sigma", "timehist", ...;
+ * NULL: the general text) into buf (size bytes): what the key means to that
+ * command, its default, and its domain where it has one.  Returns buf, or
+ * NULL for an unknown key.
+ */
+const char *config_key_help_for(const char *command, const char *key, char *buf, size_t size);
 
 /* The meaning and default of one key (static), or NULL for no such key. */
 const char *config_key_help(const char *key);

@@ -450,6 +450,11 @@ static void summary_fill(const timehist_runner *r, size_t last, size_t nrow,
                          size_t transitions, timehist_summary *sum)
 {
     sum->slip_time = (wc->closed ? wc->slip1 : slip) - wc->slip0;
+    if (r->fmax == 0.0 && r->mdl->base == MODEL_BASE_ISOLATED) {
+        /* no friction: the base never sticks, it slides the whole window */
+        const size_t end = r->o.until && r->o.until < last ? r->o.until : last;
+        sum->slip_time = end > r->o.from ? (double)(end - r->o.from) * r->dt : 0.0;
+    }
     sum->slips = (wc->closed ? wc->slips1 : slips) - wc->slips0;
     sum->transitions = transitions;
     sum->steps = (double)last * (double)r->sub;
