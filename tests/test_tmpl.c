@@ -430,6 +430,31 @@ static void test_each_template_error_names_line_and_column_and_writes_nothing(vo
     bad(many, 11, 7, "evaluate more than 1000000 points in all");
 }
 
+static void test_a_static_fault_is_reported_before_anything_is_computed(void **state)
+{
+    (void)state;
+    /* issue #28 item 5: the template is checked whole first; a bad key on
+       the last line is reported before the Monte Carlo of the first line
+       runs (a cache folder stays empty: nothing was computed) */
+    char dir[] = "/tmp/rfbi-tmpl-cacheXXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char tpath[] = "/tmp/rfbi-tmpl-XXXXXX";
+    close(mkstemp(tpath));
+    spit(tpath, "{{mc sigma y5 mu=0.05 samples=400}}\n\n{{sigma y5 Ts=abc}}\n");
+    run_result r = run_rfbi((const char *[]){"report", "--template", tpath, "--cache", dir,
+                                             "--out", "/tmp/rfbi-tmpl-static.md",
+                                             "figures/fig2.ini", NULL});
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, ":3:12: sigma: key 'Ts': value 'abc' is not a number"));
+    run_free(&r);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "test -z \"$(ls -A %s)\"", dir);
+    assert_int_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+    unlink(tpath);
+}
+
 static void test_keys_inherited_from_a_set_are_not_checked_but_own_keys_are(void **state)
 {
     (void)state;
@@ -763,6 +788,7 @@ int main(void)
         cmocka_unit_test(test_every_readme_example_gives_what_the_cli_prints),
         cmocka_unit_test(test_each_template_error_names_line_and_column_and_writes_nothing),
         cmocka_unit_test(test_keys_inherited_from_a_set_are_not_checked_but_own_keys_are),
+        cmocka_unit_test(test_a_static_fault_is_reported_before_anything_is_computed),
         cmocka_unit_test(test_a_range_sets_typed_points_that_the_call_s_own_keys_override),
         cmocka_unit_test(test_the_inputs_the_fuzzer_found_are_errors_not_crashes),
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),

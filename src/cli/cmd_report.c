@@ -81,7 +81,10 @@ static int render(rquery *q, const char *text, const char *path, const figdef_fi
                   size_t n, const char *figdir, sbuf *doc, sbuf *cmds, char *err,
                   size_t errlen)
 {
-    int st = tmpl_render(q, text, path, defs, n, figdir, doc, err, errlen);
+    /* every static fault first, before a second of computation */
+    int st = tmpl_check(q, text, path, defs, n, figdir, err, errlen);
+    if (st == RFBI_OK)
+        st = tmpl_render(q, text, path, defs, n, figdir, doc, err, errlen);
     if (st == RFBI_OK) {
         sbuf_free(doc);
         sbuf_init(doc);

@@ -206,6 +206,16 @@ unsigned rquery_function_uses(const char *name)
     return 0;
 }
 
+int rquery_check_config(const char *keys, const rquery_point *pt, char *err, size_t errlen)
+{
+    config *c = malloc(sizeof *c);
+    if (!c)
+        return RFBI_ENOMEM;
+    const int st = rquery_make_config(c, keys, pt, err, errlen);
+    free(c);
+    return st;
+}
+
 int rquery_check_keys(const char *name, const char *keys, const rquery_point *pt, const char *own,
                       char *err, size_t errlen)
 {

@@ -54,6 +54,7 @@ typedef struct {
  */
 unsigned rquery_function_uses(const char *name);
 
+
 /* The table of functions, terminated by a NULL name. */
 const rquery_function *rquery_functions(void);
 /* The entry of name, or NULL. */
@@ -77,6 +78,12 @@ typedef struct {
  */
 int rquery_check_keys(const char *name, const char *keys, const rquery_point *pt, const char *own,
                       char *err, size_t errlen);
+
+/* The keys of a query (its whole keys, context first, and the point pt)
+   parsed into a finished configuration and thrown away: the faults of the
+   keys without a computation (tmpl_check).  Errors: RFBI_EINVAL with err,
+   RFBI_ENOMEM. */
+int rquery_check_config(const char *keys, const rquery_point *pt, char *err, size_t errlen);
 
 
 /*

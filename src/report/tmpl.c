@@ -278,20 +278,42 @@ static int placeholder(ev *e, size_t a, size_t b, sbuf *out)
     return form_value(e, out);
 }
 
+static int render_mode(rquery *q, const char *text, const char *name, const figdef_file *figs,
+                       size_t nfigs, const char *figdir, sbuf *out, sbuf *commands, int dry,
+                       char *err, size_t errlen);
+
 int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file *figs,
                 size_t nfigs, const char *figdir, sbuf *out, char *err, size_t errlen)
 {
-    return tmpl_render_commands(q, text, name, figs, nfigs, figdir, out, NULL, err, errlen);
+    return render_mode(q, text, name, figs, nfigs, figdir, out, NULL, 0, err, errlen);
 }
 
 int tmpl_render_commands(rquery *q, const char *text, const char *name, const figdef_file *figs,
                          size_t nfigs, const char *figdir, sbuf *out, sbuf *commands, char *err,
                          size_t errlen)
 {
+    return render_mode(q, text, name, figs, nfigs, figdir, out, commands, 0, err, errlen);
+}
+
+int tmpl_check(rquery *q, const char *text, const char *name, const figdef_file *figs,
+               size_t nfigs, const char *figdir, char *err, size_t errlen)
+{
+    sbuf scratch;
+    sbuf_init(&scratch);
+    const int st = render_mode(q, text, name, figs, nfigs, figdir, &scratch, NULL, 1, err, errlen);
+    sbuf_free(&scratch);
+    return st;
+}
+
+static int render_mode(rquery *q, const char *text, const char *name, const figdef_file *figs,
+                       size_t nfigs, const char *figdir, sbuf *out, sbuf *commands, int dry,
+                       char *err, size_t errlen)
+{
     if (!q || !text || !name || !out || !err || !errlen)
         return RFBI_EINVAL;
     ev e;
     memset(&e, 0, sizeof e);
+    e.dry = dry;
     e.q = q;
     e.text = text;
     e.name = name;

@@ -47,6 +47,18 @@ int tmpl_render(rquery *q, const char *text, const char *name, const figdef_file
                 size_t nfigs, const char *figdir, sbuf *out, char *err, size_t errlen);
 
 /*
+ * The template checked whole before anything is computed: every placeholder
+ * parsed, every function, name, key set, key and format checked, each query's
+ * keys parsed into a configuration and checked by THE RULE FOR KEYS, each
+ * figure id found, as tmpl_render would, but with no query computed (a
+ * stand-in value) and a sweep at one point.  The value-dependent faults (a
+ * value not finite, a number too wide) wait for tmpl_render.  Errors: those
+ * of tmpl_render's parse and keys, with the same "name:line:column: fault".
+ */
+int tmpl_check(rquery *q, const char *text, const char *name, const figdef_file *figs,
+               size_t nfigs, const char *figdir, char *err, size_t errlen);
+
+/*
  * tmpl_render, and then the commands behind every value it computed into
  * commands (the {{provenance}} list: numbered, each with the template lines
  * that use it, in a div of class rfbi-provenance).  Errors: tmpl_render's.

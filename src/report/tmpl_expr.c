@@ -77,6 +77,16 @@ static int parse_call(ev *e, const rquery_function *f, size_t off, val *out)
     /* THE RULE FOR KEYS: the query's own keys once each, and each one it reads */
     int st = rquery_check_keys(f->name, keys, &pt, own, msg, sizeof msg);
     if (st != RFBI_OK) {
+    } else if (e->dry) {
+        /* tmpl_check: the keys parsed and checked whole, nothing computed */
+        if (f->keys)
+            st = rquery_check_config(keys, &pt, msg, sizeof msg);
+        if (st == RFBI_OK && f->text) {
+            out->str = 1;
+            out->text[0] = out->shown[0] = '\0';
+        } else if (st == RFBI_OK) {
+            tmpl_set_num(out, 1.0, NULL);
+        }
     } else if (f->text) {
         const char *s = NULL;
         st = rquery_text(e->q, f->name, w, keys, &pt, &s, msg, sizeof msg);
@@ -234,6 +244,8 @@ static int parse_aggregate(ev *e, const char *agg, size_t off, val *out)
     const int amin = !strcmp(agg, "min") || !strcmp(agg, "argmin");
     const double save_nest = e->nest_points;
     e->nest_points = outer * (double)n;
+    if (e->dry && n > 1)
+        n = 1; /* tmpl_check: one point shows what every point would say */
     for (size_t i = 0; i < n && st == RFBI_OK; i++) {
         if (++e->points > TMPL_POINTS_MAX) {
             st = tmpl_fail(e, RFBI_EINVAL, k->off,
@@ -369,7 +381,7 @@ static int primary_body(ev *e, val *out)
         if (st != RFBI_OK)
             return st;
         const double r = name[0] == 'a' ? fabs(v.v) : sqrt(v.v);
-        if (!isfinite(r))
+        if (!isfinite(r) && !e->dry)
             return tmpl_fail(e, RFBI_EINVAL, off, "sqrt of a negative number");
         char shown[TMPL_SHOWN_MAX];
         snprintf(shown, sizeof shown, "%s %s", name, v.shown);

@@ -167,6 +167,8 @@ int tmpl_form_table(ev *e, size_t a, size_t b, sbuf *out)
                            "%.0f (the points of nested sweeps multiply)",
                            outer * (double)npts, TMPL_POINTS_MAX);
         e->nest_points = outer * (double)npts;
+        if (e->dry && npts > 1)
+            npts = 1; /* tmpl_check: one row stands for the sweep's */
         for (size_t p = 0; p < npts && st == RFBI_OK; p++) {
             if (++e->points > TMPL_POINTS_MAX) {
                 st = tmpl_fail(e, RFBI_EINVAL, rs[r].a,

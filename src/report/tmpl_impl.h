@@ -101,6 +101,7 @@ typedef struct {
     double points;               /* sweep points evaluated so far (TMPL_POINTS_MAX) */
     const figdef_file *placed[256]; /* the figures placed so far: each once */
     size_t nplaced;
+    int dry;                     /* tmpl_check: no query computes, a sweep takes one point */
 } ev;
 
 /* The token at the parse position. */

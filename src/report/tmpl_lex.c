@@ -445,6 +445,8 @@ int tmpl_apply_filters(ev *e, val *v, char *out, size_t size)
         /* a number reaches the page whole and as itself, or the template
            says why (issue #27: 1e19 | %d printed -9223372036854775808, 1e300
            | %99.99f was cut, 1e308*10 printed inf) */
+        if (!isfinite(v->v) && e->dry)
+            v->v = 1.0; /* tmpl_check: values are stand-ins; the real pass judges them */
         if (!isfinite(v->v))
             return tmpl_fail(e, RFBI_EINVAL, fmt_off, "the value is %s, not a number to print",
                              isnan(v->v) ? "not defined (NaN)" : "infinite (an overflow)");
