@@ -215,7 +215,8 @@ static void test_psd_prints_a_header_and_the_requested_grid(void **state)
     run_result r = run_rfbi((const char *[]){"psd", "fmin=0.1", "fmax=10", "points=100", "--format",
                                              "csv", NULL});
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "f_Hz,Phi_g,S_y1,", 16) == 0);
+    assert_true(strncmp(r.out, "f[Hz],Phi_g[m^2/s^3],S_y1[m^2/Hz],", 34) == 0);
+    assert_non_null(strstr(r.out, ",S_v1[(m/s)^2/Hz],"));
     assert_int_equal(count_lines(r.out), 101);
     run_free(&r);
 }
@@ -237,7 +238,7 @@ static size_t data_rows(const char *out)
     size_t n = 0;
     for (const char *p = out; *p;) {
         const char *nl = strchr(p, '\n');
-        if (*p != '#' && strncmp(p, "t,", 2) != 0)
+        if (*p != '#' && strncmp(p, "t[s],", 5) != 0)
             n++;
         if (!nl)
             break;
@@ -254,8 +255,9 @@ static void test_timehist_reads_a_record_where_it_is_and_reports_its_peaks(void 
     if (r.status != 0)
         fail_msg("status %d: %s", r.status, r.err);
     assert_int_equal(data_rows(r.out), 1559);
-    assert_non_null(strstr(r.out, "\nt,ag,y1,"));
-    assert_non_null(strstr(r.out, ",stuck,F\n"));
+    assert_non_null(strstr(r.out, "\nt[s],ag[m/s^2],y1[m],"));
+    assert_non_null(strstr(r.out, ",stuck[1],F[N]\n"));
+
     /* the record's README: PGA 0.319 g at 2.02 s */
     const char *p = strstr(r.out, "# peak |ag| = ");
     assert_non_null(p);
@@ -519,7 +521,8 @@ static void test_a_format_the_command_does_not_write_exits_2(void **state)
     (void)state;
     expect_input_error((const char *[]){"timehist", "record=sample", "--format", "json", NULL},
                        "json", "timehist");
-    expect_input_error((const char *[]){"psd", "--format=json", NULL}, "json", "psd");
+    expect_input_error((const char *[]){"figures", "--format=json", "figures/fig2.ini", NULL},
+                       "--format", "figures");
     expect_input_error((const char *[]){"figures", "--format", "csv", "figures/fig2.ini", NULL},
                        "--format", "figures");
     /* the one it does write is accepted */

@@ -102,13 +102,13 @@ static void write_head(const config *c, const model *mdl, const record *rec, siz
         sbuf_printf(out, "# peak |%s| = %.6e %s at t = %.4f s\n", name, sum->peak[k], unit,
                     r->t0 + sum->tpeak[k]);
     }
-    sbuf_puts(out, "t,ag");
+    sbuf_puts(out, "t[s],ag[m/s^2]"); /* each column's unit in its header */
     for (size_t k = 0; k < 3 * blk; k++) {
-        model_output_label(N, c->prob.model.base, k, name, sizeof name, NULL);
-        sbuf_printf(out, ",%s", name);
+        model_output_label(N, c->prob.model.base, k, name, sizeof name, &unit);
+        sbuf_printf(out, ",%s[%s]", name, unit);
     }
     if (iso)
-        sbuf_puts(out, ",stuck,F");
+        sbuf_puts(out, ",stuck[1],F[N]");
     sbuf_puts(out, "\n");
 }
 
