@@ -479,7 +479,15 @@ static int figdef_entry(void *user, const char *section, const char *name, const
             config_finish(&cf, x->err, x->errlen) != RFBI_OK ||
             config_check_used(&cf, kind_uses(p->kind), c->keys, "this panel", x->err,
                               x->errlen) != RFBI_OK)
-            return figdef_fail(x, RFBI_EINVAL, "curve: %s", x->err);
+        {
+            /* the message without the file and line figdef_fail puts first */
+            const size_t wl = strlen(where);
+            const char *m = strncmp(x->err, where, wl) == 0 && x->err[wl] == ':' ? x->err + wl + 2
+                                                                               : x->err;
+            char msg[CONFIG_ERR_MAX];
+            snprintf(msg, sizeof msg, "%s", m);
+            return figdef_fail(x, RFBI_EINVAL, "curve: %s", msg);
+        }
         p->ncurves++;
         return 1;
     }

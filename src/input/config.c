@@ -904,8 +904,10 @@ int config_finish(config *c, char *err, size_t errlen)
         return RFBI_EINVAL;
     const size_t N = c->prob.model.n_stories;
     if (c->prob.have_mu && c->where[K_XI_E][0])
-        return fail(err, errlen, "%s: key 'mu' (set at %s) and key 'xi_e' (set at %s) are exclusive",
-                    loc(c, K_MU), loc(c, K_MU), loc(c, K_XI_E));
+        return strcmp(loc(c, K_MU), loc(c, K_XI_E)) == 0
+                   ? fail(err, errlen, "%s: key 'mu' and key 'xi_e' are exclusive", loc(c, K_MU))
+                   : fail(err, errlen, "%s: key 'mu' (set here) and key 'xi_e' (set at %s) are "
+                                       "exclusive", loc(c, K_MU), loc(c, K_XI_E));
     if (c->xi_set) {
         model_damping_set(c->xi_set, N, c->prob.model.xi);
     } else if (c->xi_count == 1) {
