@@ -207,7 +207,7 @@ static void test_check_figures_fails_on_a_changed_curve_and_passes_as_committed(
             status = atoi(line + 7);
         if (strstr(line, "check-figures: fig3a: FAIL: RMS ") && strstr(line, "differ at data row"))
             failed_3a = 1;
-        if (strstr(line, "check-figures: fig3b: ok: ") && strstr(line, "(tolerance 255)"))
+        if (strstr(line, "check-figures: fig3b: ok: ") && strstr(line, "(tolerance 255, data "))
             passed_3b = 1;
         if (strstr(line, ": FAIL:") && !strstr(line, "fig3a"))
             other_fail = 1;
@@ -253,6 +253,46 @@ static void test_check_figures_fails_on_a_changed_curve_and_passes_as_committed(
     assert_int_equal(system("rm -rf /tmp/rfbi-figmod"), 0);
 }
 
+static void test_check_figures_on_a_subset_compares_its_own_panels_and_guides_a_new_one(void **state)
+{
+    (void)state;
+    /* issue #28 item 7: a FIGDIR of one definition gave 30 false "no longer
+       generated" failures; a new panel said only "no baseline data" */
+    assert_int_equal(system("rm -rf /tmp/rfbi-figsub && mkdir -p /tmp/rfbi-figsub && "
+                            "cp figures/fig2.ini /tmp/rfbi-figsub/ && "
+                            "sed 's/^id       = fig2/id       = fig99/; s/^\\[fig2\\]/[fig99]/' "
+                            "figures/fig2.ini > /tmp/rfbi-figsub/fig99.ini"),
+                     0);
+    FILE *pp = popen("sh tests/check-figures.sh /tmp/rfbi-figsub build/figdiff-sub build/rfbi "
+                     "build/bin/figdiff 2>&1; echo \"status $?\"", "r");
+    char line[2048];
+    int status = -1, fails = 0, hint = 0, fig2 = 0;
+    while (fgets(line, sizeof line, pp)) {
+        if (strncmp(line, "status ", 7) == 0)
+            status = atoi(line + 7);
+        fails += strstr(line, ": FAIL:") != NULL;
+        hint += strstr(line, "check-figures: fig99: FAIL:") &&
+                strstr(line, "make update-figures PANELS=fig99 and commit it");
+        fig2 += strstr(line, "check-figures: fig2: ok:") && strstr(line, "data 1e-09");
+    }
+    pclose(pp);
+    assert_int_equal(status, 1);
+    assert_int_equal(fails, 1); /* fig99 alone: no other figure "no longer generated" */
+    assert_int_equal(hint, 1);
+    assert_int_equal(fig2, 1);
+    /* the summary and the JUnit report carry the hint and each panel's tolerances */
+    char *md = slurp_text("build/figdiff-sub/summary.md");
+    char *xml = slurp_text("build/figdiff-sub/junit.xml");
+    assert_non_null(md);
+    assert_non_null(xml);
+    assert_non_null(strstr(md, "| fig2 | ok | 0.0000 | RMS 2; rel. 1e-09 |"));
+    assert_non_null(strstr(md, "make update-figures PANELS=fig99"));
+    assert_non_null(strstr(xml, "make update-figures PANELS=fig99"));
+    free(md);
+    free(xml);
+    assert_int_equal(system("rm -rf /tmp/rfbi-figsub build/figdiff-sub"), 0);
+}
+
 static void test_the_unit_tests_write_junit_xml_through_cmocka(void **state)
 {
     (void)state;
@@ -282,6 +322,7 @@ int main(void)
         cmocka_unit_test(test_help_and_version_print_to_stdout_and_exit_0),
         cmocka_unit_test(test_data_files_are_compared_number_by_number),
         cmocka_unit_test(test_check_figures_fails_on_a_changed_curve_and_passes_as_committed),
+        cmocka_unit_test(test_check_figures_on_a_subset_compares_its_own_panels_and_guides_a_new_one),
         cmocka_unit_test(test_the_unit_tests_write_junit_xml_through_cmocka),
     };
     return cmocka_run_group_tests_name("figdiff", tests, NULL, NULL);
