@@ -3,17 +3,27 @@
 #   make test       install missing Debian packages, run every test, then the
 #                   same tests built with AddressSanitizer and UBSan
 #   make report     the main job: figures, report/report.md and report/report.pdf
+#                   (OUT=DIR: the same render into DIR, report/ untouched)
 #   make figures    the paper's figures: report/figures/<panel>.{dat,gp,png,pdf}
 #                   from figures/*.ini, and Fig. 1 (fig1.png, fig1.pdf)
 #   make check-figures  regenerate every panel and compare it (data and pixels)
 #                   with the committed report/figures; summary in build/figdiff/
+#                   (CHECK_OUT=DIR elsewhere; FIGDIR=, PANELS=a,b a subset)
 #   make update-figures accept the regenerated figures as the new baseline
 #   make bench      the speed benchmarks (figures go in BENCHMARKS.md)
 #   make openblas   optional: build/openblas/{rfbi,bench} on OpenBLAS (installs
 #                   libopenblas-dev); make bench-openblas, make test-openblas
 #   make deps       install missing Debian packages (apt-get as root; else
 #                   print the command and stop)
+#   make install    PREFIX=, DESTDIR=, RECORDS=DIR; make uninstall, make test-install
+#   make fuzz       the libFuzzer harnesses, FUZZ_S seconds each
+#   make mpi        build/rfbi-mpi (OpenMPI); make test-mpi
+#   make help       this list
 #   make clean
+
+.DEFAULT_GOAL := all
+help:
+	@sed -n '2,/^$$/ s/^# \{0,1\}//p' Makefile
 
 # the Fortran run-time that the reference LAPACK's archive needs (rfbi links
 # it statically, below), from the compiler's own version
@@ -69,9 +79,17 @@ archive_of  = $(firstword $(wildcard $(addsuffix /lib$(1).a,$(subst :, ,$(REF_LI
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
 
-# the shared library's version (soname librfbi.so.$(SOVERSION))
-SOVERSION  := 0
-LIBVERSION := 0.1.0
+# rfbi's version, the one place it is written: the library's (rfbi_version(),
+# pkg-config --modversion rfbi), the shared library's file name
+# librfbi.so.$(LIBVERSION) and its soname librfbi.so.$(SOVERSION) all derive
+# from it.  The soname is MAJOR, or MAJOR.MINOR while MAJOR is 0 (before
+# 1.0 a new minor version may change the ABI): 0.2.0 gives librfbi.so.0.2.
+# (`rfbi --version` and the report's provenance carry the commit instead,
+# RFBI_VERSION below.)
+VERSION    := 0.2.0
+LIBVERSION := $(VERSION)
+ver_major  := $(word 1,$(subst ., ,$(VERSION)))
+SOVERSION  := $(if $(filter 0,$(ver_major)),$(ver_major).$(word 2,$(subst ., ,$(VERSION))),$(ver_major))
 # the layers, bottom up; an include points only down (README.md, "Layout")
 LAYERS   := core nonlinear input api figures report
 LIB_SRC  := $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
@@ -79,7 +97,7 @@ CLI_SRC  := $(filter-out src/cli/figdiff_main.c src/cli/swapdirs_main.c src/cli/
 HDRS     := $(wildcard src/*/*.h)
 TESTS    := $(patsubst tests/%.c,%,$(filter-out tests/testutil.c,$(wildcard tests/test_*.c)))
 
-.PHONY: check-layout all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
+.PHONY: help check-layout all test test-plain test-sanitize bench deps clean figures figures-build report report-build \
         openblas openblas-deps bench-openblas test-openblas \
         fuzz fuzz-deps fuzz-run mpi mpi-deps test-mpi install uninstall test-install junit \
         check-figures update-figures
@@ -102,10 +120,15 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 # the version header is rewritten (when the Makefile is read) only when the
 # version changes, so an unchanged tree stays up to date for make -q
-VERSION_H := $(shell mkdir -p build && printf '\043define RFBI_VERSION "%s"\n\043define RFBI_LAPACK_ARCHIVE "%s"\n\043define RFBI_BLAS_ARCHIVE "%s"\n' \
-               '$(RFBI_VERSION)' '$(call archive_of,lapack)' '$(call archive_of,blas)' \
+VERSION_H := $(shell mkdir -p build && printf '\043define RFBI_VERSION "%s"\n\043define RFBI_LAPACK_ARCHIVE "%s"\n\043define RFBI_BLAS_ARCHIVE "%s"\n\043define RFBI_COMMIT_EPOCH "%s"\n' \
+               '$(RFBI_VERSION)' '$(call archive_of,lapack)' '$(call archive_of,blas)' '$(SOURCE_DATE_EPOCH)' \
                > build/version.h.tmp && { cmp -s build/version.h.tmp build/version.h && \
                rm -f build/version.h.tmp || mv build/version.h.tmp build/version.h; })
+# ... and the library's, for rfbi_version() (a new commit recompiles no part
+# of the library)
+LIBVERSION_H := $(shell printf '\043define RFBI_LIB_VERSION "%s"\n' '$(VERSION)' > build/libversion.h.tmp && \
+               { cmp -s build/libversion.h.tmp build/libversion.h && rm -f build/libversion.h.tmp || \
+                 mv build/libversion.h.tmp build/libversion.h; })
 
 # ---- plain build ----
 build/obj/%.o: src/%.c $(HDRS)
@@ -135,11 +158,13 @@ LTO_LINK ?= -flto=$(shell nproc 2>/dev/null || echo 1)
 $(addprefix build/obj/,$(LTO_OBJ)): CFLAGS += $(LTO)
 build/librfbi.a: $(patsubst src/%.c,build/obj/%.o,$(LIB_SRC))
 	rm -f $@ && ar rcs $@ $^
-# only the CLI carries the version, so a new version recompiles main.o alone
-build/obj/cli/main.o build/asan/obj/cli/main.o build/obj/api/rfbi.o build/asan/obj/api/rfbi.o \
-build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o: build/version.h
-build/obj/cli/main.o build/asan/obj/cli/main.o build/obj/api/rfbi.o build/asan/obj/api/rfbi.o \
-build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o: CFLAGS += -include build/version.h
+# only the CLI carries the commit, so a new commit recompiles main.o alone;
+# the API (rfbi_version) the library's version
+build/obj/cli/main.o build/asan/obj/cli/main.o: build/version.h
+build/obj/cli/main.o build/asan/obj/cli/main.o: CFLAGS += -include build/version.h
+RFBI_O := build/obj/api/rfbi.o build/asan/obj/api/rfbi.o build/pic/obj/api/rfbi.o build/fuzz/obj/api/rfbi.o
+$(RFBI_O): build/libversion.h
+$(RFBI_O): CFLAGS += -include build/libversion.h
 build/rfbi: $(patsubst src/%.c,build/obj/%.o,$(CLI_SRC)) build/librfbi.a
 	$(CC) $(CFLAGS_ALL) $(LTO_LINK) -o $@ $^ $(RFBI_LIBS)
 build/rfbi-fig1: build/obj/cli/fig1_main.o build/librfbi.a
@@ -230,10 +255,13 @@ STAGE      := build/stage/report
 # the benchmark figures the verdict on the paper's "quickly" reads: written by
 # make bench and committed, so that a rebuild of the report cannot change them
 BENCH_CLAIM := bench/claim.ini
+# make report OUT=DIR: the same pipeline, its md, PDF, figures and commands
+# list written to DIR (a scratch render), report/ and its stamps untouched
 report: deps
-	@$(MAKE) --no-print-directory report-build
+	@$(MAKE) --no-print-directory $(if $(OUT),report-out,report-build)
 report-build: build/report/swapped
-build/report/swapped: build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(LUA) $(LATEX_TPL) $(BENCH_CLAIM)
+REPORT_DEPS := build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC) $(FIGDEFS) $(LUA) $(LATEX_TPL) $(BENCH_CLAIM)
+define REPORT_STAGE
 	@rm -rf build/stage build/latex && mkdir -p build/stage build/report build/figstamps build/latex
 	@if [ -d report ]; then cp -al report $(STAGE); else mkdir -p $(STAGE); fi
 	@mkdir -p $(STAGE)/figures
@@ -258,6 +286,16 @@ build/report/swapped: build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC
 	  pdflatex -interaction=nonstopmode -halt-on-error report.tex > pdflatex.log 2>&1 || \
 	  { tail -20 pdflatex.log; echo "pdflatex failed: build/latex/pdflatex.log"; exit 1; }; done
 	@mv build/latex/report.pdf $(STAGE)/report.pdf
+endef
+report-out: $(REPORT_DEPS)
+	@[ -n "$(OUT)" ] || { echo "make report-out: needs OUT=DIR" >&2; exit 2; }
+	$(REPORT_STAGE)
+	@mkdir -p "$(OUT)" && rm -rf "$(OUT)/figures" && \
+	  cp -r $(STAGE)/figures $(STAGE)/report.md $(STAGE)/report.pdf $(STAGE)/commands.md "$(OUT)/"
+	@rm -rf build/stage
+	@echo "rfbi: report: $(OUT)/report.md, $(OUT)/report.pdf (report/ untouched)" >&2
+build/report/swapped: $(REPORT_DEPS)
+	$(REPORT_STAGE)
 	@if [ -d report ]; then ./build/bin/swapdirs report $(STAGE); else mv $(STAGE) report; fi
 	@rm -rf build/stage
 	@for f in $(FIGDEFS); do touch build/figstamps/$$(basename $$f .ini).stamp; done
@@ -268,9 +306,10 @@ build/report/swapped: build/rfbi build/rfbi-fig1 build/bin/swapdirs $(REPORT_SRC
 # compared, data and pixels, with the committed report/figures (git HEAD) ----
 FIGDIR   ?= figures
 FIG_TOL  ?=
+CHECK_OUT ?= build/figdiff
 check-figures: deps
 	@$(MAKE) --no-print-directory build/rfbi build/rfbi-fig1 build/bin/figdiff
-	@FIG_TOL=$(FIG_TOL) PANELS=$(PANELS) sh tests/check-figures.sh $(FIGDIR) build/figdiff build/rfbi build/bin/figdiff build/cache
+	@FIG_TOL=$(FIG_TOL) PANELS=$(PANELS) sh tests/check-figures.sh $(FIGDIR) $(CHECK_OUT) build/rfbi build/bin/figdiff build/cache
 # accept the regenerated figures as the new baseline (then commit report/):
 # every panel, or PANELS=fig5a,fig5b alone (only the definitions holding
 # them are recomputed); the tools that drew them go to report/figures/VERSIONS
@@ -382,34 +421,54 @@ test-openblas: openblas
 	@$(MAKE) --no-print-directory build/rfbi
 	@sh tests/test-openblas.sh build/rfbi build/openblas/rfbi
 
-# ---- install: the programs, the static and the shared library (soname
-# librfbi.so.$(SOVERSION)), the headers under include/rfbi/ (each layer its
-# folder, so "core/engine.h" resolves with -I$(includedir)/rfbi, as
-# pkg-config --cflags rfbi gives it) and lib/pkgconfig/rfbi.pc ----
+# ---- install: the programs, the static and the shared library
+# (lib/librfbi.so.$(LIBVERSION), soname librfbi.so.$(SOVERSION), and the
+# librfbi.so link), the one public header as include/rfbi/rfbi.h (a program
+# includes <rfbi/rfbi.h>; pkg-config --cflags rfbi is -I$(includedir)
+# alone) and lib/pkgconfig/rfbi.pc, written by each install for its PREFIX
+# (docs/library.md) ----
 PREFIX     ?= /usr/local
 DESTDIR    ?=
-PUB_HDRS   := $(filter-out %_impl.h src/core/covariance_ws.h src/api/rfbi.h,$(wildcard $(foreach l,$(LAYERS),src/$(l)/*.h)))
+# The shared library: the layers up to the API, which is all rfbi.h reaches
+# (figures/ and report/ are above it, cairo's users among them: they stay in
+# librfbi.a, for rfbi-fig1 and figdiff), compiled as position-independent
+# code without cairo's flags and linked without cairo, exporting rfbi.h's
+# functions and nothing else (the version script src/api/rfbi.map)
+SO_LAYERS  := core nonlinear input api
+SO_SRC     := $(foreach l,$(SO_LAYERS),$(wildcard src/$(l)/*.c))
+CFLAGS_SO   = $(WARN) $(OPT) -D_DEFAULT_SOURCE -Isrc $(shell pkg-config --cflags $(RFBI_PKGS)) $(CFLAGS) -fPIC
+LDLIBS_SO   = $(shell pkg-config --libs $(RFBI_PKGS)) -lm -pthread $(call rpath_of,$(REF_LIBDIRS)) $(LDLIBS)
 build/pic/obj/%.o: src/%.c $(HDRS)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_ALL) -fPIC -c $< -o $@
-build/librfbi.so.$(LIBVERSION): $(patsubst src/%.c,build/pic/obj/%.o,$(LIB_SRC))
-	$(CC) $(CFLAGS_ALL) -shared -Wl,-soname,librfbi.so.$(SOVERSION) -o $@ $^ $(LDLIBS_ALL)
-build/rfbi.pc: Makefile
-	@printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
-	  'Name: rfbi' 'Description: stochastic response of buildings on resilient-friction base isolators' \
-	  'Version: $(LIBVERSION)' 'Requires.private: $(PKGS)' 'Cflags: -I$${includedir} -I$${includedir}/rfbi' \
-	  'Libs: -L$${libdir} -lrfbi' 'Libs.private: -lm -pthread' > $@
-install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION) build/rfbi.pc
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	$(CC) $(CFLAGS_SO) -c $< -o $@
+# rfbi.h's status codes are core/errors.h's: the two share an include guard,
+# and rfbi.h asserts the values when core/errors.h comes first
+build/pic/status.ok: src/api/rfbi.h src/core/errors.h
+	@mkdir -p $(@D)
+	@printf '#include "core/errors.h"\n#include "api/rfbi.h"\n' | $(CC) $(WARN) -Isrc -fsyntax-only -x c -
+	@touch $@
+build/librfbi.so.$(LIBVERSION): $(patsubst src/%.c,build/pic/obj/%.o,$(SO_SRC)) src/api/rfbi.map build/pic/status.ok
+	$(CC) $(CFLAGS_SO) -shared -Wl,-soname,librfbi.so.$(SOVERSION) -Wl,--version-script,src/api/rfbi.map \
+	  -Wl,--no-undefined -o $@ $(filter %.o,$^) $(LDLIBS_SO)
+# what a static link needs after librfbi.a (pkg-config --static --libs rfbi):
+# what build/rfbi links (RFBI_LIBS): LAPACKE, the reference LAPACK and BLAS
+# (their own folders first), inih, FFTW, the Fortran run-time, libm, threads
+PC_LIBS_PRIVATE = $(REF_LIBDIRS_L) $(shell pkg-config --libs-only-L $(RFBI_PKGS)) \
+                  $(shell pkg-config --libs-only-l $(RFBI_PKGS)) -lgfortran -lquadmath -lm -pthread $(LDLIBS)
+install: all build/bin/figdiff build/librfbi.a build/librfbi.so.$(LIBVERSION)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/rfbi
 	install -m 755 build/rfbi build/rfbi-fig1 build/bin/figdiff $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 build/librfbi.a $(DESTDIR)$(PREFIX)/lib/
 	install -m 755 build/librfbi.so.$(LIBVERSION) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf librfbi.so.$(LIBVERSION) $(DESTDIR)$(PREFIX)/lib/librfbi.so.$(SOVERSION)
 	ln -sf librfbi.so.$(SOVERSION) $(DESTDIR)$(PREFIX)/lib/librfbi.so
-	install -m 644 build/rfbi.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
-	for h in $(PUB_HDRS); do d=$(DESTDIR)$(PREFIX)/include/rfbi/$$(basename $$(dirname $$h)); \
-	  install -d $$d && install -m 644 $$h $$d/; done
 	install -m 644 src/api/rfbi.h $(DESTDIR)$(PREFIX)/include/rfbi/rfbi.h
+	@# the internal headers an older install put under include/rfbi/<layer>/
+	@for l in $(LAYERS); do rm -rf $(DESTDIR)$(PREFIX)/include/rfbi/$$l; done
+	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
+	  'Name: rfbi' 'Description: stochastic response of buildings on resilient-friction base isolators' \
+	  'Version: $(VERSION)' 'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lrfbi' \
+	  'Libs.private: $(strip $(PC_LIBS_PRIVATE))' > $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
 	@if [ -n "$(RECORDS)" ]; then install -d $(DESTDIR)$(PREFIX)/share/rfbi/records && \
 	  find "$(RECORDS)" -maxdepth 1 -type f -exec install -m 644 {} $(DESTDIR)$(PREFIX)/share/rfbi/records/ \; && \
 	  echo "install: records from $(RECORDS) into $(PREFIX)/share/rfbi/records"; fi
@@ -418,6 +477,9 @@ uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/lib/librfbi.a $(DESTDIR)$(PREFIX)/lib/librfbi.so*
 	rm -f $(DESTDIR)$(PREFIX)/lib/pkgconfig/rfbi.pc
 	rm -rf $(DESTDIR)$(PREFIX)/include/rfbi $(DESTDIR)$(PREFIX)/share/rfbi
-# a scratch install, then examples/ built against it with pkg-config and run
+# a scratch install, then examples/ built against it with pkg-config (C and
+# C++, shared and static) and run; the C++ one needs g++
+INSTALL_TEST_PACKAGES := g++
 test-install: deps
+	@sh .ci/deps.sh $(INSTALL_TEST_PACKAGES)
 	@sh tests/test-install.sh

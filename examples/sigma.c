@@ -2,9 +2,10 @@
  * sigma.c — rfbi as a library, through its public API (rfbi/rfbi.h): the
  * standard deviation of every response of one configuration, given as
  * KEY=VALUE arguments, printed as `rfbi sigma --format csv` prints it.
- * Built against the installed library:
+ * Built against the installed library (docs/library.md), shared or static:
  *
  *     cc -std=c11 sigma.c $(pkg-config --cflags --libs rfbi) -o sigma
+ *     cc -std=c11 -static sigma.c $(pkg-config --static --cflags --libs rfbi) -o sigma
  *     ./sigma Ts=0.8 mu=0.04
  */
 #include <rfbi/rfbi.h>

@@ -11,10 +11,11 @@ resilient-friction base isolators, through ctypes over librfbi.so (rfbi.h).
 Keys are the CLI's (`rfbi sigma --help`), given as keyword arguments; values
 are passed as the text the command line would take (a float as repr, so no
 digit is lost).  Errors raise rfbi.Error with the C message.  The library is
-$RFBI_LIB, else build/librfbi.so.0.1.0 beside this folder, else the
-installed librfbi.so.0.
+$RFBI_LIB, else the build tree's build/librfbi.so.X.Y.Z beside this
+folder, else the installed librfbi.so (the system's loader).
 """
 import ctypes
+import glob
 import ctypes.util
 import os
 
@@ -27,16 +28,15 @@ class Error(Exception):
 
 def _load():
     here = os.path.dirname(os.path.abspath(__file__))
-    for path in (os.environ.get("RFBI_LIB"),
-                 os.path.join(here, "..", "build", "librfbi.so.0.1.0"),
-                 ctypes.util.find_library("rfbi")):
+    # the build tree's library, whatever its version (librfbi.so.X.Y.Z)
+    built = sorted(glob.glob(os.path.join(here, "..", "build", "librfbi.so.*.*.*")))
+    for path in [os.environ.get("RFBI_LIB")] + built[-1:] + [ctypes.util.find_library("rfbi")]:
         if path and (os.path.exists(path) or not os.path.dirname(path)):
             try:
                 return ctypes.CDLL(path)
             except OSError:
                 continue
-    raise ImportError("librfbi.so not found: build it (make build/librfbi.so.0.1.0), "
-                      "install it, or set RFBI_LIB")
+    raise ImportError("librfbi.so not found: build it (make), install it, or set RFBI_LIB")
 
 
 _lib = _load()

@@ -86,7 +86,7 @@ class TestBinding(unittest.TestCase):
         for line in want[1:]:
             cells = line.split(",")
             got = rfbi.psd(float(cells[0]), mu=0.05)
-            names = ["input"] + [h[2:] for h in head[2:]]
+            names = ["input"] + [h[2:h.index("[")] for h in head[2:]]  # S_y1[m^2/Hz] -> y1
             self.assertEqual(cells[1:], [e10(got[n]) for n in names])
 
     def test_montecarlo_gives_the_cli_s_statistics(self):

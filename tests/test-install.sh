@@ -1,45 +1,127 @@
 #!/bin/sh
-# test-install.sh — make install into a scratch DESTDIR, then the C example
-# built against the installed files alone (pkg-config --cflags --libs rfbi,
-# the shared library), run and compared with `rfbi sigma --format csv` to
-# the last printed digit; the installed rfbi runs; the Python binding's
-# tests pass against the installed files; a record named from / is found
-# in the installed share/rfbi/records (make install RECORDS=); make uninstall removes every
-# installed file.
+# test-install.sh — make install into a scratch DESTDIR, then, against the
+# installed files alone (pkg-config rfbi): the C example built on the
+# shared library, the C++ example (g++) on the shared library, and the C
+# example linked statically (pkg-config --static, the installed
+# librfbi.a), each run and compared with `rfbi sigma --format csv` to the
+# last printed digit (the rows the examples print); the installed shared library exports rfbi.h's
+# functions alone and needs no cairo, its one public header is
+# self-contained (C and C++) and pkg-config --cflags rfbi is -I$includedir;
+# the version is one in rfbi.pc, the library's file name and soname, and
+# rfbi_version(); the installed rfbi runs; the Python binding's tests pass
+# against the installed files; a record named from / is found in the
+# installed share/rfbi/records (make install RECORDS=); a second install
+# into another PREFIX writes that prefix's rfbi.pc, and a program linked
+# with -rpath to its libdir runs; make uninstall removes every installed
+# file.
 set -eu
 dest=$(mktemp -d)
 trap 'rm -rf "$dest"' EXIT
+fail() { echo "test-install: $*"; exit 1; }
 prefix=/usr/local
 records=${RFBI_RECORDS:-../shared/data/records}
 make --no-print-directory -s install DESTDIR="$dest" PREFIX="$prefix" RECORDS="$records" >/dev/null
 root=$dest$prefix
 export PKG_CONFIG_PATH="$root/lib/pkgconfig"
-flags=$(pkg-config --define-variable=prefix="$root" --cflags --libs rfbi)
-cc -std=c11 -Wall -Wextra -Wpedantic -Werror examples/sigma.c $flags -o "$dest/sigma"
-# the shared library is the one linked (not the static one)
-readelf -d "$dest/sigma" | grep -q 'librfbi.so.0' || { echo "test-install: not linked to librfbi.so.0"; exit 1; }
+pc() { pkg-config --define-variable=prefix="$root" "$@" rfbi; }
+WARN_C="-std=c11 -Wall -Wextra -Wpedantic -Werror"
+WARN_CXX="-std=c++11 -Wall -Wextra -Wpedantic -Werror"
+# the rows of an example's output ($1), each as rfbi sigma prints it ($2),
+# in its order (rfbi sigma may print more derived rows than the example
+# computes through the API, V/W and Vb/W)
+rows_match() {
+  [ "$(wc -l < "$1")" -gt 2 ] && awk -F, 'NR == FNR { k[$1] = 1; next } $1 in k' "$1" "$2" | cmp -s "$1" -
+}
+
+# one version: rfbi.pc's, the shared library's file name and soname (a
+# prefix of it), the links, and what rfbi_version() returns
+ver=$(pc --modversion)
+[ -f "$root/lib/librfbi.so.$ver" ] || fail "no lib/librfbi.so.$ver for rfbi.pc's Version $ver"
+soname=$(readelf -d "$root/lib/librfbi.so.$ver" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
+case "librfbi.so.$ver" in "$soname".*) ;; *) fail "soname '$soname' does not name librfbi.so.$ver";; esac
+[ "$(readlink "$root/lib/$soname")" = "librfbi.so.$ver" ] || fail "lib/$soname is not a link to librfbi.so.$ver"
+[ "$(readlink "$root/lib/librfbi.so")" = "$soname" ] || fail "lib/librfbi.so is not a link to $soname"
+
+# the installed shared library: rfbi.h's functions, every one, and nothing
+# else exported; no cairo needed
+lib="$root/lib/librfbi.so.$ver"
+exported=$(nm -D --defined-only "$lib" | awk '{print $3}' | sort)
+declared=$(grep -E '^[a-z].*\brfbi_[a-z_]+\(' "$root/include/rfbi/rfbi.h" | sed -E 's/.*\b(rfbi_[a-z_]+)\(.*/\1/' | sort)
+[ -n "$declared" ] || fail "no function found in the installed rfbi.h"
+[ "$exported" = "$declared" ] || { echo "test-install: the exported symbols are not rfbi.h's functions (< exported, > declared):";
+  echo "$exported" > "$dest/exported"; echo "$declared" > "$dest/declared"; diff "$dest/exported" "$dest/declared" | head; exit 1; }
+if readelf -d "$lib" | grep NEEDED | grep -qi cairo; then fail "librfbi.so needs cairo"; fi
+
+# the one public header, self-contained: -I$includedir alone, C and C++
+[ "$(cd "$root/include" && find . -type f)" = "./rfbi/rfbi.h" ] || fail "headers other than rfbi/rfbi.h installed"
+cflags=$(pc --cflags)
+[ "$(echo $cflags)" = "-I$root/include" ] || fail "pkg-config --cflags rfbi is '$cflags', not -I\$includedir"
+printf '#include <rfbi/rfbi.h>\n' | cc -std=c99 -Wall -Wextra -Wpedantic -Werror $cflags -fsyntax-only -x c - ||
+  fail "rfbi.h does not compile alone as C99"
+printf '#include <rfbi/rfbi.h>\n' | g++ $WARN_CXX $cflags -fsyntax-only -x c++ - ||
+  fail "rfbi.h does not compile alone as C++"
+
+flags=$(pc --cflags --libs)
+printf '#include <rfbi/rfbi.h>\n#include <stdio.h>\nint main(void) { puts(rfbi_version()); return 0; }\n' |
+  cc $WARN_C -x c - $flags -o "$dest/version"
+[ "$(LD_LIBRARY_PATH="$root/lib" "$dest/version")" = "$ver" ] ||
+  fail "rfbi_version() is '$(LD_LIBRARY_PATH="$root/lib" "$dest/version")', rfbi.pc's Version $ver"
+
+# the C example on the shared library, the C++ one on the shared library,
+# the C one linked statically (-static: every library from its archive,
+# librfbi.a and what Libs.private names)
+cc $WARN_C examples/sigma.c $flags -o "$dest/sigma"
+readelf -d "$dest/sigma" | grep NEEDED | grep -qF "[$soname]" || fail "the example is not linked to $soname"
+g++ $WARN_CXX examples/sigma.cpp $flags -o "$dest/sigma-cpp"
+readelf -d "$dest/sigma-cpp" | grep NEEDED | grep -qF "[$soname]" || fail "the C++ example is not linked to $soname"
+cc -static $WARN_C examples/sigma.c $(pc --static --cflags --libs) -o "$dest/sigma-static" 2>"$dest/static.log" ||
+  { cat "$dest/static.log"; fail "the static link of the example fails"; }
+if readelf -d "$dest/sigma-static" | grep -q NEEDED; then fail "the static example needs a shared library"; fi
 for keys in "" "Ts=0.8 mu=0.04" "base=fixed N=3 xi=0.05" "mu_norm=0.9 h=3.5 scale=2"; do
-  LD_LIBRARY_PATH="$root/lib" "$dest/sigma" $keys > "$dest/got"
   "$root/bin/rfbi" sigma $keys --format csv > "$dest/want"
-  cmp -s "$dest/got" "$dest/want" || { echo "test-install: the example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }
+  LD_LIBRARY_PATH="$root/lib" "$dest/sigma" $keys > "$dest/got"
+  rows_match "$dest/got" "$dest/want" || { echo "test-install: the example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }
+  env -u LD_LIBRARY_PATH "$dest/sigma-static" $keys > "$dest/got"
+  rows_match "$dest/got" "$dest/want" || { echo "test-install: the static example differs for '$keys'"; diff "$dest/want" "$dest/got" | head; exit 1; }
+  LD_LIBRARY_PATH="$root/lib" "$dest/sigma-cpp" $keys > "$dest/got"
+  sed -n 2p "$dest/want" | cmp -s "$dest/got" - || { echo "test-install: the C++ example differs for '$keys'";
+    sed -n 2p "$dest/want"; cat "$dest/got"; exit 1; }
 done
-"$root/bin/rfbi" --version | grep -q '^rfbi ' || { echo "test-install: the installed rfbi does not run"; exit 1; }
+"$root/bin/rfbi" --version | grep -q '^rfbi ' || fail "the installed rfbi does not run"
 # the installed rfbi finds a record by name from any folder, with no
 # environment: in the prefix's share/rfbi/records that RECORDS= filled
 (cd / && env -u RFBI_RECORDS "$root/bin/rfbi" timehist record=elcentro-1940-NS.AT2 >/dev/null) ||
-  { echo "test-install: the installed rfbi does not find its installed records"; exit 1; }
+  fail "the installed rfbi does not find its installed records"
 # the installed rfbi draws Fig. 1 through the rfbi-fig1 installed beside it
 "$root/bin/rfbi" fig1 --out "$dest/fig" 2>/dev/null && [ -s "$dest/fig/fig1.png" ] && [ -s "$dest/fig/fig1.pdf" ] ||
-  { echo "test-install: the installed rfbi fig1 does not draw"; exit 1; }
+  fail "the installed rfbi fig1 does not draw"
 # the Python binding against the installed library and program
 if command -v python3 >/dev/null 2>&1; then
-  RFBI_LIB="$root/lib/librfbi.so.0" RFBI_BIN="$root/bin/rfbi" \
+  RFBI_LIB="$root/lib/$soname" RFBI_BIN="$root/bin/rfbi" \
     python3 -m unittest discover -s python -p 'test_*.py' -q 2>&1 | tail -3
-  RFBI_LIB="$root/lib/librfbi.so.0" RFBI_BIN="$root/bin/rfbi" \
+  RFBI_LIB="$root/lib/$soname" RFBI_BIN="$root/bin/rfbi" \
     python3 -m unittest discover -s python -p 'test_*.py' -q >/dev/null 2>&1 || \
-    { echo "test-install: the Python tests fail against the installed files"; exit 1; }
+    fail "the Python tests fail against the installed files"
 fi
+
+# a second install, into another prefix (no DESTDIR): its rfbi.pc names
+# that prefix, and the example linked with an rpath to its libdir runs with
+# no LD_LIBRARY_PATH (docs/library.md)
+other=$dest/other
+make --no-print-directory -s install PREFIX="$other" >/dev/null
+[ "$(PKG_CONFIG_PATH="$other/lib/pkgconfig" pkg-config --variable=prefix rfbi)" = "$other" ] ||
+  fail "a second install's rfbi.pc does not name its PREFIX $other"
+libdir=$(PKG_CONFIG_PATH="$other/lib/pkgconfig" pkg-config --variable=libdir rfbi)
+cc $WARN_C examples/sigma.c $(PKG_CONFIG_PATH="$other/lib/pkgconfig" pkg-config --cflags --libs rfbi) \
+  -Wl,-rpath,"$libdir" -o "$dest/sigma-rpath"
+"$root/bin/rfbi" sigma Ts=0.8 mu=0.04 --format csv > "$dest/want"
+env -u LD_LIBRARY_PATH "$dest/sigma-rpath" Ts=0.8 mu=0.04 > "$dest/got"
+rows_match "$dest/got" "$dest/want" || fail "the example linked with -rpath to $libdir differs"
+make --no-print-directory -s uninstall PREFIX="$other" >/dev/null
+left=$(find "$other" -type f -o -type l | head -3)
+[ -z "$left" ] || fail "make uninstall PREFIX=$other left $left"
+
 make --no-print-directory -s uninstall DESTDIR="$dest" PREFIX="$prefix" >/dev/null
 left=$(find "$root" -type f -o -type l | head -3)
-[ -z "$left" ] || { echo "test-install: make uninstall left $left"; exit 1; }
-echo "test-install: installed, the example built with pkg-config matches rfbi sigma, uninstalled"
+[ -z "$left" ] || fail "make uninstall left $left"
+echo "test-install: installed (librfbi.so.$ver, soname $soname, rfbi_ symbols alone, no cairo); the C, C++ and static examples built with pkg-config match rfbi sigma; a second PREFIX's rfbi.pc is its own; uninstalled"

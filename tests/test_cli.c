@@ -7,6 +7,7 @@
  * --opt=value, --, -c -, a key or a --format the command does not take, a
  * key given twice, an option missing its value; threads= changes no number.
  */
+#include "api/rfbi.h"
 #include "testutil.h"
 #include "core/errors.h"
 
@@ -445,6 +446,10 @@ static void test_version_prints_the_version_baked_in_at_build(void **state)
     assert_int_equal(strncmp(r.out, "rfbi ", 5), 0);
     assert_int_equal(count_lines(r.out), 1);
     assert_true(strlen(r.out) > 6 && strstr(r.out, "unknown") == NULL);
+    /* the release, as the library and pkg-config give it, then the commit */
+    char want[64];
+    snprintf(want, sizeof want, "rfbi %s (", rfbi_version());
+    assert_int_equal(strncmp(r.out, want, strlen(want)), 0);
     run_result s = run_rfbi((const char *[]){"sigma", "--version", NULL});
     assert_int_equal(s.status, 0);
     assert_string_equal(s.out, r.out);

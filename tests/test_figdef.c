@@ -86,6 +86,9 @@ static void test_bad_definitions_name_the_line_and_the_key(void **state)
     expect_bad(text, RFBI_EINVAL, 9, "the base is fixed");
     snprintf(text, sizeof text, "%scurve = samples=20 | no mc\n", head);
     expect_bad(text, RFBI_EINVAL, 9, "key 'samples' is not used by this panel");
+    /* a text that is not UTF-8 is refused at load (fuzz_gnuplot's finding) */
+    snprintf(text, sizeof text, "%scurve = Ts=0.5 | x_\xce\\input\n", head);
+    expect_bad(text, RFBI_EFORMAT, 9, "not valid UTF-8");
     /* the file and line once (issue #28: they were printed twice) */
     snprintf(text, sizeof text, "%scurve = mu=0.05 xi_e=0.1 | both\n", head);
     expect_bad(text, RFBI_EINVAL, 9, "curve: key 'mu' and key 'xi_e' are exclusive");

@@ -455,6 +455,32 @@ static void test_a_static_fault_is_reported_before_anything_is_computed(void **s
     unlink(tpath);
 }
 
+static void test_outside_make_the_report_is_dated_by_its_commit(void **state)
+{
+    (void)state;
+    /* issue #28 item 5: without SOURCE_DATE_EPOCH (outside make) the date
+       read "(SOURCE_DATE_EPOCH unset)"; now the commit's, baked in at build */
+    const char *sde = getenv("SOURCE_DATE_EPOCH");
+    char keep[32] = "";
+    if (sde)
+        snprintf(keep, sizeof keep, "%s", sde);
+    unsetenv("SOURCE_DATE_EPOCH");
+    char *doc = NULL;
+    run_result r = render("EX1: {{meta commit_date}}\n", "/tmp/rfbi-tmpl-date.md", &doc);
+    if (keep[0])
+        setenv("SOURCE_DATE_EPOCH", keep, 1);
+    if (r.status != 0)
+        fail_msg("rfbi report: %s", r.err);
+    assert_non_null(doc);
+    int y, mo, d, h, mi;
+    const char *p = strstr(doc, "EX1: ");
+    assert_non_null(p);
+    assert_int_equal(sscanf(p, "EX1: %d-%d-%d %d:%d UTC", &y, &mo, &d, &h, &mi), 5);
+    assert_true(y >= 2026);
+    run_free(&r);
+    free(doc);
+}
+
 static void test_keys_inherited_from_a_set_are_not_checked_but_own_keys_are(void **state)
 {
     (void)state;
@@ -743,6 +769,9 @@ static void test_a_hostile_caption_reaches_latex_and_gfm_as_text_only(void **sta
         "\\write18{ls} \\iffalse 50 % \\fi",
         "*emph* __strong__ `code` ~~gone~~ ^sup^ x_{y}^{2}",
         "}{ {{sigma y5}} # heading | a | b |",
+        /* found by fuzz_gnuplot: a Greek letter's lead byte then a backslash
+           passed as math (0xce took the next byte whatever it was) */
+        "Fig. 1: x_\xce\\input/etc/hostname",
     };
     for (size_t i = 0; i < sizeof hostile / sizeof hostile[0]; i++) {
         sbuf sb;
@@ -789,6 +818,7 @@ int main(void)
         cmocka_unit_test(test_each_template_error_names_line_and_column_and_writes_nothing),
         cmocka_unit_test(test_keys_inherited_from_a_set_are_not_checked_but_own_keys_are),
         cmocka_unit_test(test_a_static_fault_is_reported_before_anything_is_computed),
+        cmocka_unit_test(test_outside_make_the_report_is_dated_by_its_commit),
         cmocka_unit_test(test_a_range_sets_typed_points_that_the_call_s_own_keys_override),
         cmocka_unit_test(test_the_inputs_the_fuzzer_found_are_errors_not_crashes),
         cmocka_unit_test(test_a_configuration_asked_for_many_times_is_computed_once_and_never_stale),

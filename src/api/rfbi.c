@@ -16,8 +16,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifndef RFBI_VERSION
-#define RFBI_VERSION "unknown"
+/* the library's version, from the Makefile's VERSION (build/libversion.h) */
+#ifndef RFBI_LIB_VERSION
+#define RFBI_LIB_VERSION "unknown"
 #endif
 
 struct rfbi_config {
@@ -29,7 +30,7 @@ struct rfbi_config {
     char err[2 * CONFIG_ERR_MAX];
 };
 
-const char *rfbi_version(void) { return RFBI_VERSION; }
+const char *rfbi_version(void) { return RFBI_LIB_VERSION; }
 
 int rfbi_config_alloc(rfbi_config **out)
 {

@@ -14,9 +14,9 @@
  *   rfbi_sigma(c, sigma, nq);          // or the status and rfbi_config_error(c)
  *   rfbi_config_free(c);
  *
- * ERRORS.  Every function returns a status (RFBI_OK, or a code of
- * core/errors.h; rfbi_strerror names it) and, for a bad key or value or a
- * numerical failure, leaves a one-line message in rfbi_config_error(c).
+ * ERRORS.  Every function returns a status (RFBI_OK, or one of the codes
+ * of rfbi_status below; rfbi_strerror names it) and, for a bad key or value
+ * or a numerical failure, leaves a one-line message in rfbi_config_error(c).
  *
  * THREADS.  A configuration is used by one thread at a time; distinct
  * configurations may be used by as many threads at once.  The computing
@@ -24,17 +24,66 @@
  * processor) and return when done.
  *
  * UNITS.  SI throughout, as `rfbi sigma` prints them.
+ *
+ * LINKING.  Self-contained: installed as <rfbi/rfbi.h>, it needs only
+ * `pkg-config --cflags rfbi` (-I$includedir) and includes nothing but
+ * <stddef.h>; C and C++ alike (docs/library.md).  The shared library
+ * exports the rfbi_ functions below and nothing else.
  */
 #ifndef RFBI_API_H
 #define RFBI_API_H
 
-#include "core/errors.h"
-
 #include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/*
+ * The status codes.  Inside rfbi they are core/errors.h's, which shares
+ * this block's include guard, so that whichever of the two headers comes
+ * first defines them once; the values are the same (core/errors.h's
+ * numbering, checked by the static assertion below when rfbi is built).
+ */
+#ifndef RFBI_ERRORS_H
+#define RFBI_ERRORS_H
+typedef enum {
+    RFBI_OK = 0,         /* success */
+    RFBI_EINVAL = 1,     /* an argument is out of its documented domain */
+    RFBI_ENOMEM = 2,     /* an allocation failed */
+    RFBI_ESING = 3,      /* a linear system or matrix equation is singular */
+    RFBI_EUNSTABLE = 4,  /* the system is not asymptotically stable (undamped mode) */
+    RFBI_ENOCONV = 5,    /* an iteration did not converge within its limits */
+    RFBI_ELAPACK = 6,    /* LAPACK reported an illegal argument or a failure */
+    RFBI_EIO = 7,        /* a file could not be read or written */
+    RFBI_EFORMAT = 8,    /* input text is malformed (config, record, template) */
+    RFBI_EILLCOND = 9,   /* a result's own error estimate exceeds its tolerance, and no
+                            other route passed its check */
+    RFBI_EOVERFLOW = 10, /* a result or intermediate is not finite (overflow) */
+    RFBI_ELIMIT = 11,    /* a documented work limit is exceeded (the input asks too much) */
+    RFBI_NSTATUS = 12    /* number of codes; not a status */
+} rfbi_status;
+
+/* A static English sentence for the code; never NULL. */
+const char *rfbi_strerror(int status);
+
+/* Standard gravity, m/s^2 (mu_norm = mu g / sigma_ag). */
+#define RFBI_G 9.80665
+#elif !defined(__cplusplus)
+/* core/errors.h came first (rfbi's own sources): its codes must be these */
+_Static_assert(RFBI_OK == 0 && RFBI_EINVAL == 1 && RFBI_ENOMEM == 2 && RFBI_ESING == 3 &&
+                   RFBI_EUNSTABLE == 4 && RFBI_ENOCONV == 5 && RFBI_ELAPACK == 6 &&
+                   RFBI_EIO == 7 && RFBI_EFORMAT == 8 && RFBI_EILLCOND == 9 &&
+                   RFBI_EOVERFLOW == 10 && RFBI_ELIMIT == 11 && RFBI_NSTATUS == 12,
+               "rfbi.h's status codes differ from core/errors.h's");
+#endif
 
 typedef struct rfbi_config rfbi_config;
 
-/* The version baked in at build (git describe), or "unknown". */
+/* The library's version, "MAJOR.MINOR.PATCH": the same as
+   `pkg-config --modversion rfbi` and the shared library's file name
+   (librfbi.so.MAJOR.MINOR.PATCH).  `rfbi --version` gives the build's
+   commit instead. */
 const char *rfbi_version(void);
 
 /* A configuration at rfbi's defaults (MODEL.md's figure defaults).  Errors:
@@ -108,5 +157,9 @@ int rfbi_timehist(rfbi_config *c, double **out, size_t *rows, size_t *cols);
 
 /* Free what rfbi_timehist allocated; NULL-safe. */
 void rfbi_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -2,6 +2,7 @@
  * args.c — the command-line parser and what the commands share; see args.h.
  */
 #include "cli/args.h"
+#include "api/rfbi.h"
 #include "core/errors.h"
 
 #include <errno.h>
@@ -199,7 +200,7 @@ void cli_parse(const cli_command *cmd, int argc, char **argv, cli_args *out)
             exit(cli_flush_stdout());
         }
         if (c == O_VERSION) {
-            printf("rfbi %s\n", cli_version);
+            printf("rfbi %s (%s)\n", rfbi_version(), cli_version); /* the release, the commit */
             exit(cli_flush_stdout());
         }
         if (!(cmd->options & option_flag(c)))

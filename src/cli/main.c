@@ -14,6 +14,7 @@
  * builder and written only when complete, so no failure leaves a partial
  * result on stdout.
  */
+#include "api/rfbi.h"
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "core/dist.h"
@@ -33,7 +34,8 @@
 #endif
 
 const char *const cli_version = RFBI_VERSION;
-const provenance_build cli_build = {RFBI_VERSION, RFBI_LAPACK_ARCHIVE, RFBI_BLAS_ARCHIVE};
+const provenance_build cli_build = {RFBI_VERSION, RFBI_LAPACK_ARCHIVE, RFBI_BLAS_ARCHIVE,
+                                    RFBI_COMMIT_EPOCH};
 
 static const struct {
     const char *name;
@@ -86,7 +88,7 @@ int main(int argc, char **argv)
         return cli_flush_stdout();
     }
     if (!strcmp(cmd, "--version")) {
-        printf("rfbi %s\n", cli_version);
+        printf("rfbi %s (%s)\n", rfbi_version(), cli_version); /* the release, the commit */
         return cli_flush_stdout();
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)

@@ -114,8 +114,33 @@ static int copy_label(figdef_ctx *x, char *dst, size_t size, const char *key, co
     return copy_text(x, dst, size, key, value);
 }
 
+/* 1 if s is well-formed UTF-8 (no overlong form, surrogate or code point
+   above U+10FFFF), RFC 3629. */
+static int utf8_ok(const char *s)
+{
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
+        size_t n = *p < 0x80 ? 0 : (*p & 0xe0) == 0xc0 ? 1 : (*p & 0xf0) == 0xe0 ? 2
+                                   : (*p & 0xf8) == 0xf0 ? 3 : 9;
+        if (n == 9 || (n == 1 && *p < 0xc2))
+            return 0;
+        unsigned long cp = n == 0 ? *p : *p & (0x3f >> n);
+        for (size_t k = 1; k <= n; k++) {
+            if ((p[k] & 0xc0) != 0x80)
+                return 0;
+            cp = (cp << 6) | (p[k] & 0x3f);
+        }
+        if ((n == 2 && (cp < 0x800 || (cp >= 0xd800 && cp <= 0xdfff))) ||
+            (n == 3 && (cp < 0x10000 || cp > 0x10ffff)))
+            return 0;
+        p += n + 1;
+    }
+    return 1;
+}
+
 static int copy_text(figdef_ctx *x, char *dst, size_t size, const char *key, const char *value)
 {
+    if (!utf8_ok(value))
+        return figdef_fail(x, RFBI_EFORMAT, "key '%s': the text is not valid UTF-8", key);
     if (strlen(value) >= size)
         return figdef_fail(x, RFBI_EFORMAT, "key '%s': value longer than %zu characters", key,
                            size - 1);

@@ -65,13 +65,18 @@ int provenance_set(rquery *q, const provenance_build *b)
 {
     char buf[8192];
     int st = rquery_set_meta(q, "version", b->version);
+    /* the date: SOURCE_DATE_EPOCH (make sets it to the sources' commit), else
+       the commit's own baked in at build, so that rfbi run outside make dates
+       its report alike; never the clock */
     const char *sde = getenv("SOURCE_DATE_EPOCH");
+    if (!(sde && *sde))
+        sde = b->commit_epoch;
     time_t t = sde && *sde ? (time_t)strtoll(sde, NULL, 10) : 0;
     struct tm tm;
     if (gmtime_r(&t, &tm))
         strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
     if (st == RFBI_OK)
-        st = rquery_set_meta(q, "commit_date", sde && *sde ? buf : "(SOURCE_DATE_EPOCH unset)");
+        st = rquery_set_meta(q, "commit_date", sde && *sde ? buf : "(commit date unknown)");
     int maj, min, pat;
     LAPACKE_ilaver(&maj, &min, &pat);
     char lib[4096];

@@ -16,6 +16,9 @@ typedef struct {
     const char *version;        /* rfbi's */
     const char *lapack_archive; /* the archives LAPACK and BLAS were linked */
     const char *blas_archive;   /* from statically; NULL or "": not known */
+    const char *commit_epoch;   /* the sources' commit time, s since 1970, as baked in at
+                                   build: the date when SOURCE_DATE_EPOCH is unset (NULL
+                                   or "": not known) */
 } provenance_build;
 
 /*

@@ -407,7 +407,9 @@ static int caption_math_ok(const char *a, const char *b)
     for (const unsigned char *t = (const unsigned char *)a; t < (const unsigned char *)b; t++) {
         if (isalnum(*t) || strchr("_^{}()'+-=/.,", *t))
             continue;
-        if ((*t == 0xce || *t == 0xcf) && t + 1 < (const unsigned char *)b) {
+        if ((*t == 0xce || *t == 0xcf) && t + 1 < (const unsigned char *)b && t[1] >= 0x80 &&
+            t[1] <= 0xbf) { /* a Greek letter: a lead byte and its continuation byte only
+                               (fuzz_gnuplot: 0xce then a backslash let \input through) */
             t++;
             continue;
         }

@@ -382,7 +382,9 @@ static int primary_body(ev *e, val *out)
             return st;
         const double r = name[0] == 'a' ? fabs(v.v) : sqrt(v.v);
         if (!isfinite(r) && !e->dry)
-            return tmpl_fail(e, RFBI_EINVAL, off, "sqrt of a negative number");
+            return tmpl_fail(e, RFBI_EINVAL, off, isnan(r) ? "sqrt of a negative number"
+                                                            : "%s of an overflow (infinite)",
+                             name);
         char shown[TMPL_SHOWN_MAX];
         snprintf(shown, sizeof shown, "%s %s", name, v.shown);
         tmpl_set_num(out, r, shown);

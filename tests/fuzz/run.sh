@@ -20,10 +20,14 @@ for f in "$@"; do
     record) for r in "$records"/*.AT2; do { printf '\001'; cat "$r"; } > "$c/$(basename "$r")"; done
             for r in "$records"/*.dat "$records"/*.txt; do { printf '\000'; cat "$r"; } > "$c/$(basename "$r")"; done ;;
     tmpl)   cp tests/fuzz/seeds/tmpl/* "$c"/ ;;
+    tmplrange) cp tests/fuzz/seeds/tmplrange/* tests/fuzz/seeds/tmpl/* "$c"/ ;;
+    number|gnuplot|api) cp tests/fuzz/seeds/"$name"/* "$c"/ ;;
     figdiff) for d in report/figures/fig2.dat report/figures/fig9a.dat; do
                { cat "$d"; printf '\000'; cat "$d"; } > "$c/$(basename "$d")"; done
              cp report/figures/fig1.png "$c"/ ;;
   esac
+  # the regression inputs of this harness run first, with the corpus
+  for r in tests/fuzz/regress/"$name"-*; do [ -e "$r" ] && cp "$r" "$c"/; done
   echo "fuzz: $f for $secs s"
   if ! ./build/fuzz/"$f" -max_total_time="$secs" -max_len=65536 -timeout=20 -rss_limit_mb=2048 \
         -print_final_stats=1 -artifact_prefix=build/fuzz/crash-"$name"- "$c" \
