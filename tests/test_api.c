@@ -135,7 +135,10 @@ static void test_a_key_the_call_does_not_read_and_a_non_finite_frequency_are_ref
        CLI's words */
     const char *kv[][3] = {{"Tb", "3e5", "outside its domain"}, {"Ts", "1e5", "outside its domain"},
                            {"mu", "5e-324", "underflows"},       {"Ts", "1e999", "overflows"},
-                           {"G0", "1e308", "outside its domain"}, {"alpha", "1e-300", "outside"}};
+                           {"G0", "1e308", "outside its domain"}, {"alpha", "1e-300", "outside"},
+                           /* found by fuzz_api: a pga_g of 6.7e79 g gave an infinite sigma */
+                           {"pga_g", "6e79", "above 102 g"},     {"rms_ag", "2000", "above 1000"},
+                           {"scale", "1e7", "above 1e+06"}};
     for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++) {
         assert_int_equal(rfbi_config_set(c, kv[i][0], kv[i][1]), RFBI_EINVAL);
         if (!strstr(rfbi_config_error(c), kv[i][2]))

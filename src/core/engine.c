@@ -297,8 +297,11 @@ int engine_sigma(engine *e, const problem *p, engine_result *info, double *sigma
         covariance_check_get(e->cw, &info->check);
     if (st != RFBI_OK)
         return st;
-    for (size_t k = 0; k < info->nq; k++)
+    for (size_t k = 0; k < info->nq; k++) {
         sigma[k] = sqrt(sigma[k]);
+        if (!isfinite(sigma[k]))
+            return RFBI_EOVERFLOW; /* finite or an error, never a nan or an inf */
+    }
     return RFBI_OK;
 }
 

@@ -525,9 +525,25 @@ int config_set(config *c, const char *key, const char *value, const char *where,
         break;
     case K_THREADS: st = integer(key, value, 0, 64, &c->threads, err, errlen); break;
     case K_H: st = num(key, value, POS, &c->story_h, err, errlen); break;
-    case K_SCALE: st = num(key, value, POS, &c->scale, err, errlen); break;
-    case K_RMS_AG: st = num(key, value, POS, &c->rms_ag, err, errlen); break;
-    case K_PGA_G: st = num(key, value, POS, &c->pga_g, err, errlen); break;
+    case K_SCALE:
+        st = num(key, value, POS, &c->scale, err, errlen);
+        if (st == RFBI_OK && !(c->scale <= CONFIG_SCALE_MAX))
+            st = fail(err, errlen, "key 'scale': value '%s' is above %g (a factor beyond it is a "
+                                   "units error)", value, CONFIG_SCALE_MAX);
+        break;
+    case K_RMS_AG:
+        st = num(key, value, POS, &c->rms_ag, err, errlen);
+        if (st == RFBI_OK && c->rms_ag > RECORD_ACC_MAX)
+            st = fail(err, errlen, "key 'rms_ag': value '%s' is above %g m/s^2 (about %.0f g: no "
+                                   "ground motion comes near)", value, RECORD_ACC_MAX,
+                      RECORD_ACC_MAX / RFBI_G);
+        break;
+    case K_PGA_G:
+        st = num(key, value, POS, &c->pga_g, err, errlen);
+        if (st == RFBI_OK && c->pga_g > RECORD_ACC_MAX / RFBI_G)
+            st = fail(err, errlen, "key 'pga_g': value '%s' is above %.0f g (no ground motion "
+                                   "comes near)", value, RECORD_ACC_MAX / RFBI_G);
+        break;
     case K_MU_NORM: st = num(key, value, NONNEG, &c->mu_norm, err, errlen); break;
     case K_TAPER: st = num(key, value, NONNEG, &c->taper, err, errlen); break;
     case K_PSD:

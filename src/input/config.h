@@ -25,6 +25,10 @@
    most at 1 kHz, so nothing above is a ground motion's. */
 #define CONFIG_FMAX_MAX 1000.0
 
+/* The largest intensity factor (key scale): 1e6 times a record or a
+   spectrum is no earthquake; rms_ag and pga_g stop at RECORD_ACC_MAX. */
+#define CONFIG_SCALE_MAX 1e6
+
 #define CONFIG_ERR_MAX 512
 #define CONFIG_WHERE_MAX 160
 /* The longest text of one source's keys (config_keys_apply). */
