@@ -156,19 +156,16 @@ const char *config_key_help_for(const char *command, const char *key, char *buf,
     /* what a key means to one command, where the general text names several */
     static const struct {
         const char *command, *key, *help;
-    } own[] = {
-        {"sigma", "mu", "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
-        {"psd", "mu", "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
+    } own[] = { /* command: one name, or names separated by spaces */
+        {"sigma psd", "mu", "friction coefficient mu'; xi_e is then solved from Eq. (7)"},
         {"timehist", "mu", "friction coefficient mu' of the Coulomb friction, integrated as it "
                            "is, with stick and slip (no friction without it)"},
         {"montecarlo", "mu", "friction coefficient mu' of the Coulomb friction the samples run "
                              "through (the linearization beside it solves Eq. (7))"},
         {"sigma", "threads", "threads of a sweep, 0 = one per processor (default 0)"},
         {"montecarlo", "threads", "threads of the ensemble, 0 = one per processor (default 0)"},
-        {"sigma", "duration", "with pga_g: the seconds over which the expected peak is taken "
-                              "(default 20)"},
-        {"psd", "duration", "with pga_g: the seconds over which the expected peak is taken "
-                            "(default 20)"},
+        {"sigma psd", "duration", "with pga_g: the seconds over which the expected peak is "
+                                  "taken (default 20)"},
         {"timehist", "duration", "the length of record=sample, s (default 20)"},
         {"montecarlo", "duration", "the averaging window after the transient, s (default 20)"},
         {"timehist", "seed", "the seed of record=sample (default 1)"},
@@ -177,9 +174,13 @@ const char *config_key_help_for(const char *command, const char *key, char *buf,
         {"montecarlo", "dt", "the step of the samples, s (default 0.01)"},
     };
     const char *help = keys[i].help;
-    for (size_t k = 0; command && k < sizeof own / sizeof own[0]; k++)
-        if (!strcmp(own[k].command, command) && !strcmp(own[k].key, key))
+    const size_t cl = command ? strlen(command) : 0;
+    for (size_t k = 0; command && k < sizeof own / sizeof own[0]; k++) {
+        const char *m = strstr(own[k].command, command);
+        if (m && (m == own[k].command || m[-1] == ' ') && (m[cl] == '\0' || m[cl] == ' ') &&
+            !strcmp(own[k].key, key))
             help = own[k].help;
+    }
     if (help == keys[i].help && command) {
         /* "timehist, montecarlo: ..." read by one of them: without the names */
         const char *colon = strstr(help, ": ");

@@ -10,6 +10,7 @@
 
 #include <dlfcn.h>
 #include <limits.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,7 +24,7 @@
 static const char datapath_anchor = 0; /* an address inside this object file */
 
 /* The folder of the file that holds this code, into dir (size bytes). */
-static int code_folder(char *dir, size_t size)
+static int find_code_folder(char *dir, size_t size)
 {
     Dl_info self, prog;
     char file[DATAPATH_MAX];
@@ -44,6 +45,24 @@ static int code_folder(char *dir, size_t size)
         return RFBI_EIO;
     *slash = '\0';
     const int w = snprintf(dir, size, "%s", file[0] ? file : "/");
+    return w > 0 && (size_t)w < size ? RFBI_OK : RFBI_EIO;
+}
+
+/* The code's folder, found once (it cannot move while the code runs): the
+   search runs for every record query's cache key, so no readlink or dladdr
+   there. */
+static char code_dir[DATAPATH_MAX];
+static int code_status = RFBI_EIO;
+static pthread_once_t code_once = PTHREAD_ONCE_INIT;
+
+static void code_init(void) { code_status = find_code_folder(code_dir, sizeof code_dir); }
+
+static int code_folder(char *dir, size_t size)
+{
+    pthread_once(&code_once, code_init);
+    if (code_status != RFBI_OK)
+        return code_status;
+    const int w = snprintf(dir, size, "%s", code_dir);
     return w > 0 && (size_t)w < size ? RFBI_OK : RFBI_EIO;
 }
 

@@ -224,8 +224,15 @@ static int form_figure(ev *e, sbuf *out)
             tmpl_caption(pan[i]->title, out);
         sbuf_printf(out, "](%s/%s){#%s}\n\n", e->figdir, pan[i]->id, pan[i]->id);
     }
+    tmpl_figure_caption(fig->title, out);
+    sbuf_puts(out, ".\n:::");
+    return sbuf_status(out);
+}
+
+int tmpl_figure_caption(const char *title, sbuf *out)
+{
     /* the figure's title less its "Fig. N:" label, which the layout adds */
-    const char *t = fig->title, *colon = strchr(t, ':');
+    const char *t = title, *colon = strchr(t, ':');
     if (!strncmp(t, "Fig", 3) && colon && colon - t < 12)
         t = colon + 1;
     while (*t == ' ')
@@ -235,9 +242,7 @@ static int form_figure(ev *e, sbuf *out)
     snprintf(cap, sizeof cap, "%s", t);
     if (cap[0] >= 'a' && cap[0] <= 'z')
         cap[0] = (char)(cap[0] - 'a' + 'A');
-    tmpl_caption(cap, out);
-    sbuf_puts(out, ".\n:::");
-    return sbuf_status(out);
+    return tmpl_caption(cap, out);
 }
 
 /* One placeholder, text [a, b) between the braces. */

@@ -73,4 +73,11 @@ int tmpl_render_commands(rquery *q, const char *text, const char *name, const fi
  */
 int tmpl_caption(const char *s, sbuf *out);
 
+/*
+ * The caption {{figure}} writes for a figure of title (a [figure] title):
+ * the title less its "Fig. N:" label, which the layout adds, its first
+ * letter upper-case, through tmpl_caption.  Errors: tmpl_caption's.
+ */
+int tmpl_figure_caption(const char *title, sbuf *out);
+
 #endif

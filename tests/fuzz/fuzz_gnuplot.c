@@ -28,11 +28,8 @@
  *    its table, whole UTF-8 sequences), braces balanced: no link, image,
  *    raw TeX or raw HTML from a title.
  *
- * Anything else abort()s.  With RFBI_FUZZ_KNOWN set in the environment the
- * caption check passes over a title with the known fault of
- * tests/fuzz/regress/gnuplot-caption-utf8-input.txt (a Greek lead byte
- * 0xce/0xcf before a byte that continues no UTF-8 sequence), so that a long
- * run looks for other faults.
+ * Anything else abort()s (its first finding, a Greek lead byte before a
+ * backslash in a caption, is tests/fuzz/regress/gnuplot-caption-utf8-input.txt).
  */
 #include "fuzzutil.h"
 #include "core/errors.h"
@@ -121,29 +118,15 @@ static void scan_script(const char *s, sbuf *skel)
     }
 }
 
-/* 1 if s has the known fault's shape: 0xce or 0xcf before a byte that
-   is no UTF-8 continuation byte */
-static int known_fault(const char *s)
+/* the Markdown of title, as tmpl_caption (whole: 1, the figure's caption
+   as {{figure}} writes it: tmpl_figure_caption) makes it, checked */
+static void check_markdown(const char *title, int whole)
 {
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++)
-        if ((*p == 0xce || *p == 0xcf) && (p[1] < 0x80 || p[1] > 0xbf))
-            return 1;
-    return 0;
-}
-
-/* tmpl_caption's Markdown of s, checked */
-static void check_caption(const char *title)
-{
-    static int skip_known = -1;
-    if (skip_known < 0)
-        skip_known = getenv("RFBI_FUZZ_KNOWN") != NULL;
-    if (skip_known && known_fault(title))
-        return;
     static const char special[] = "\\$[]*_`<>#|~^&%{}!@=+";
     static const char *const cmds[] = {"sigma", "xi", "Phi", "mu", "omega", "alpha"};
     sbuf md;
     sbuf_init(&md);
-    if (tmpl_caption(title, &md) != RFBI_OK)
+    if ((whole ? tmpl_figure_caption(title, &md) : tmpl_caption(title, &md)) != RFBI_OK)
         fail("tmpl_caption failed", title);
     const char *s = sbuf_text(&md);
     int math = 0, depth = 0;
@@ -194,21 +177,10 @@ static void check_caption(const char *title)
     sbuf_free(&md);
 }
 
-/* the figure's caption as {{figure}} (tmpl.c's form_figure) writes it:
-   the title less its "Fig. N:" label, its first letter upper-case */
-static void figure_caption(const char *title)
-{
-    const char *t = title, *colon = strchr(t, ':');
-    if (!strncmp(t, "Fig", 3) && colon && colon - t < 12)
-        t = colon + 1;
-    while (*t == ' ')
-        t++;
-    char cap[FIGDEF_TEXT];
-    snprintf(cap, sizeof cap, "%s", t);
-    if (cap[0] >= 'a' && cap[0] <= 'z')
-        cap[0] = (char)(cap[0] - 'a' + 'A');
-    check_caption(cap);
-}
+static void check_caption(const char *title) { check_markdown(title, 0); }
+
+/* the figure's caption as {{figure}} writes it (tmpl_figure_caption) */
+static void figure_caption(const char *title) { check_markdown(title, 1); }
 
 /* the texts of p and f, for the checks and the stand-ins */
 static size_t texts(figdef_file *f, figdef_panel *p, char **t)

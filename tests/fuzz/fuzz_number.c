@@ -244,12 +244,7 @@ static int print(char *buf, size_t size, const char *fmt, double v)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
 {
-    static rquery *q;
-    if (!q) {
-        const rquery_opts o = {NULL, NULL, NULL, 0, 1};
-        if (rquery_alloc(&o, &q) != RFBI_OK)
-            abort();
-    }
+    rquery *q = fuzz_rquery();
     if (n > 256)
         return 0;
     number_case c;

@@ -11,17 +11,11 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
 {
-    static rquery *q;
-    if (!q) {
-        const rquery_opts o = {NULL, NULL, NULL, 0, 1};
-        if (rquery_alloc(&o, &q) != RFBI_OK)
-            abort();
-    }
+    rquery *q = fuzz_rquery();
     if (n > 4096)
         return 0;
     char *t = fuzz_string(data, n);
-    if (strstr(t, "mc") || strstr(t, "rec") || strstr(t, "N=") || strstr(t, "quadrature") ||
-        strstr(t, ":")) {
+    if (fuzz_tmpl_slow(t) || strstr(t, ":")) { /* (ranges: fuzz_tmplrange's) */
         free(t);
         return 0;
     }

@@ -156,18 +156,12 @@ static int spells_nonfinite(const char *s)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
 {
-    static rquery *q;
-    if (!q) {
-        const rquery_opts o = {NULL, NULL, NULL, 0, 1};
-        if (rquery_alloc(&o, &q) != RFBI_OK)
-            abort();
-    }
+    rquery *q = fuzz_rquery();
     if (n > 4096)
         return 0;
     char *t = fuzz_string(data, n);
     double points = INFINITY, work = INFINITY;
-    if (!strstr(t, "mc") && !strstr(t, "rec") && !strstr(t, "N=") && !strstr(t, "quadrature") &&
-        !spells_nonfinite(t))
+    if (!fuzz_tmpl_slow(t) && !spells_nonfinite(t))
         template_cost(t, &points, &work);
     if (!(points <= MAX_POINTS) || !(work <= MAX_WORK)) {
         free(t);

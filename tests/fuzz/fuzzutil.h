@@ -1,7 +1,8 @@
 /*
  * fuzzutil.h — for the libFuzzer harnesses of tests/fuzz/: the input as a
  * file that the readers open by path (an anonymous memfd, /proc/self/fd/N),
- * and as a NUL-terminated string.
+ * and as a NUL-terminated string; the template harnesses' query engine and
+ * the templates they skip.
  */
 #ifndef RFBI_FUZZUTIL_H
 #define RFBI_FUZZUTIL_H
@@ -14,6 +15,9 @@
 #include <string.h>
 #include <sys/mman.h>
 #include <unistd.h>
+
+#include "core/errors.h"
+#include "report/rquery.h"
 
 /* data[0..n) as a file; *fd is the caller's to close. */
 static inline const char *fuzz_file(const uint8_t *data, size_t n, int *fd)
@@ -37,6 +41,28 @@ static inline char *fuzz_string(const uint8_t *data, size_t n)
     memcpy(s, data, n);
     s[n] = '\0';
     return s;
+}
+
+/* The query engine of the template harnesses (fuzz_tmpl, fuzz_tmplrange,
+   fuzz_number): rfbi's, with no figures and no cache, made once. */
+static inline rquery *fuzz_rquery(void)
+{
+    static rquery *q;
+    if (!q) {
+        const rquery_opts o = {NULL, NULL, NULL, 0, 1};
+        if (rquery_alloc(&o, &q) != RFBI_OK)
+            abort();
+    }
+    return q;
+}
+
+/* 1 when template text t would start a Monte Carlo, read a record, build a
+   tall building or run the quadrature: slow, not wrong, and the readers of
+   those inputs have harnesses of their own, so the template harnesses skip
+   it. */
+static inline int fuzz_tmpl_slow(const char *t)
+{
+    return strstr(t, "mc") || strstr(t, "rec") || strstr(t, "N=") || strstr(t, "quadrature");
 }
 
 #endif
